@@ -18,8 +18,14 @@ PCFILES :=
 INSTALL_HEADERS :=
 RUN_SCENARIO ?= scenarios/paper_nav_obstacle.json
 
-# Each part of the tree describes itself in its own module.mk.
-include $(sort $(wildcard */module.mk))
+# Each part of the tree describes itself in its own module.mk (docs/design.md).  The
+# order they are read in does not matter (MODULE_ORDER=reverse reads them backwards;
+# tests/bus/test_layering.sh checks that the build is the same).
+MODULE_MKS := $(sort $(wildcard */module.mk */*/module.mk))
+ifeq ($(MODULE_ORDER),reverse)
+MODULE_MKS := $(shell printf '%s\n' $(MODULE_MKS) | tac)
+endif
+include $(MODULE_MKS)
 
 .PHONY: all deps test run bench firmware clean install check-deps
 all: $(LIBS) $(PROGRAMS) $(PCFILES)

@@ -1,7 +1,10 @@
 # kernel/: the planar snake's forward dynamics (ABA), friction, integrators, diagnostics.
-KERNEL_INC  := -Ikernel/include
-KERNEL_SRCS := $(sort $(wildcard kernel/src/*.c))
+# Uses nothing else of the project.
+KERNEL_CPPFLAGS = -Ikernel/include
 KERNEL_LIB  := $(LIB)/libsnakekernel.a
+KERNEL_LIBS = $(KERNEL_LIB)
+KERNEL_LDLIBS = -lm
+KERNEL_SRCS := $(sort $(wildcard kernel/src/*.c))
 
 LIBS            += $(KERNEL_LIB)
 PCFILES         += $(BUILD)/pkgconfig/snakekernel.pc
@@ -9,7 +12,7 @@ PC_snakekernel_DESC := Planar N-link snake robot forward dynamics (articulated-b
 PC_snakekernel_LIBS := -lm
 INSTALL_HEADERS += kernel/include/snake/kernel.h
 
-$(call objs,$(KERNEL_SRCS)): CPPFLAGS += $(KERNEL_INC)
+$(call objs,$(KERNEL_SRCS)): CPPFLAGS += $(KERNEL_CPPFLAGS)
 # sqrt without the errno branch: same values, a shorter hot path (no -ffast-math).
 $(call objs,$(KERNEL_SRCS)): CFLAGS += -fno-math-errno
 $(KERNEL_LIB): $(call objs,$(KERNEL_SRCS))
@@ -20,7 +23,7 @@ KERNEL_REF_SRCS := $(sort $(wildcard tests/ref/*.c))
 KERNEL_TEST_SRCS := $(sort $(wildcard tests/test_kernel_*.c))
 KERNEL_TESTS := $(patsubst tests/%.c,$(TESTBIN)/%,$(KERNEL_TEST_SRCS))
 TESTS += $(KERNEL_TESTS)
-$(call objs,$(KERNEL_TEST_SRCS) $(KERNEL_REF_SRCS)): CPPFLAGS += $(KERNEL_INC) -Itests/ref
+$(call objs,$(KERNEL_TEST_SRCS) $(KERNEL_REF_SRCS)): CPPFLAGS += $(KERNEL_CPPFLAGS) -Itests/ref
 $(call objs,$(KERNEL_TEST_SRCS)): CFLAGS += $(CMOCKA_CFLAGS)
 $(KERNEL_TESTS): $(TESTBIN)/%: $(OBJDIR)/tests/%.o $(call objs,$(KERNEL_REF_SRCS)) $(KERNEL_LIB)
 	$(link)
@@ -32,6 +35,3 @@ $(TESTBIN)/test_kernel_noalloc: LDFLAGS += -Wl,--wrap=malloc -Wl,--wrap=calloc \
 $(TESTBIN)/test_kernel_mujoco: $(call objs,tools/bench/bench_kernel_mj.c)
 $(TESTBIN)/test_kernel_mujoco: LDLIBS += -lmujoco
 $(call objs,tests/test_kernel_mujoco.c): CPPFLAGS += -Itools/bench
-
-# Plant-side code (sensors, joint nodes) added by others.
--include $(wildcard kernel/plant/module.mk)

@@ -2,7 +2,8 @@
 # rules.  C11, double, no dependence on the kernel: it knows the robot only by messages.
 NAV_SRCS := nav/src/cluster.c nav/src/ptem.c nav/src/guidance.c nav/src/decision.c nav/src/nav.c
 NAV_LIB  := $(LIB)/libsnakenav.a
-NAV_CPPFLAGS := -Inav/include
+NAV_CPPFLAGS = -Inav/include
+NAV_LIBS = $(NAV_LIB)
 
 $(call objs,$(NAV_SRCS)): CPPFLAGS += $(NAV_CPPFLAGS)
 $(NAV_LIB): $(call objs,$(NAV_SRCS)) ; $(archive)

@@ -88,8 +88,8 @@ static void run_both(int scan_first)
     assert_non_null(viabus);
     lcm_t *lcm = lcm_create("memq://");
     assert_non_null(lcm);
-    nvp_state p;
-    assert_int_equal(nvp_open(&p, lcm, viabus, EVERY, EVERY, NULL), 0);
+    nt_proc_state p;
+    assert_int_equal(nt_proc_open(&p, lcm, viabus, EVERY, EVERY, NULL), 0);
     snake_nav_cmd_t_subscription_t *sub = snake_nav_cmd_t_subscribe(lcm, NVP_CH_CMD, on_cmd, NULL);
     memset(&got, 0, sizeof got);
     double x = 0, y = 0, h = 0;
@@ -136,7 +136,7 @@ static void run_both(int scan_first)
     assert_int_equal(p.late_scans, 0);
     assert_int_equal(sn_nav_map(viabus)->n, sn_nav_map(direct)->n);
     snake_nav_cmd_t_unsubscribe(lcm, sub);
-    nvp_close(&p);
+    nt_proc_close(&p);
     lcm_destroy(lcm);
     sn_nav_free(direct);
     sn_nav_free(viabus);
@@ -153,8 +153,8 @@ static void test_missing_scan_does_not_block(void **st)
     char err[128];
     sn_nav *nav = sn_nav_new(&cfg, err, sizeof err);
     lcm_t *lcm = lcm_create("memq://");
-    nvp_state p;
-    nvp_open(&p, lcm, nav, EVERY, EVERY, NULL);
+    nt_proc_state p;
+    nt_proc_open(&p, lcm, nav, EVERY, EVERY, NULL);
     snake_nav_cmd_t_subscription_t *sub = snake_nav_cmd_t_subscribe(lcm, NVP_CH_CMD, on_cmd, NULL);
     memset(&got, 0, sizeof got);
     snake_pose_t pm = {.step = 0, .t = 0, .com = {0, 0}, .heading = 0};
@@ -183,7 +183,7 @@ static void test_missing_scan_does_not_block(void **st)
     drain(lcm);
     assert_int_equal(p.late_scans, 1);
     snake_nav_cmd_t_unsubscribe(lcm, sub);
-    nvp_close(&p);
+    nt_proc_close(&p);
     lcm_destroy(lcm);
     sn_nav_free(nav);
 }

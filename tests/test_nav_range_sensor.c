@@ -9,7 +9,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "range_sensor.h"
+#include "snakeplant/range_sensor.h"
 
 #define PI 3.14159265358979323846
 /* Ray-circle distances are a few flops on O(1) numbers. */

@@ -1,4 +1,4 @@
-/* test_wire.c: the CAN codec (firmware_ctrl/wire): CRC variant, every frame's round
+/* test_wire.c: the CAN codec (wire/): CRC variant, every frame's round
  * trip within its resolution, saturation, and every kind of rejection with its count. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -8,8 +8,8 @@
 #include <math.h>
 #include <cmocka.h>
 
-#include "snakectl/sw_port.h"
-#include "snakectl/sw_wire.h"
+#include "snakectl/sc_port.h"
+#include "snakewire/sw_wire.h"
 
 #define J6 5 /* joints of the paper's 6-link robot */
 /* A decoded value is the nearest count: it differs by at most half a resolution
@@ -293,32 +293,32 @@ static void test_other_out_of_range(void **state)
 static void test_port_input_output(void **state)
 {
     (void)state;
-    sw_port p;
-    sw_port_init(&p, 6, 2);
+    sc_port p;
+    sc_port_init(&p, 6, 2);
     sw_tx plant;
     sw_tx_init(&plant);
     sw_frame f;
     for (uint8_t j = 0; j < J6; j++) {
         sw_pack_joint(&plant, &f, j, 0.1f * (float)j, -0.2f);
-        assert_int_equal(sw_port_rx(&p, &f), SW_OK);
+        assert_int_equal(sc_port_rx(&p, &f), SW_OK);
     }
     /* Yaw crossing +pi is unwrapped: 3.1 -> 3.2 (sent as 3.2 - 2 pi). */
     sw_pack_imu(&plant, &f, 3.1f, 1.0f);
-    assert_int_equal(sw_port_rx(&p, &f), SW_OK);
+    assert_int_equal(sc_port_rx(&p, &f), SW_OK);
     sw_pack_imu(&plant, &f, 3.2f, 1.0f);
-    assert_int_equal(sw_port_rx(&p, &f), SW_OK);
+    assert_int_equal(sc_port_rx(&p, &f), SW_OK);
     sw_pack_body_vel(&plant, &f, 0.15f, 0.01f);
-    assert_int_equal(sw_port_rx(&p, &f), SW_OK);
+    assert_int_equal(sc_port_rx(&p, &f), SW_OK);
     sw_pack_nav_cmd(&plant, &f, 0.5f, 0.1f, SW_NAV_FLAG_START);
-    assert_int_equal(sw_port_rx(&p, &f), SW_OK);
+    assert_int_equal(sc_port_rx(&p, &f), SW_OK);
     sw_pack_sync(&plant, &f, 7);
-    assert_int_equal(sw_port_rx(&p, &f), SW_OK);
+    assert_int_equal(sc_port_rx(&p, &f), SW_OK);
     assert_true(p.sync_seen);
     assert_int_equal(p.sync_step, 7);
     assert_false(p.ended);
 
     sc_input in;
-    sw_port_input(&p, &in);
+    sc_port_input(&p, &in);
     assert_int_equal(in.joints_fresh, 0x1F);
     assert_int_equal(in.fresh, SC_IN_IMU | SC_IN_VEL | SC_IN_CMD);
     assert_true(in.start);
@@ -326,7 +326,7 @@ static void test_port_input_output(void **state)
     assert_float_equal(in.imu_yaw, 3.2f, HALF_COUNT * SW_RES_YAW + 1e-6f);
     assert_float_equal(in.heading_cmd, 0.5f, HALF_COUNT * SW_RES_HEADING);
     sc_input in2;
-    sw_port_input(&p, &in2);
+    sc_port_input(&p, &in2);
     assert_int_equal(in2.joints_fresh, 0);
     assert_int_equal(in2.fresh, 0);
     assert_false(in2.start);
@@ -337,11 +337,11 @@ static void test_port_input_output(void **state)
     for (int j = 0; j < J6; j++)
         o.tau[j] = 0.01f * (float)(j + 1);
     o.mode = SC_MODE_RUNNING;
-    sw_frame out[SW_PORT_MAX_TX];
+    sw_frame out[SC_PORT_MAX_TX];
     /* Period 1: 2 torque + status; period 2: + rejects (every 2nd); with telemetry + 11. */
-    assert_int_equal(sw_port_output(&p, &o, &in, 9, false, out), 3);
+    assert_int_equal(sc_port_output(&p, &o, &in, 9, false, out), 3);
     assert_int_equal(out[2].id, SW_ID_STATUS);
-    int n = sw_port_output(&p, &o, &in, 10, true, out);
+    int n = sc_port_output(&p, &o, &in, 10, true, out);
     assert_int_equal(n, 2 + SW_TEL_COUNT(J6) + 1 + 1);
     assert_int_equal(out[n - 2].id, SW_ID_REJECTS);
     assert_int_equal(out[n - 1].id, SW_ID_STATUS);
@@ -359,17 +359,17 @@ static void test_port_input_output(void **state)
 static void test_port_end_of_run(void **state)
 {
     (void)state;
-    sw_port p;
-    sw_port_init(&p, 6, 0);
+    sc_port p;
+    sc_port_init(&p, 6, 0);
     sw_tx plant;
     sw_tx_init(&plant);
     sw_frame f;
     sw_pack_sync(&plant, &f, 41);
-    assert_int_equal(sw_port_rx(&p, &f), SW_OK);
+    assert_int_equal(sc_port_rx(&p, &f), SW_OK);
     sc_input in;
-    sw_port_input(&p, &in);
+    sc_port_input(&p, &in);
     sw_pack_sync_flags(&plant, &f, 42, SW_SYNC_FLAG_END);
-    assert_int_equal(sw_port_rx(&p, &f), SW_OK);
+    assert_int_equal(sc_port_rx(&p, &f), SW_OK);
     assert_true(p.ended);
     assert_false(p.sync_seen); /* the end is not a period */
     assert_int_equal(p.sync_step, 41);
@@ -378,19 +378,19 @@ static void test_port_end_of_run(void **state)
 static void test_port_counts_rejections(void **state)
 {
     (void)state;
-    sw_port p;
-    sw_port_init(&p, 6, 0);
+    sc_port p;
+    sc_port_init(&p, 6, 0);
     sw_frame f = { .id = 0x7FF, .dlc = 8 };
-    assert_int_equal(sw_port_rx(&p, &f), SW_REJ_UNKNOWN_ID);
+    assert_int_equal(sc_port_rx(&p, &f), SW_REJ_UNKNOWN_ID);
     sw_tx tx;
     sw_tx_init(&tx);
     sw_pack_imu(&tx, &f, 0, 0);
     f.dlc = 8;
-    assert_int_equal(sw_port_rx(&p, &f), SW_REJ_LENGTH);
+    assert_int_equal(sc_port_rx(&p, &f), SW_REJ_LENGTH);
     assert_int_equal(p.rx.n.unknown_id, 1);
     assert_int_equal(p.rx.n.length, 1);
     sc_input in;
-    sw_port_input(&p, &in);
+    sc_port_input(&p, &in);
     assert_int_equal(in.fresh, 0); /* nothing applied */
 }
 
@@ -414,8 +414,8 @@ static void test_fuzz_receiver(void **state)
                                     SW_ID_TORQUE_BASE + 2, SW_ID_STATUS, SW_ID_REJECTS, SW_ID_IMU,
                                     SW_ID_BODY_VEL, SW_ID_JOINT_BASE, SW_ID_JOINT_BASE + 4,
                                     SW_ID_JOINT_BASE + 5, SW_ID_TELEM, 0x7FF, 0x000 };
-    sw_port p;
-    sw_port_init(&p, 6, 0);
+    sc_port p;
+    sc_port_init(&p, 6, 0);
     unsigned long ok = 0;
     for (long i = 0; i < FUZZ_FRAMES; i++) {
         sw_frame f;
@@ -425,12 +425,12 @@ static void test_fuzz_receiver(void **state)
         for (int b = 0; b < 8; b++) f.data[b] = (uint8_t)fuzz_next();
         if ((r >> 12) & 1) f.dlc = sw_dlc(f.id, J6) ? sw_dlc(f.id, J6) : f.dlc;
         if ((r >> 13) & 1) f.data[0] = sw_frame_crc(&f);
-        sw_result v = sw_port_rx(&p, &f);
+        sw_result v = sc_port_rx(&p, &f);
         assert_true(v >= SW_OK && v <= SW_REJ_RANGE);
         if (v == SW_OK) {
             ok++;
             sc_input in;
-            sw_port_input(&p, &in);
+            sc_port_input(&p, &in);
             for (int j = 0; j < J6; j++) {
                 assert_true(in.phi[j] >= -SW_MAX_ANGLE && in.phi[j] <= SW_MAX_ANGLE);
                 assert_true(in.phi_rate[j] >= -SW_MAX_RATE && in.phi_rate[j] <= SW_MAX_RATE);

@@ -1,4 +1,4 @@
-/* test_wire_bus.c: the bus interface (firmware_ctrl/host): the in-memory pair, the --bus
+/* test_wire_bus.c: the bus interface (bus/): the in-memory pair, the --bus
  * spec rules (only the ttl=0 LCM group), the SocketCAN errors that say what to do, LCM
  * batches between two nodes (own batches dropped, gaps counted), the controller side's
  * step unwrapping and clock. */
@@ -11,8 +11,8 @@
 #include <unistd.h>
 #include <cmocka.h>
 
-#include "sb_bus.h"
-#include "sb_ctrlside.h"
+#include "snakebus/sb_bus.h"
+#include "snakectl/sc_host.h"
 
 static void test_mem_pair(void **state)
 {
@@ -108,8 +108,8 @@ static void test_lcm_two_nodes(void **state)
 static void test_ctrlside_steps(void **state)
 {
     (void)state;
-    sb_ctrlside c;
-    sb_ctrlside_init(&c, 6, 0.002);
+    sc_host c;
+    sc_host_init(&c, 6, 0.002);
     sw_tx tx;
     sw_tx_init(&tx);
     sw_frame f;
@@ -118,21 +118,21 @@ static void test_ctrlside_steps(void **state)
     long steps[] = { 65534, 65535, 65536, 65537 };
     for (int i = 0; i < 4; i++) {
         sw_pack_sync(&tx, &f, (uint16_t)(steps[i] & 0xFFFF));
-        assert_int_equal(sb_ctrlside_rx(&c, &f, &r), 1);
+        assert_int_equal(sc_host_rx(&c, &f, &r), 1);
         assert_int_equal(r, SW_OK);
         assert_int_equal(c.step, steps[i]);
     }
     sc_input in;
-    sb_ctrlside_input(&c, &in);
+    sc_host_input(&c, &in);
     assert_int_equal(in.t_us, (uint32_t)(65537L * 2000L)); /* k Tc in microseconds */
     /* a joint frame is not a period; the end flag is not one either */
     sw_pack_joint(&tx, &f, 0, 0.0f, 0.0f);
-    assert_int_equal(sb_ctrlside_rx(&c, &f, &r), 0);
+    assert_int_equal(sc_host_rx(&c, &f, &r), 0);
     sw_pack_sync_flags(&tx, &f, 2, SW_SYNC_FLAG_END);
-    assert_int_equal(sb_ctrlside_rx(&c, &f, &r), 0);
+    assert_int_equal(sc_host_rx(&c, &f, &r), 0);
     assert_true(c.port.ended);
     assert_int_equal(c.step, 65537);
-    assert_int_equal(sb_step_t_us(3, 0.002), 6000);
+    assert_int_equal(sc_host_step_t_us(3, 0.002), 6000);
 }
 
 int main(void)

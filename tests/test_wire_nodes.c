@@ -1,4 +1,4 @@
-/* test_wire_nodes.c: the plant's bus nodes (kernel/plant/nodes): sensor frames as the
+/* test_wire_nodes.c: the plant's bus nodes (plant/nodes): sensor frames as the
  * controller's port decodes them, yaw of many turns, the command source's timing (first
  * frame starts, repeats at its period, sends on change), the lockstep completeness rule,
  * torque hold and the joint nodes' command watchdog. */
@@ -10,8 +10,8 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "nodes.h"
-#include "snakectl/sw_port.h"
+#include "snakeplant/nodes.h"
+#include "snakectl/sc_port.h"
 
 #define N6 6
 #define J6 5
@@ -23,17 +23,17 @@ static void test_sense_decodes_in_port(void **state)
     (void)state;
     sp_nodes s;
     sp_nodes_init(&s, N6, 50);
-    sw_port p;
-    sw_port_init(&p, N6, 0);
+    sc_port p;
+    sc_port_init(&p, N6, 0);
     const double phi[J6] = { 0.1, -0.2, 0.3, -0.4, 0.5 }, rate[J6] = { 1, -2, 3, -4, 5 };
     const double yaw = 7.0 * 6.283185307179586 + 0.25; /* seven turns and a quarter radian */
     const double vel[2] = { 0.17, -0.02 };
     sw_frame f[SP_NODES_MAX_TX];
     int n = sp_nodes_sense(&s, phi, rate, yaw, 1.5, vel, f);
     assert_int_equal(n, J6 + 2);
-    for (int i = 0; i < n; i++) assert_int_equal(sw_port_rx(&p, &f[i]), SW_OK);
+    for (int i = 0; i < n; i++) assert_int_equal(sc_port_rx(&p, &f[i]), SW_OK);
     sc_input in;
-    sw_port_input(&p, &in);
+    sc_port_input(&p, &in);
     for (int j = 0; j < J6; j++) {
         assert_float_equal(in.phi[j], phi[j], HALF(SW_RES_ANGLE));
         assert_float_equal(in.phi_rate[j], rate[j], HALF(SW_RES_RATE));
@@ -49,8 +49,8 @@ static void test_yaw_unwrap_over_turns(void **state)
     (void)state;
     sp_nodes s;
     sp_nodes_init(&s, N6, 50);
-    sw_port p;
-    sw_port_init(&p, N6, 0);
+    sc_port p;
+    sc_port_init(&p, N6, 0);
     const double z[J6] = { 0 }, v[2] = { 0, 0 };
     sw_frame f[SP_NODES_MAX_TX];
     sc_input in;
@@ -58,8 +58,8 @@ static void test_yaw_unwrap_over_turns(void **state)
     for (int k = 0; k <= 400; k++) {
         double yaw = 0.05 * k; /* 20 rad: more than three turns */
         int n = sp_nodes_sense(&s, z, z, yaw, 0, v, f);
-        for (int i = 0; i < n; i++) sw_port_rx(&p, &f[i]);
-        sw_port_input(&p, &in);
+        for (int i = 0; i < n; i++) sc_port_rx(&p, &f[i]);
+        sc_port_input(&p, &in);
         assert_float_equal(in.imu_yaw, yaw, 4 * SW_RES_YAW);
     }
 }
@@ -99,15 +99,15 @@ static void test_complete_and_hold(void **state)
     (void)state;
     sp_nodes s;
     sp_nodes_init(&s, N6, 50);
-    sw_port p;
-    sw_port_init(&p, N6, 0);
+    sc_port p;
+    sc_port_init(&p, N6, 0);
     sc_output o;
     memset(&o, 0, sizeof o);
     for (int j = 0; j < J6; j++) o.tau[j] = 0.1f * (float)(j + 1);
     sc_input in;
     memset(&in, 0, sizeof in);
-    sw_frame f[SW_PORT_MAX_TX];
-    int n = sw_port_output(&p, &o, &in, 7, true, f);
+    sw_frame f[SC_PORT_MAX_TX];
+    int n = sc_port_output(&p, &o, &in, 7, true, f);
     /* everything but the status: not complete */
     for (int i = 0; i < n - 1; i++) assert_int_equal(sp_nodes_rx(&s, &f[i]), SW_OK);
     assert_false(sp_nodes_complete(&s, 7, true));
@@ -119,22 +119,22 @@ static void test_complete_and_hold(void **state)
     assert_false(sp_nodes_complete(&s, 7, false));
     assert_float_equal(s.tau[4], 0.5, HALF(SW_RES_TORQUE)); /* held */
     /* without telemetry: torques and status suffice */
-    n = sw_port_output(&p, &o, &in, 8, false, f);
+    n = sc_port_output(&p, &o, &in, 8, false, f);
     for (int i = 0; i < n; i++) sp_nodes_rx(&s, &f[i]);
     assert_true(sp_nodes_complete(&s, 8, false));
     assert_false(sp_nodes_complete(&s, 8, true));
 }
 
 /* The controller's torque frames for step k, every joint commanded tau0 * (j + 1). */
-static void deliver(sp_nodes *s, sw_port *p, long k, float tau0)
+static void deliver(sp_nodes *s, sc_port *p, long k, float tau0)
 {
     sc_output o;
     memset(&o, 0, sizeof o);
     for (int j = 0; j < J6; j++) o.tau[j] = tau0 * (float)(j + 1);
     sc_input in;
     memset(&in, 0, sizeof in);
-    sw_frame f[SW_PORT_MAX_TX];
-    int n = sw_port_output(p, &o, &in, (uint16_t)k, false, f);
+    sw_frame f[SC_PORT_MAX_TX];
+    int n = sc_port_output(p, &o, &in, (uint16_t)k, false, f);
     for (int i = 0; i < n; i++) assert_int_equal(sp_nodes_rx(s, &f[i]), SW_OK);
 }
 
@@ -145,8 +145,8 @@ static void test_watchdog_stops_stale_torque(void **state)
     sp_nodes_init(&s, N6, 50);
     assert_int_equal(s.wd_periods, SP_NODES_WATCHDOG_DEFAULT);
     const long T = SP_NODES_WATCHDOG_DEFAULT;
-    sw_port p;
-    sw_port_init(&p, N6, 0);
+    sc_port p;
+    sc_port_init(&p, N6, 0);
     double tau[J6];
     /* before any command: no torque, and nothing counted as stopped */
     sp_nodes_apply(&s, tau);
@@ -188,8 +188,8 @@ static void test_watchdog_off_holds(void **state)
     sp_nodes s;
     sp_nodes_init(&s, N6, 50);
     sp_nodes_set_watchdog(&s, 0);
-    sw_port p;
-    sw_port_init(&p, N6, 0);
+    sc_port p;
+    sc_port_init(&p, N6, 0);
     deliver(&s, &p, 1, 0.1f);
     double tau[J6];
     for (int k = 0; k < 1000; k++) sp_nodes_apply(&s, tau);

@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
-# check.sh LIB ELF OBJDIR: the checks behind `make firmware` (docs/firmware.md).
-#  - prints .text/.data/.bss of the controller library (each object, total), of the
-#    linked test image, and the library's share of the image (from the link map);
+# check.sh LIB WIRE_LIB ELF OBJDIR: the checks behind `make firmware` (docs/firmware.md).
+#  - prints .text/.data/.bss of the controller library and of the wire codec (each
+#    object, total), of the linked test image, and the libraries' share of the image
+#    (from the link map);
 #  - sizeof(sc_ctrl) for N = 6: the size of the image's sc_instance symbol (nm -S);
 #  - worst-case stack of sc_step: frames summed along its call tree (stack.py);
 #  - fails if the library's undefined symbols or the image's symbols include heap,
 #    printf-family or double-precision helpers, or if a target is exceeded:
-#    library .text <= 8 KiB, instance <= 512 bytes.
+#    controller + codec .text <= 8 KiB, instance <= 512 bytes.
 #  check.sh --forbidden FILE...: only the symbol check, on any objects/archives/images
 #  (used by test_firmware.sh to show that the check catches a bad object).
 set -euo pipefail
@@ -19,7 +20,7 @@ if [ "${1:-}" = "--forbidden" ]; then
   if [ -n "$found" ]; then echo "forbidden symbols: $(echo $found)"; exit 1; fi
   echo "forbidden symbols: none"; exit 0
 fi
-lib=$1 elf=$2 objdir=$3
+lib=$1 wire=$2 elf=$3 objdir=$4
 map=${elf%.elf}.map
 here=$(dirname "$0")
 SIZE=${ARM_SIZE:-arm-none-eabi-size}
@@ -27,27 +28,32 @@ TEXT_MAX=8192
 INST_MAX=512
 status=0
 
-echo "== controller library $lib (arm-none-eabi-size, bytes)"
-$SIZE -t "$lib" | sed 's/ (ex [^)]*)//'
-read -r lib_text lib_data lib_bss _ < <($SIZE -t "$lib" | tail -n 1)
+echo "== controller library $lib and wire codec $wire (arm-none-eabi-size, bytes)"
+$SIZE -t "$lib" "$wire" | grep -v '(TOTALS)' | sed 's/ (ex [^)]*)//'
+read -r ctl_text _ < <($SIZE -t "$lib" | tail -n 1)
+read -r wire_text _ < <($SIZE -t "$wire" | tail -n 1)
+lib_text=$((ctl_text + wire_text))
+echo "controller $ctl_text + codec $wire_text = $lib_text bytes of .text"
 
 echo "== test image $elf"
 $SIZE "$elf"
 # Library members' input sections kept in the image after --gc-sections, from the map.
 read -r used_text used_data used_bss < <("$here/mapsize.py" "$map" "$lib")
 echo "controller library in the image (after --gc-sections): text $used_text, data $used_data, bss $used_bss"
+read -r used_text used_data used_bss < <("$here/mapsize.py" "$map" "$wire")
+echo "wire codec in the image (after --gc-sections): text $used_text, data $used_data, bss $used_bss"
 
 inst_hex=$($NM -S "$elf" | awk '$4 == "sc_instance" { print $2 }')
 inst=$(( 16#${inst_hex:-0} ))
 echo "sizeof(sc_ctrl) for SC_MAX_LINKS=6: $inst bytes (sc_instance, nm -S)"
 
-"$here/stack.py" sc_step "$objdir/firmware_ctrl" || status=1
+"$here/stack.py" sc_step "$objdir/firmware_ctrl" "$objdir/wire" || status=1
 
 # Forbidden: heap, stdio printing, soft-float double arithmetic and conversions.
 bad='^(malloc|calloc|realloc|free|_(malloc|calloc|realloc|free)_r|v?(f|s|sn|as|d)?printf|_v?(f|s|sn|as|d)?printf_r|puts|fputs|putchar|__aeabi_d[a-z0-9_]*|__aeabi_[a-z0-9]*2d|__[a-z]*df[0-9]|__extendsfdf2|__truncdfsf2)$'
 # The library's external references: undefined in some member, defined in none.
-lib_undef=$(comm -23 <($NM -u "$lib" | awk 'NF && $NF !~ /:$/ {print $NF}' | sort -u) \
-                     <($NM -g --defined-only "$lib" | awk 'NF == 3 {print $3}' | sort -u))
+lib_undef=$(comm -23 <($NM -u "$lib" "$wire" | awk 'NF && $NF !~ /:$/ {print $NF}' | sort -u) \
+                     <($NM -g --defined-only "$lib" "$wire" | awk 'NF == 3 {print $3}' | sort -u))
 lib_bad=$(echo "$lib_undef" | grep -E "$bad" || true)
 elf_bad=$($NM "$elf" | awk '{print $NF}' | grep -E "$bad" | sort -u || true)
 echo "external references of the library: $(echo $lib_undef)"
@@ -58,8 +64,8 @@ else
   echo "forbidden symbols (heap, printf family, double helpers): none in the library or the image"
 fi
 
-if [ "$lib_text" -gt "$TEXT_MAX" ]; then echo "FAIL: library .text $lib_text > $TEXT_MAX"; status=1
-else echo "library .text $lib_text <= $TEXT_MAX: ok"; fi
+if [ "$lib_text" -gt "$TEXT_MAX" ]; then echo "FAIL: controller + codec .text $lib_text > $TEXT_MAX"; status=1
+else echo "controller + codec .text $lib_text <= $TEXT_MAX: ok"; fi
 if [ -z "$inst_hex" ] || [ "$inst" -gt "$INST_MAX" ]; then echo "FAIL: instance ${inst:-?} > $INST_MAX"; status=1
 else echo "instance $inst <= $INST_MAX: ok"; fi
 [ $status -eq 0 ] && echo "firmware checks: passed" || echo "firmware checks: FAILED"

@@ -13,7 +13,7 @@ typedef struct {
     double *block;
 } sk_model_alloc;
 
-/* Paper's robot (DESIGN.md table, paper section V). */
+/* Paper's robot (docs/design.md, "The paper's parameters", paper section V). */
 #define SK_DEFAULT_MASS 0.1      /* kg   */
 #define SK_DEFAULT_HALF_LEN 0.08 /* m: link length 0.16 m */
 #define SK_DEFAULT_HALF_WID 0.025 /* m: link width 0.05 m  */

@@ -1,4 +1,4 @@
-"""DBC cross-check: the C codec against cantools and firmware_ctrl/wire/snake.dbc.
+"""DBC cross-check: the C codec against cantools and wire/snake.dbc.
 
 Run by tests/bus/test_dbc.sh inside a virtual environment that has cantools.
 Both directions, with random physical values in every signal's range:

@@ -15,7 +15,7 @@
 #include <lcm/lcm.h>
 
 #include "lcmtypes/snake_can_batch_t.h"
-#include "snakectl/sw_wire.h"
+#include "snakewire/sw_wire.h"
 
 static unsigned long counts[0x800], crc_bad, batches;
 static int seen_status, seen_sync;

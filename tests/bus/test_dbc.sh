@@ -11,8 +11,8 @@ if ! "$venv/bin/python" -c 'import cantools' 2>/dev/null; then
   fi
 fi
 # The committed DBC is what the codec's table gives for the paper's 6-link robot.
-build/bin/snake-canframe dbc --links 6 | cmp - firmware_ctrl/wire/snake.dbc ||
-  { echo "firmware_ctrl/wire/snake.dbc differs from snake-canframe dbc --links 6"; exit 1; }
+build/bin/snake-canframe dbc --links 6 | cmp - wire/snake.dbc ||
+  { echo "wire/snake.dbc differs from snake-canframe dbc --links 6"; exit 1; }
 # Another robot: cantools reads its DBC, with the identifiers and lengths of the codec.
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -29,4 +29,4 @@ print(f"13 links: {len(joints)} joint frames, torque frames {torque}, {len(mux)}
       "ok" if ok else "WRONG")
 sys.exit(0 if ok else 1)
 PY
-"$venv/bin/python" tests/bus/dbc_check.py firmware_ctrl/wire/snake.dbc build/tests/wire-codec
+"$venv/bin/python" tests/bus/dbc_check.py wire/snake.dbc build/tests/wire-codec

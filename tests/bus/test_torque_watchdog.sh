@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The joint nodes' command watchdog (kernel/plant/nodes.h, docs/processes.md): in real
+# The joint nodes' command watchdog (plant/src/nodes.h, docs/processes.md): in real
 # time a joint node that gets no new torque command for its timeout (3 control periods by
 # default) stops driving, as a motor driver's watchdog does, instead of holding a stale
 # torque for as long as the controller is silent.  The controller is stopped (SIGSTOP)

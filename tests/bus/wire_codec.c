@@ -1,12 +1,12 @@
 /* wire_codec.c: the C codec as a filter, for the DBC cross-check (test_dbc.sh).
  *   wire-codec encode   stdin: "MSG Sig=value ..."   stdout: "ID DLC HEX"
  *   wire-codec decode   stdin: "ID DLC HEX"          stdout: "ok MSG Sig=value ..." or "reject N"
- * Message and signal names are those of firmware_ctrl/wire/snake.dbc (5 joints). */
+ * Message and signal names are those of wire/snake.dbc (5 joints). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "snakectl/sw_wire.h"
+#include "snakewire/sw_wire.h"
 
 #define NJ 5
 

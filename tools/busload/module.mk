@@ -1,11 +1,13 @@
-# tools/busload: snake-busload, the CAN bus-load report (docs/wire.md, "Bus load").
+# tools/busload: snake-busload, the CAN bus-load report (docs/wire.md, "Bus load"), and
+# snake-canframe: NAV_CMD frames for cansend, a decoder for candump -L logs, the DBC for N
+# links.  Uses wire/.
+$(call objs,tools/busload/snake_busload.c tools/busload/snake_canframe.c): CPPFLAGS += $(WIRE_CPPFLAGS)
 BUSLOAD := $(BIN)/snake-busload
-$(BUSLOAD): $(call objs,tools/busload/snake_busload.c) $(LIB)/libsnakectl.a
+$(BUSLOAD): $(call objs,tools/busload/snake_busload.c) $$(WIRE_LIBS)
 	$(link)
 PROGRAMS += $(BUSLOAD)
 
-# snake-canframe: NAV_CMD frames for cansend, and a decoder for candump -L logs.
 CANFRAME := $(BIN)/snake-canframe
-$(CANFRAME): $(call objs,tools/busload/snake_canframe.c) $(LIB)/libsnakectl.a
+$(CANFRAME): $(call objs,tools/busload/snake_canframe.c) $$(WIRE_LIBS)
 	$(link)
 PROGRAMS += $(CANFRAME)

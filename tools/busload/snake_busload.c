@@ -10,9 +10,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "snakectl/sw_wire.h"
+#include "snakewire/sw_wire.h"
 
-#define LOAD_LIMIT 0.70 /* design limit: worst-case load <= 70 % (DESIGN.md) */
+#define LOAD_LIMIT 0.70 /* design limit: worst-case load <= 70 % (docs/design.md) */
 
 static void usage(FILE *out)
 {
@@ -89,7 +89,7 @@ int main(int argc, char **argv)
     }
     int nj = links - 1;
     int groups = sw_torque_groups((uint8_t)nj);
-    /* The rejects frame goes every round(rate / 10) periods (sw_port rejects_every). */
+    /* The rejects frame goes every round(rate / 10) periods (sc_port rejects_every). */
     int rej_every = (int)(rate / 10.0 + 0.5);
     if (rej_every < 1)
         rej_every = 1;

@@ -9,14 +9,14 @@
  *       accepted, 1 when some were rejected, 2 on bad input.
  *   snake-canframe dbc [--links N]
  *       prints the DBC of the protocol for an N-link robot, from the codec's table
- *       (firmware_ctrl/wire/snake.dbc is the output for 6 links). */
+ *       (wire/snake.dbc is the output for 6 links). */
 #include <errno.h>
 #include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "snakectl/sw_wire.h"
+#include "snakewire/sw_wire.h"
 
 static void usage(FILE *f)
 {
@@ -101,7 +101,7 @@ static void e2e(const char *rx, const char *flags, int flags_max)
     if (flags) printf(" SG_ %s : 12|4@1+ (1,0) [0|%d] \"\" %s\n", flags, flags_max, rx);
 }
 
-/* snake.dbc for a robot of n_links links; for 6 links it is firmware_ctrl/wire/snake.dbc. */
+/* snake.dbc for a robot of n_links links; for 6 links it is wire/snake.dbc. */
 static void print_dbc(int n_links)
 {
     int nj = n_links - 1, groups = sw_torque_groups((uint8_t)nj);

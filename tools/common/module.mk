@@ -1,15 +1,18 @@
-# tools/common: helpers shared by the programs (scenario loader, CSV and JSON writers).
-TOOLS_COMMON_SRCS := tools/common/scenario.c
-TOOLS_COMMON_SRCS += tools/common/csv.c tools/common/atomic_file.c
-TOOLS_COMMON_SRCS += tools/common/dirs.c
-TOOLS_COMMON_CPPFLAGS := -Itools/common -Ikernel/include -Ifirmware_ctrl/include $(JANSSON_CFLAGS)
+# tools/common: helpers shared by the programs (scenario loader, CSV and JSON writers,
+# atomic output files, output folders).  Uses kernel/ and firmware_ctrl/ (their settings).
+TOOLS_COMMON_SRCS := tools/common/scenario.c tools/common/csv.c tools/common/atomic_file.c \
+                     tools/common/dirs.c
+TOOLS_COMMON_CPPFLAGS = -Itools/common $(KERNEL_CPPFLAGS) $(SC_CPPFLAGS) $(JANSSON_CFLAGS)
+TOOLS_COMMON_LIB := $(LIB)/libsnaketools.a
+TOOLS_COMMON_LIBS = $(TOOLS_COMMON_LIB)
+TOOLS_COMMON_LDLIBS = $(JANSSON_LIBS)
 
 $(call objs,$(TOOLS_COMMON_SRCS)): CPPFLAGS += $(TOOLS_COMMON_CPPFLAGS)
-$(LIB)/libsnaketools.a: $(call objs,$(TOOLS_COMMON_SRCS))
+$(TOOLS_COMMON_LIB): $(call objs,$(TOOLS_COMMON_SRCS))
 	$(archive)
-LIBS += $(LIB)/libsnaketools.a
+LIBS += $(TOOLS_COMMON_LIB)
 
-$(TESTBIN)/test_scenario: $(call objs,tests/test_scenario.c) $(LIB)/libsnaketools.a
+$(TESTBIN)/test_scenario: $(call objs,tests/test_scenario.c) $(TOOLS_COMMON_LIBS)
 	$(link)
 $(TESTBIN)/test_scenario: LDLIBS += $(JANSSON_LIBS) $(CMOCKA_LIBS) $(LDLIBS_M)
 $(call objs,tests/test_scenario.c): CPPFLAGS += $(TOOLS_COMMON_CPPFLAGS) $(CMOCKA_CFLAGS)

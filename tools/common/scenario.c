@@ -35,8 +35,9 @@ static const char *const law_names[] = {"P", "PI", NULL};
 
 /* ---- presets ------------------------------------------------------------------- */
 
-/* The paper's robot and controller (section V, DESIGN.md table).  Settings the paper
- * does not give are NaN / 0: the libraries' defaults, filled in by the program. */
+/* The paper's robot and controller (section V; docs/design.md, "The paper's parameters").
+ * Settings the paper does not give are NaN / 0: the libraries' defaults, filled in by the
+ * program. */
 static void preset_paper(scn_scenario *s)
 {
     s->robot.links = 6;

@@ -1,26 +1,23 @@
 # tools/ctrl: snake-ctrl, the controller library behind a bus (docs/processes.md).  It
 # builds its controller from the scenario exactly as snake-run does (tools/run's
-# run_loop_init), so it links snake-run's library; the bus itself is the controller's host
-# port, firmware_ctrl/host/ (libsnakebus.a), which uses nothing of tools/.
-# (tools/run/module.mk is read after this file: its flags and libraries are named here.)
+# run_loop_init, with the sections of tools/app); the bus is bus/, the controller's end of
+# a period firmware_ctrl/host/.
 CTRL_PROG := $(BIN)/snake-ctrl
-CTRL_CPPFLAGS := -Itools/run $(TOOLS_COMMON_CPPFLAGS) $(BUS_CPPFLAGS)
+CTRL_CPPFLAGS = $(APP_CPPFLAGS) $(BUS_CPPFLAGS) $(SCHOST_CPPFLAGS) $(LCMTYPES_CPPFLAGS)
 $(call objs,tools/ctrl/snake_ctrl.c): CPPFLAGS += $(CTRL_CPPFLAGS)
-$(call objs,tools/ctrl/snake_ctrl.c): | $(GEN)/lcmtypes/.stamp
-$(CTRL_PROG): $(call objs,tools/ctrl/snake_ctrl.c) $(LIB)/libsnakerun.a $(LIB)/libsnakenavtools.a \
-              $(LIB)/libsnaketools.a $(BUS_LIB) $(LIB)/libsnakeplant.a $(LIB)/libsnakenav.a \
-              $(LIB)/libsnakelcm.a $(LIB)/libsnakectl.a $(LIB)/libsnakekernel.a
+$(call objs,tools/ctrl/snake_ctrl.c): | $$(LCMTYPES_HDRS)
+$(CTRL_PROG): $(call objs,tools/ctrl/snake_ctrl.c) $$(APP_LIBS) $$(BUS_LIBS) $$(SCHOST_LIBS)
 	$(link)
-$(CTRL_PROG): LDLIBS += $(LCM_LIBS) $(JANSSON_LIBS) $(LDLIBS_M)
+$(CTRL_PROG): LDLIBS += $(APP_LDLIBS) $(BUS_LDLIBS) $(LDLIBS_M)
 PROGRAMS += $(CTRL_PROG)
 
 # Test helper on LCM (tests/bus/): counts and checks frames, injects defective frames.
 all: $(TESTBIN)/lcm-tool
-$(call objs,tests/bus/lcm_tool.c): CPPFLAGS += $(BUS_CPPFLAGS)
-$(call objs,tests/bus/lcm_tool.c): | $(GEN)/lcmtypes/.stamp
-$(TESTBIN)/lcm-tool: $(call objs,tests/bus/lcm_tool.c) $(LIB)/libsnakelcm.a $(LIB)/libsnakectl.a
+$(call objs,tests/bus/lcm_tool.c): CPPFLAGS += $(WIRE_CPPFLAGS) $(LCMTYPES_CPPFLAGS)
+$(call objs,tests/bus/lcm_tool.c): | $$(LCMTYPES_HDRS)
+$(TESTBIN)/lcm-tool: $(call objs,tests/bus/lcm_tool.c) $$(LCMTYPES_LIBS) $$(WIRE_LIBS)
 	$(link)
-$(TESTBIN)/lcm-tool: LDLIBS += $(LCM_LIBS)
+$(TESTBIN)/lcm-tool: LDLIBS += $(LCMTYPES_LDLIBS)
 
 # Multi-process tests over LCM loopback (tests/bus/, docs/processes.md): snake-sim and
 # snake-ctrl as separate processes.

@@ -10,7 +10,7 @@
  *   --realtime   CLOCK_MONOTONIC absolute deadlines at the control rate; the latest
  *                data is used, whatever arrived
  * The controller is built from the scenario exactly as snake-run builds it (tools/run's
- * run_loop_init); the bus is the controller's host port (firmware_ctrl/host, libsnakebus).
+ * run_loop_init); the bus is the controller's host port (bus/, libsnakebus; its end of a period: firmware_ctrl/host).
  * docs/processes.md lists what each process sends and receives.
  */
 #include <errno.h>
@@ -30,9 +30,9 @@
 #include "lcmtypes/snake_torque_cmd_t.h"
 #include "bus_link.h"
 #include "loop.h"
-#include "sb_bus.h"
-#include "sb_ctrlside.h"
-#include "sb_rt.h"
+#include "snakebus/sb_bus.h"
+#include "snakectl/sc_host.h"
+#include "snakebus/sb_rt.h"
 #include "seams.h"
 
 #define HELLO_NS 100000000LL /* heartbeat every 100 ms until the plant's first SYNC */
@@ -98,7 +98,7 @@ static int parse_seconds(const char *opt, const char *s, double *out)
 
 typedef struct {
     sb_bus *bus;
-    sb_ctrlside cs;
+    sc_host cs;
     sw_tx nav_tx;         /* typed LCM commands become NAV_CMD frames of this virtual node */
     sc_ctrl *ctrl;
     bool telemetry;
@@ -120,7 +120,7 @@ static void on_nav(const lcm_recv_buf_t *rbuf, const char *channel, const snake_
     ctrl_proc *p = user;
     sw_frame f;
     sw_pack_nav_cmd(&p->nav_tx, &f, msg->heading, msg->speed, (uint8_t)msg->flags);
-    sb_ctrlside_rx(&p->cs, &f, NULL);
+    sc_host_rx(&p->cs, &f, NULL);
 }
 
 static int send_all(ctrl_proc *p, const sw_frame *f, int n)
@@ -154,8 +154,8 @@ static void publish_status(ctrl_proc *p)
 static int period(ctrl_proc *p, sc_input *in)
 {
     sc_step(p->ctrl, in, &p->out);
-    sw_frame f[SW_PORT_MAX_TX];
-    int n = sb_ctrlside_output(&p->cs, &p->out, in, p->telemetry, f);
+    sw_frame f[SC_PORT_MAX_TX];
+    int n = sc_host_output(&p->cs, &p->out, in, p->telemetry, f);
     if (send_all(p, f, n)) return -1;
     publish_status(p);
     p->periods++;
@@ -192,7 +192,7 @@ static int wait_first_sync(ctrl_proc *p, double timeout, bool *synced)
             fprintf(stderr, "snake-ctrl: %s\n", sb_error(p->bus));
             return -1;
         }
-        if (r == 1 && sb_ctrlside_rx(&p->cs, &f, NULL)) {
+        if (r == 1 && sc_host_rx(&p->cs, &f, NULL)) {
             *synced = true;
             return 1;
         }
@@ -210,7 +210,7 @@ static int run_lockstep(ctrl_proc *p, long n_periods, double timeout)
         if (synced) {
             int64_t t_in = sb_now_ns();
             sc_input in;
-            sb_ctrlside_input(&p->cs, &in);
+            sc_host_input(&p->cs, &in);
             if (period(p, &in)) {
                 fprintf(stderr, "snake-ctrl: %s\n", sb_error(p->bus));
                 return -1;
@@ -236,7 +236,7 @@ static int run_lockstep(ctrl_proc *p, long n_periods, double timeout)
             continue;
         }
         last = now;
-        if (sb_ctrlside_rx(&p->cs, &f, NULL)) synced = true;
+        if (sc_host_rx(&p->cs, &f, NULL)) synced = true;
         if (p->lcm) lcm_handle_timeout(p->lcm, 0);
     }
 }
@@ -266,16 +266,16 @@ static int run_realtime(ctrl_proc *p, long n_periods, double timeout)
                 fprintf(stderr, "snake-ctrl: %s\n", sb_error(p->bus));
                 return -1;
             }
-            if (r == 1) sb_ctrlside_rx(&p->cs, &f, NULL);
+            if (r == 1) sc_host_rx(&p->cs, &f, NULL);
             if (stop_requested) return 0;
         }
         sb_sleep_until_ns(deadline);
         sw_frame f;
-        while (sb_recv(p->bus, &f, 0) == 1) sb_ctrlside_rx(&p->cs, &f, NULL);
+        while (sb_recv(p->bus, &f, 0) == 1) sc_host_rx(&p->cs, &f, NULL);
         if (p->cs.syncs == syncs_before) p->stale++;
         syncs_before = p->cs.syncs;
         sc_input in;
-        sb_ctrlside_input(&p->cs, &in);
+        sc_host_input(&p->cs, &in);
         /* real time: the controller's clock is the monotonic clock since the start */
         in.t_us = (uint32_t)((uint64_t)((deadline - t0) / 1000) & 0xffffffffu);
         if (period(p, &in)) {
@@ -344,7 +344,7 @@ int main(int argc, char **argv)
 
     char err[1024];
     scn_scenario s;
-    if (scn_load_file(&s, path, run_sections, run_n_sections, err, sizeof err)) {
+    if (scn_load_file(&s, path, app_sections, app_n_sections, err, sizeof err)) {
         fprintf(stderr, "snake-ctrl: %s\n", err);
         return 2;
     }
@@ -362,7 +362,7 @@ int main(int argc, char **argv)
     memset(&p, 0, sizeof p);
     p.ctrl = &L->ctrl;
     p.telemetry = telem < 0 ? lockstep : telem == 1;
-    sb_ctrlside_init(&p.cs, s.robot.links, s.timing.control_period);
+    sc_host_init(&p.cs, s.robot.links, s.timing.control_period);
     sw_tx_init(&p.nav_tx);
     if (sb_lat_init(&p.lat, (size_t)L->n_periods + 16)) {
         fprintf(stderr, "snake-ctrl: out of memory\n");
@@ -399,14 +399,14 @@ int main(int argc, char **argv)
     uint64_t lost = n->counter + st->rx_dropped;
     if (summary_path) {
         json_t *tx = json_object();
-        bus_tx_by_id_json(tx, st->tx_by_id);
+        run_bus_tx_by_id_json(tx, st->tx_by_id);
         json_t *root = json_pack(
             "{ss ss ss ss sI sf sI sI sI s{sf sf sf} sI so so sI sI sI}", "program", "snake-ctrl",
             "scenario", path, "bus", sb_name(p.bus), "mode", lockstep ? "lockstep" : "realtime",
             "periods", (json_int_t)p.periods, "wall_s", wall, "stale_periods", (json_int_t)p.stale,
             "deadline_misses", (json_int_t)p.misses, "frames_lost", (json_int_t)lost,
             "latency_us", "median", (double)med * 1e-3, "p99", (double)p99 * 1e-3, "max",
-            (double)mx * 1e-3, "last_step", (json_int_t)p.cs.step, "rx", bus_counts_json(n),
+            (double)mx * 1e-3, "last_step", (json_int_t)p.cs.step, "rx", run_bus_counts_json(n),
             "tx_by_id", tx, "tx_frames", (json_int_t)st->tx_frames, "rx_frames",
             (json_int_t)st->rx_frames, "heartbeats", (json_int_t)p.heartbeats);
         char tmp[4200];

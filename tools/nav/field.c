@@ -1,6 +1,6 @@
 /* field.c: seeded cluttered-field generator (field.h). */
 #include "field.h"
-#include "sp_rng.h"
+#include "snakeplant/sp_rng.h"
 
 #include <math.h>
 
@@ -18,7 +18,7 @@ static double point_segment(double px, double py, const double s[4])
     return hypot(px - (s[0] + t * dx), py - (s[1] + t * dy));
 }
 
-int nvf_wanted(const nvf_params *p)
+int nt_field_wanted(const nt_field_params *p)
 {
     if (p->count > 0)
         return p->count;
@@ -26,12 +26,12 @@ int nvf_wanted(const nvf_params *p)
     return (int)lround(p->density * area);
 }
 
-int nvf_generate(const nvf_params *p, const double start[4], const double (*wp)[2], int n_wp,
+int nt_field_generate(const nt_field_params *p, const double start[4], const double (*wp)[2], int n_wp,
                  sp_circle *out, int cap)
 {
     uint64_t s[4];
     sp_rng_seed(s, p->seed);
-    int want = nvf_wanted(p), n = 0;
+    int want = nt_field_wanted(p), n = 0;
     if (want > cap)
         want = cap;
     for (int k = 0; k < want; k++) {

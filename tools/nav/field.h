@@ -13,7 +13,7 @@
 
 #include <stdint.h>
 
-#include "range_sensor.h"
+#include "snakeplant/range_sensor.h"
 
 #define NVF_MAX_TRIES 1000
 #define NVS_MAX_OBSTACLES 256
@@ -27,14 +27,14 @@ typedef struct {
     double clear_waypoints;    /* clearance around every waypoint, m            */
     double min_gap;            /* smallest surface gap between obstacles, m     */
     uint64_t seed;
-} nvf_params;
+} nt_field_params;
 
 /* Generates the field; returns the number placed (fewer than asked when the box is too
  * full), at most cap.  start is the segment [start[0..1] -> start[2..3]]. */
-int nvf_generate(const nvf_params *p, const double start[4], const double (*wp)[2], int n_wp,
+int nt_field_generate(const nt_field_params *p, const double start[4], const double (*wp)[2], int n_wp,
                  sp_circle *out, int cap);
 
 /* Obstacles asked for by p (count, or density x area). */
-int nvf_wanted(const nvf_params *p);
+int nt_field_wanted(const nt_field_params *p);
 
 #endif

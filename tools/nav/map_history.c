@@ -4,7 +4,7 @@
 #include <math.h>
 #include <string.h>
 
-void nvh_init(nvh_history *h)
+void nt_hist_init(nt_hist_history *h)
 {
     h->n_entries = 0;
     h->n_clusters = 0;
@@ -14,17 +14,17 @@ void nvh_init(nvh_history *h)
 }
 
 /* Largest difference between the map now and the last entry (INFINITY: count differs). */
-static double change(const nvh_history *h, const sn_nav *nav)
+static double change(const nt_hist_history *h, const sn_nav *nav)
 {
     int ng;
     const sn_gauss *g = sn_nav_gaussians(nav, &ng);
-    const nvh_entry *e = h->n_entries ? &h->entries[h->n_entries - 1] : NULL;
+    const nt_hist_entry *e = h->n_entries ? &h->entries[h->n_entries - 1] : NULL;
     int n0 = e ? e->n : 0;
     if (ng != n0)
         return INFINITY;
     double d = 0.0;
     for (int i = 0; i < ng; i++) {
-        const nvh_cluster *c = &h->clusters[e->first + i];
+        const nt_hist_cluster *c = &h->clusters[e->first + i];
         d = fmax(d, fabs(g[i].x - c->x));
         d = fmax(d, fabs(g[i].y - c->y));
         d = fmax(d, fabs(g[i].r_ca - c->r));
@@ -33,7 +33,7 @@ static double change(const nvh_history *h, const sn_nav *nav)
     return d;
 }
 
-static void keep(nvh_history *h, double t, const sn_nav *nav)
+static void keep(nt_hist_history *h, double t, const sn_nav *nav)
 {
     int ng;
     const sn_gauss *g = sn_nav_gaussians(nav, &ng);
@@ -47,12 +47,12 @@ static void keep(nvh_history *h, double t, const sn_nav *nav)
         if (h->n_clusters + ng > NVH_MAX_CLUSTERS)
             return;
     }
-    nvh_entry *e = &h->entries[h->n_entries++];
+    nt_hist_entry *e = &h->entries[h->n_entries++];
     e->t = t;
     e->first = h->n_clusters;
     e->n = ng;
     for (int i = 0; i < ng; i++) {
-        nvh_cluster *c = &h->clusters[h->n_clusters++];
+        nt_hist_cluster *c = &h->clusters[h->n_clusters++];
         c->x = g[i].x;
         c->y = g[i].y;
         c->r = g[i].r_ca;
@@ -61,7 +61,7 @@ static void keep(nvh_history *h, double t, const sn_nav *nav)
     h->pending = 0;
 }
 
-void nvh_record(nvh_history *h, double t, const sn_nav *nav)
+void nt_hist_record(nt_hist_history *h, double t, const sn_nav *nav)
 {
     double d = change(h, nav);
     if (d > NVH_MIN_CHANGE) {
@@ -72,7 +72,7 @@ void nvh_record(nvh_history *h, double t, const sn_nav *nav)
     }
 }
 
-void nvh_finish(nvh_history *h, const sn_nav *nav)
+void nt_hist_finish(nt_hist_history *h, const sn_nav *nav)
 {
     if (h->pending && change(h, nav) > 0.0)
         keep(h, h->t_pending, nav);

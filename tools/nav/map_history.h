@@ -1,10 +1,10 @@
 /* map_history.h: the obstacle map as it grew, for drawing it as it was at each instant
  * (summary.json -> nav.map_history, docs/logs.md).
  *
- * After every scan merged, nvh_record compares the PTEM (one Gaussian per mapped obstacle:
+ * After every scan merged, nt_hist_record compares the PTEM (one Gaussian per mapped obstacle:
  * centre, obstacle radius, sigma) with the last entry kept; a new entry is kept when the
  * number of obstacles changed (a new cluster, a merge) or a centre, radius or sigma moved by
- * more than NVH_MIN_CHANGE.  Entries are therefore at most one per scan.  nvh_finish adds the
+ * more than NVH_MIN_CHANGE.  Entries are therefore at most one per scan.  nt_hist_finish adds the
  * final map when it differs at all from the last entry, so the last entry is exactly the
  * map of nav.obstacles_est and nav.ptem.gaussians.  Storage is fixed (NVH_MAX_ENTRIES,
  * NVH_MAX_CLUSTERS); once full, the last entry is overwritten with the newest state (so the
@@ -24,22 +24,22 @@
 /* Obstacle records over all entries (4 doubles each: 256 KB). */
 #define NVH_MAX_CLUSTERS 8192
 
-typedef struct { double x, y, r, sigma; } nvh_cluster;
-typedef struct { double t; int first, n; } nvh_entry;
+typedef struct { double x, y, r, sigma; } nt_hist_cluster;
+typedef struct { double t; int first, n; } nt_hist_entry;
 
 typedef struct {
-    nvh_entry entries[NVH_MAX_ENTRIES];
-    nvh_cluster clusters[NVH_MAX_CLUSTERS];
+    nt_hist_entry entries[NVH_MAX_ENTRIES];
+    nt_hist_cluster clusters[NVH_MAX_CLUSTERS];
     int n_entries, n_clusters;
     long dropped;            /* entries overwritten because the storage was full */
     int pending;             /* the map changed (below the threshold) since the last entry */
     double t_pending;        /* time of that change, s */
-} nvh_history;
+} nt_hist_history;
 
-void nvh_init(nvh_history *h);
+void nt_hist_init(nt_hist_history *h);
 /* After a scan at time t was merged into nav: keeps an entry when the map changed. */
-void nvh_record(nvh_history *h, double t, const sn_nav *nav);
+void nt_hist_record(nt_hist_history *h, double t, const sn_nav *nav);
 /* At the end of the run: makes the last entry the final map exactly. */
-void nvh_finish(nvh_history *h, const sn_nav *nav);
+void nt_hist_finish(nt_hist_history *h, const sn_nav *nav);
 
 #endif

@@ -5,7 +5,7 @@
 #include <string.h>
 
 /* Answers the waiting pose: a navigation step at navigation periods, then the command. */
-static void answer(nvp_state *p)
+static void answer(nt_proc_state *p)
 {
     if (!p->have_pose)
         return;
@@ -43,12 +43,12 @@ static void answer(nvp_state *p)
         p->done = 1;
 }
 
-static int scan_due(const nvp_state *p, long step)
+static int scan_due(const nt_proc_state *p, long step)
 {
     return step % p->scan_every == 0 && p->last_scan_step < step;
 }
 
-void nvp_on_pose(nvp_state *p, const snake_pose_t *m)
+void nt_proc_on_pose(nt_proc_state *p, const snake_pose_t *m)
 {
     p->poses++;
     long step = (long)m->step;
@@ -74,7 +74,7 @@ void nvp_on_pose(nvp_state *p, const snake_pose_t *m)
         answer(p);
 }
 
-void nvp_on_scan(nvp_state *p, const snake_range_scan_t *m)
+void nt_proc_on_scan(nt_proc_state *p, const snake_range_scan_t *m)
 {
     p->scans++;
     long step = (long)m->step;
@@ -101,7 +101,7 @@ void nvp_on_scan(nvp_state *p, const snake_range_scan_t *m)
         answer(p); /* a scan of a later period: the waiting pose's scan is not coming */
     sn_nav_scan(p->nav, &s);
     if (p->hist)
-        nvh_record(p->hist, s.t, p->nav);
+        nt_hist_record(p->hist, s.t, p->nav);
     p->last_scan_step = step;
     if (p->have_pose && step == p->pose_step)
         answer(p);
@@ -111,17 +111,17 @@ static void h_pose(const lcm_recv_buf_t *rb, const char *ch, const snake_pose_t 
 {
     (void)rb;
     (void)ch;
-    nvp_on_pose(u, m);
+    nt_proc_on_pose(u, m);
 }
 
 static void h_scan(const lcm_recv_buf_t *rb, const char *ch, const snake_range_scan_t *m, void *u)
 {
     (void)rb;
     (void)ch;
-    nvp_on_scan(u, m);
+    nt_proc_on_scan(u, m);
 }
 
-int nvp_open(nvp_state *p, lcm_t *lcm, sn_nav *nav, long nav_every, long scan_every, FILE *log)
+int nt_proc_open(nt_proc_state *p, lcm_t *lcm, sn_nav *nav, long nav_every, long scan_every, FILE *log)
 {
     memset(p, 0, sizeof *p);
     p->lcm = lcm;
@@ -139,7 +139,7 @@ int nvp_open(nvp_state *p, lcm_t *lcm, sn_nav *nav, long nav_every, long scan_ev
     return p->sub_pose && p->sub_scan ? 0 : -1;
 }
 
-void nvp_close(nvp_state *p)
+void nt_proc_close(nt_proc_state *p)
 {
     if (p->sub_pose)
         snake_pose_t_unsubscribe(p->lcm, p->sub_pose);

@@ -47,19 +47,19 @@ typedef struct {
     snake_nav_cmd_t last_msg;    /* that command, sent again for a repeated pose  */
     int done;                    /* mission complete or failed, final command sent */
     FILE *log;                   /* nav.csv rows (may be NULL)                   */
-    nvh_history *hist;           /* the map as it grew, after every scan merged
-                                    (NULL: not kept; the caller's, set after nvp_open) */
+    nt_hist_history *hist;           /* the map as it grew, after every scan merged
+                                    (NULL: not kept; the caller's, set after nt_proc_open) */
     snake_pose_t_subscription_t *sub_pose;
     snake_range_scan_t_subscription_t *sub_scan;
-} nvp_state;
+} nt_proc_state;
 
 /* Subscribes on lcm; nav is the caller's.  log, when not NULL, gets one row per command:
  * step,t,heading_cmd,speed_cmd,target_x,target_y,nav_state,waypoint. */
-int nvp_open(nvp_state *p, lcm_t *lcm, sn_nav *nav, long nav_every, long scan_every, FILE *log);
-void nvp_close(nvp_state *p);
+int nt_proc_open(nt_proc_state *p, lcm_t *lcm, sn_nav *nav, long nav_every, long scan_every, FILE *log);
+void nt_proc_close(nt_proc_state *p);
 
 /* The handlers' work, callable directly (tests): a pose, a scan. */
-void nvp_on_pose(nvp_state *p, const snake_pose_t *m);
-void nvp_on_scan(nvp_state *p, const snake_range_scan_t *m);
+void nt_proc_on_pose(nt_proc_state *p, const snake_pose_t *m);
+void nt_proc_on_scan(nt_proc_state *p, const snake_range_scan_t *m);
 
 #endif

@@ -6,10 +6,10 @@
 #include <string.h>
 
 #include "nav_summary.h"
-#include "range_sensor.h"
+#include "snakeplant/range_sensor.h"
 
-struct nvr_state {
-    nvs_setup setup;
+struct nt_run_state {
+    nt_scn_setup setup;
     sn_nav *nav;
     sp_range_sensor sensor;
     sn_scan scan;
@@ -24,7 +24,7 @@ struct nvr_state {
     int have_com;
     double t_now;
     double ranges[SP_RANGE_MAX_BEAMS];
-    nvh_history hist;             /* the map as it grew (map_history.h) */
+    nt_hist_history hist;             /* the map as it grew (map_history.h) */
 };
 
 static const char *const col_names[] = {"target_x", "target_y", "nav_state", "waypoint"};
@@ -54,7 +54,7 @@ static int command(void *self, const run_loop *L, double *heading_cmd, double *s
 {
     (void)err;
     (void)errlen;
-    nvr_state *st = self;
+    nt_run_state *st = self;
     long k = L->period;
     st->t_now = L->data->t;
 
@@ -97,7 +97,7 @@ static int command(void *self, const run_loop *L, double *heading_cmd, double *s
         for (int i = 0; i < n; i++)
             s->ranges[i] = (float)st->ranges[i];
         sn_nav_scan(st->nav, s);
-        nvh_record(&st->hist, s->t, st->nav);
+        nt_hist_record(&st->hist, s->t, st->nav);
     }
     /* navigation, at its rate; commands held in between (nav_cmd_t carries floats) */
     if (k % st->nav_every == 0 || !st->have_cmd) {
@@ -113,7 +113,7 @@ static int command(void *self, const run_loop *L, double *heading_cmd, double *s
 
 static void cols(void *self, double *vals)
 {
-    const nvr_state *st = self;
+    const nt_run_state *st = self;
     vals[0] = st->last.target[0];
     vals[1] = st->last.target[1];
     vals[2] = st->last.state;
@@ -122,10 +122,10 @@ static void cols(void *self, double *vals)
 
 static json_t *summary(void *self)
 {
-    nvr_state *st = self;
-    json_t *o = nvs_nav_json(st->nav, st->setup.obs, st->setup.n_obs);
-    nvh_finish(&st->hist, st->nav);
-    nvs_add_map_history(o, &st->hist);
+    nt_run_state *st = self;
+    json_t *o = nt_scn_nav_json(st->nav, st->setup.obs, st->setup.n_obs);
+    nt_hist_finish(&st->hist, st->nav);
+    nt_scn_add_map_history(o, &st->hist);
     json_object_set_new(o, "path_length", json_real(st->path_length));
     json_object_set_new(o, "min_clearance", isfinite(st->min_clearance) ? json_real(st->min_clearance) : json_null());
     json_object_set_new(o, "min_clearance_t", isfinite(st->min_clearance_t) ? json_real(st->min_clearance_t) : json_null());
@@ -134,14 +134,14 @@ static json_t *summary(void *self)
     return o;
 }
 
-int nvr_open(const scn_scenario *s, run_commander *cmd, char *err, size_t errlen)
+int nt_run_open(const scn_scenario *s, run_commander *cmd, char *err, size_t errlen)
 {
-    nvr_state *st = calloc(1, sizeof *st);
+    nt_run_state *st = calloc(1, sizeof *st);
     if (!st) {
         snprintf(err, errlen, "out of memory");
         return -1;
     }
-    if (nvs_build(s, &st->setup, err, errlen)) {
+    if (nt_scn_build(s, &st->setup, err, errlen)) {
         free(st);
         return -1;
     }
@@ -164,7 +164,7 @@ int nvr_open(const scn_scenario *s, run_commander *cmd, char *err, size_t errlen
     st->min_clearance_t = NAN;
     st->min_link = -1;
     st->min_obs = -1;
-    nvh_init(&st->hist);
+    nt_hist_init(&st->hist);
     memset(cmd, 0, sizeof *cmd);
     cmd->name = "nav";
     cmd->self = st;
@@ -177,9 +177,9 @@ int nvr_open(const scn_scenario *s, run_commander *cmd, char *err, size_t errlen
     return 0;
 }
 
-void nvr_close(run_commander *cmd)
+void nt_run_close(run_commander *cmd)
 {
-    nvr_state *st = cmd->self;
+    nt_run_state *st = cmd->self;
     if (!st)
         return;
     sn_nav_free(st->nav);
@@ -187,9 +187,9 @@ void nvr_close(run_commander *cmd)
     cmd->self = NULL;
 }
 
-void nvr_result_get(const run_commander *cmd, nvr_result *r)
+void nt_run_result_get(const run_commander *cmd, nt_run_result *r)
 {
-    const nvr_state *st = cmd->self;
+    const nt_run_state *st = cmd->self;
     const sn_decision *d = sn_nav_decision(st->nav);
     const sn_config *c = sn_nav_config(st->nav);
     r->complete = d->state == SN_MISSION_COMPLETE;

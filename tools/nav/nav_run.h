@@ -20,12 +20,12 @@
 #include "loop.h"
 #include "scenario_nav.h"
 
-typedef struct nvr_state nvr_state;
+typedef struct nt_run_state nt_run_state;
 
 /* Fills *cmd for a scenario with navigation sections; returns 0, or -1 with a message.
- * The commander owns its state until nvr_close. */
-int nvr_open(const scn_scenario *s, run_commander *cmd, char *err, size_t errlen);
-void nvr_close(run_commander *cmd);
+ * The commander owns its state until nt_run_close. */
+int nt_run_open(const scn_scenario *s, run_commander *cmd, char *err, size_t errlen);
+void nt_run_close(run_commander *cmd);
 
 /* Figures of a finished run (for the sweep), from the commander's state. */
 typedef struct {
@@ -37,7 +37,7 @@ typedef struct {
     long collision_periods; /* control periods with clearance < 0      */
     double path_length;     /* m                                       */
     int n_obstacles;        /* true obstacles in the field             */
-} nvr_result;
-void nvr_result_get(const run_commander *cmd, nvr_result *r);
+} nt_run_result;
+void nt_run_result_get(const run_commander *cmd, nt_run_result *r);
 
 #endif

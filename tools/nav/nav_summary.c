@@ -5,7 +5,7 @@
 
 static json_t *num_or_null(double x) { return isfinite(x) ? json_real(x) : json_null(); }
 
-json_t *nvs_nav_json(const sn_nav *nav, const sp_circle *obs, int n_obs)
+json_t *nt_scn_nav_json(const sn_nav *nav, const sp_circle *obs, int n_obs)
 {
     const sn_config *c = sn_nav_config(nav);
     const sn_decision *d = sn_nav_decision(nav);
@@ -80,14 +80,14 @@ json_t *nvs_nav_json(const sn_nav *nav, const sp_circle *obs, int n_obs)
 }
 
 
-void nvs_add_map_history(json_t *o, const nvh_history *h)
+void nt_scn_add_map_history(json_t *o, const nt_hist_history *h)
 {
     json_t *a = json_array();
     for (int i = 0; i < h->n_entries; i++) {
-        const nvh_entry *e = &h->entries[i];
+        const nt_hist_entry *e = &h->entries[i];
         json_t *cs = json_array();
         for (int j = 0; j < e->n; j++) {
-            const nvh_cluster *c = &h->clusters[e->first + j];
+            const nt_hist_cluster *c = &h->clusters[e->first + j];
             json_array_append_new(cs, json_pack("[ffff]", c->x, c->y, c->r, c->sigma));
         }
         json_array_append_new(a, json_pack("[fo]", e->t, cs));

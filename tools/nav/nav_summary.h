@@ -9,12 +9,12 @@
 #include <jansson.h>
 
 #include "map_history.h"
-#include "range_sensor.h"
+#include "snakeplant/range_sensor.h"
 #include "snakenav/nav.h"
 
 /* A new JSON object; obs (n_obs) are the true obstacles (may be NULL, 0). */
-json_t *nvs_nav_json(const sn_nav *nav, const sp_circle *obs, int n_obs);
+json_t *nt_scn_nav_json(const sn_nav *nav, const sp_circle *obs, int n_obs);
 /* Adds "map_history" [[t, [[x, y, r, sigma], ...]], ...] and "map_history_dropped" to o. */
-void nvs_add_map_history(json_t *o, const nvh_history *h);
+void nt_scn_add_map_history(json_t *o, const nt_hist_history *h);
 
 #endif

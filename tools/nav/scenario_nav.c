@@ -31,7 +31,7 @@ static int wp_parse(scn_ctx *c, const json_t *v, void **data)
     static const char *const keys[] = {"points", "proximity", NULL};
     if (scn_expect_object(c, v, "waypoints") || scn_check_keys(c, v, "waypoints", keys))
         return -1;
-    nvs_waypoints *w = calloc(1, sizeof *w);
+    nt_scn_waypoints *w = calloc(1, sizeof *w);
     if (!w)
         return scn_fail(c, "waypoints", NULL, "out of memory");
     *data = w;
@@ -54,7 +54,7 @@ static int wp_parse(scn_ctx *c, const json_t *v, void **data)
 
 static json_t *wp_dump(const void *data)
 {
-    const nvs_waypoints *w = data;
+    const nt_scn_waypoints *w = data;
     json_t *o = json_object(), *a = json_array();
     for (int i = 0; i < w->n; i++)
         json_array_append_new(a, json_pack("[ff]", w->pts[i][0], w->pts[i][1]));
@@ -63,7 +63,7 @@ static json_t *wp_dump(const void *data)
     return o;
 }
 
-const scn_section nvs_waypoints_section = {"waypoints", wp_parse, wp_dump, free};
+const scn_section nt_scn_waypoints_section = {"waypoints", wp_parse, wp_dump, free};
 
 /* ---- obstacles ------------------------------------------------------------------ */
 
@@ -85,7 +85,7 @@ static int parse_circle(scn_ctx *c, const json_t *v, const char *path, sp_circle
     return 0;
 }
 
-static int parse_random(scn_ctx *c, const json_t *v, nvf_params *p)
+static int parse_random(scn_ctx *c, const json_t *v, nt_field_params *p)
 {
     static const char *const keys[] = {"count", "density", "r_min", "r_max", "x_min", "x_max",
                                        "y_min", "y_max", "clear_start", "clear_waypoints",
@@ -132,14 +132,14 @@ static int parse_random(scn_ctx *c, const json_t *v, nvf_params *p)
         return scn_fail(c, path, "x_max", "must be above x_min");
     if (!(p->box[2] < p->box[3]))
         return scn_fail(c, path, "y_max", "must be above y_min");
-    if (nvf_wanted(p) > NVS_MAX_OBSTACLES)
+    if (nt_field_wanted(p) > NVS_MAX_OBSTACLES)
         return scn_fail(c, path, "density", "gives more than %d obstacles", NVS_MAX_OBSTACLES);
     return 0;
 }
 
 static int obs_parse(scn_ctx *c, const json_t *v, void **data)
 {
-    nvs_obstacles *o = calloc(1, sizeof *o);
+    nt_scn_obstacles *o = calloc(1, sizeof *o);
     if (!o)
         return scn_fail(c, "obstacles", NULL, "out of memory");
     *data = o;
@@ -174,13 +174,13 @@ static int obs_parse(scn_ctx *c, const json_t *v, void **data)
 
 static json_t *obs_dump(const void *data)
 {
-    const nvs_obstacles *o = data;
+    const nt_scn_obstacles *o = data;
     json_t *root = json_object(), *a = json_array();
     for (int i = 0; i < o->n; i++)
         json_array_append_new(a, json_pack("{sfsfsf}", "x", o->c[i].x, "y", o->c[i].y, "r", o->c[i].r));
     json_object_set_new(root, "circles", a);
     if (o->has_random) {
-        const nvf_params *p = &o->random;
+        const nt_field_params *p = &o->random;
         json_t *r = json_object();
         if (p->count > 0)
             json_object_set_new(r, "count", json_integer(p->count));
@@ -201,11 +201,11 @@ static json_t *obs_dump(const void *data)
     return root;
 }
 
-const scn_section nvs_obstacles_section = {"obstacles", obs_parse, obs_dump, free};
+const scn_section nt_scn_obstacles_section = {"obstacles", obs_parse, obs_dump, free};
 
 /* ---- sensor --------------------------------------------------------------------- */
 
-static void sensor_defaults(nvs_sensor *s)
+static void sensor_defaults(nt_scn_sensor *s)
 {
     sp_range_cfg_default(&s->cfg);
     s->rate = 10.0;
@@ -217,7 +217,7 @@ static int sensor_parse(scn_ctx *c, const json_t *v, void **data)
                                        "mount", "rate", NULL};
     if (scn_expect_object(c, v, "sensor") || scn_check_keys(c, v, "sensor", keys))
         return -1;
-    nvs_sensor *s = calloc(1, sizeof *s);
+    nt_scn_sensor *s = calloc(1, sizeof *s);
     if (!s)
         return scn_fail(c, "sensor", NULL, "out of memory");
     *data = s;
@@ -250,7 +250,7 @@ static int sensor_parse(scn_ctx *c, const json_t *v, void **data)
 
 static json_t *sensor_dump(const void *data)
 {
-    const nvs_sensor *s = data;
+    const nt_scn_sensor *s = data;
     json_t *o = json_object();
     json_object_set_new(o, "fov_deg", json_real(s->cfg.fov / DEG));
     json_object_set_new(o, "resolution_deg", json_real(s->cfg.resolution / DEG));
@@ -262,11 +262,11 @@ static json_t *sensor_dump(const void *data)
     return o;
 }
 
-const scn_section nvs_sensor_section = {"sensor", sensor_parse, sensor_dump, free};
+const scn_section nt_scn_sensor_section = {"sensor", sensor_parse, sensor_dump, free};
 
 /* ---- nav ------------------------------------------------------------------------ */
 
-static void nav_defaults(nvs_nav *n, const scn_scenario *sc)
+static void nav_defaults(nt_scn_nav *n, const scn_scenario *sc)
 {
     sn_nav_config_default(&n->cfg);
     n->cfg.margin = 0.5 * sc->robot.link_width + SWAY_AND_RESERVE;
@@ -286,7 +286,7 @@ static int nav_parse(scn_ctx *c, const json_t *v, void **data)
         "aim_hold", "pass_tol", "pass_near", "los_near", NULL};
     if (scn_expect_object(c, v, "nav") || scn_check_keys(c, v, "nav", keys))
         return -1;
-    nvs_nav *n = calloc(1, sizeof *n);
+    nt_scn_nav *n = calloc(1, sizeof *n);
     if (!n)
         return scn_fail(c, "nav", NULL, "out of memory");
     *data = n;
@@ -329,7 +329,7 @@ static int nav_parse(scn_ctx *c, const json_t *v, void **data)
 
 static json_t *nav_dump(const void *data)
 {
-    const nvs_nav *n = data;
+    const nt_scn_nav *n = data;
     const sn_config *k = &n->cfg;
     json_t *o = json_object();
     json_object_set_new(o, "rate", json_real(n->rate));
@@ -358,17 +358,17 @@ static json_t *nav_dump(const void *data)
     return o;
 }
 
-const scn_section nvs_nav_section = {"nav", nav_parse, nav_dump, free};
+const scn_section nt_scn_nav_section = {"nav", nav_parse, nav_dump, free};
 
 /* ---- the whole setup ------------------------------------------------------------ */
 
-int nvs_present(const scn_scenario *s)
+int nt_scn_present(const scn_scenario *s)
 {
     return scn_ext_data(s, "waypoints") || scn_ext_data(s, "nav") || scn_ext_data(s, "sensor") ||
            scn_ext_data(s, "obstacles");
 }
 
-void nvs_start_segment(const scn_scenario *s, double seg[4])
+void nt_scn_start_segment(const scn_scenario *s, double seg[4])
 {
     double len = s->robot.links * s->robot.link_length;
     seg[0] = s->initial.x;
@@ -377,12 +377,12 @@ void nvs_start_segment(const scn_scenario *s, double seg[4])
     seg[3] = s->initial.y + len * sin(s->initial.heading);
 }
 
-int nvs_build(const scn_scenario *s, nvs_setup *out, char *err, size_t errlen)
+int nt_scn_build(const scn_scenario *s, nt_scn_setup *out, char *err, size_t errlen)
 {
-    const nvs_waypoints *w = scn_ext_data(s, "waypoints");
-    const nvs_nav *n = scn_ext_data(s, "nav");
-    const nvs_sensor *se = scn_ext_data(s, "sensor");
-    const nvs_obstacles *o = scn_ext_data(s, "obstacles");
+    const nt_scn_waypoints *w = scn_ext_data(s, "waypoints");
+    const nt_scn_nav *n = scn_ext_data(s, "nav");
+    const nt_scn_sensor *se = scn_ext_data(s, "sensor");
+    const nt_scn_obstacles *o = scn_ext_data(s, "obstacles");
     const char *f = s->path ? s->path : "<scenario>";
     if (!w) {
         snprintf(err, errlen, "%s: waypoints: required when %s is given", f,
@@ -394,7 +394,7 @@ int nvs_build(const scn_scenario *s, nvs_setup *out, char *err, size_t errlen)
         out->nav = n->cfg;
         out->nav_rate = n->rate;
     } else {
-        nvs_nav d;
+        nt_scn_nav d;
         nav_defaults(&d, s);
         out->nav = d.cfg;
         out->nav_rate = d.rate;
@@ -406,7 +406,7 @@ int nvs_build(const scn_scenario *s, nvs_setup *out, char *err, size_t errlen)
         out->sensor = se->cfg;
         out->sensor_rate = se->rate;
     } else {
-        nvs_sensor d;
+        nt_scn_sensor d;
         sensor_defaults(&d);
         out->sensor = d.cfg;
         out->sensor_rate = d.rate;
@@ -416,8 +416,8 @@ int nvs_build(const scn_scenario *s, nvs_setup *out, char *err, size_t errlen)
         out->n_obs = o->n;
         if (o->has_random) {
             double seg[4];
-            nvs_start_segment(s, seg);
-            out->n_obs += nvf_generate(&o->random, seg, (const double(*)[2])w->pts, w->n,
+            nt_scn_start_segment(s, seg);
+            out->n_obs += nt_field_generate(&o->random, seg, (const double(*)[2])w->pts, w->n,
                                        out->obs + out->n_obs, NVS_MAX_OBSTACLES);
         }
     }
@@ -430,3 +430,8 @@ int nvs_build(const scn_scenario *s, nvs_setup *out, char *err, size_t errlen)
     sn_nav_free(probe);
     return 0;
 }
+
+const scn_section *const nt_scn_sections[] = {
+    &nt_scn_waypoints_section, &nt_scn_obstacles_section, &nt_scn_sensor_section, &nt_scn_nav_section,
+};
+const int nt_scn_n_sections = (int)(sizeof nt_scn_sections / sizeof nt_scn_sections[0]);

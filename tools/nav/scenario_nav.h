@@ -12,7 +12,7 @@
 #include <stddef.h>
 
 #include "field.h"
-#include "range_sensor.h"
+#include "snakeplant/range_sensor.h"
 #include "scenario.h"
 #include "snakenav/nav.h"
 
@@ -20,27 +20,30 @@ typedef struct {
     int n;                                 /* 1..SN_MAX_WAYPOINTS */
     double pts[SN_MAX_WAYPOINTS][2];       /* m                   */
     double proximity;                      /* m                   */
-} nvs_waypoints;
+} nt_scn_waypoints;
 
 typedef struct {
     int n;                                 /* circles given one by one */
     sp_circle c[NVS_MAX_OBSTACLES];
     int has_random;                        /* a "random" field as well  */
-    nvf_params random;
-} nvs_obstacles;
+    nt_field_params random;
+} nt_scn_obstacles;
 
 typedef struct {
     sp_range_cfg cfg;
     double rate;                           /* scans per second, Hz */
-} nvs_sensor;
+} nt_scn_sensor;
 
 typedef struct {
     sn_config cfg;                         /* waypoints are filled from "waypoints" */
     double rate;                           /* navigation periods per second, Hz     */
-} nvs_nav;
+} nt_scn_nav;
 
-extern const scn_section nvs_waypoints_section, nvs_obstacles_section, nvs_sensor_section,
-    nvs_nav_section;
+extern const scn_section nt_scn_waypoints_section, nt_scn_obstacles_section, nt_scn_sensor_section,
+    nt_scn_nav_section;
+/* The four, for scn_load_file: nt_scn_sections[0..nt_scn_n_sections-1]. */
+extern const scn_section *const nt_scn_sections[];
+extern const int nt_scn_n_sections;
 
 /* Everything a navigation run needs, from a loaded scenario (the sections absent take
  * their defaults; the random field is generated here).  Returns 0, or -1 with a one-line
@@ -52,13 +55,13 @@ typedef struct {
     double sensor_rate;       /* Hz                                            */
     int n_obs;
     sp_circle obs[NVS_MAX_OBSTACLES * 2];
-} nvs_setup;
+} nt_scn_setup;
 
 /* 1 when the scenario has any navigation section (a navigation run), else 0. */
-int nvs_present(const scn_scenario *s);
-int nvs_build(const scn_scenario *s, nvs_setup *out, char *err, size_t errlen);
+int nt_scn_present(const scn_scenario *s);
+int nt_scn_build(const scn_scenario *s, nt_scn_setup *out, char *err, size_t errlen);
 
 /* Centre-of-mass start and the start segment (the robot's initial straight body). */
-void nvs_start_segment(const scn_scenario *s, double seg[4]);
+void nt_scn_start_segment(const scn_scenario *s, double seg[4]);
 
 #endif

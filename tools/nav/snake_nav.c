@@ -18,10 +18,10 @@
 #include <lcm/lcm.h>
 
 #include "dirs.h"
+#include "loop.h"
 #include "nav_proc.h"
 #include "nav_summary.h"
 #include "scenario_nav.h"
-#include "seams.h"
 
 #define DEFAULT_URL "udpm://239.255.76.67:7667?ttl=0"
 
@@ -133,13 +133,13 @@ int main(int argc, char **argv)
 
     scn_scenario s;
     char err[SCN_ERR_LEN];
-    if (scn_load_file(&s, argv[optind], run_sections, run_n_sections, err, sizeof err)) {
+    if (scn_load_file(&s, argv[optind], nt_scn_sections, nt_scn_n_sections, err, sizeof err)) {
         fprintf(stderr, "snake-nav: %s\n", err);
         return 2;
     }
     run_fill_defaults(&s);
-    nvs_setup *setup = calloc(1, sizeof *setup);
-    if (!setup || nvs_build(&s, setup, err, sizeof err)) {
+    nt_scn_setup *setup = calloc(1, sizeof *setup);
+    if (!setup || nt_scn_build(&s, setup, err, sizeof err)) {
         fprintf(stderr, "snake-nav: %s\n", setup ? err : "out of memory");
         scn_free(&s);
         free(setup);
@@ -174,17 +174,17 @@ int main(int argc, char **argv)
         fprintf(stderr, "snake-nav: lcm_create(%s) failed\n", url);
         return 1;
     }
-    nvp_state p;
-    if (nvp_open(&p, lcm, nav, nav_every, scan_every, log)) {
+    nt_proc_state p;
+    if (nt_proc_open(&p, lcm, nav, nav_every, scan_every, log)) {
         fprintf(stderr, "snake-nav: LCM subscription failed\n");
         return 1;
     }
-    nvh_history *hist = calloc(1, sizeof *hist);
+    nt_hist_history *hist = calloc(1, sizeof *hist);
     if (!hist) {
         fprintf(stderr, "snake-nav: out of memory\n");
         return 1;
     }
-    nvh_init(hist);
+    nt_hist_init(hist);
     p.hist = hist;
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
@@ -218,15 +218,15 @@ int main(int argc, char **argv)
     }
     if (stop_requested)
         rc = 130;
-    nvp_close(&p);
+    nt_proc_close(&p);
     if (log) {
         if (fclose(log) || rename(csv_tmp, csv)) {
             fprintf(stderr, "snake-nav: %s: %s\n", csv, strerror(errno));
             rc = rc ? rc : 1;
         }
-        json_t *j = nvs_nav_json(nav, setup->obs, setup->n_obs);
-        nvh_finish(hist, nav);
-        nvs_add_map_history(j, hist);
+        json_t *j = nt_scn_nav_json(nav, setup->obs, setup->n_obs);
+        nt_hist_finish(hist, nav);
+        nt_scn_add_map_history(j, hist);
         json_object_set_new(j, "poses", json_integer(p.poses));
         json_object_set_new(j, "scans", json_integer(p.scans));
         json_object_set_new(j, "commands", json_integer(p.cmds));

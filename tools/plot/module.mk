@@ -1,7 +1,7 @@
-# tools/plot: snake-plot, time-series figures through gnuplot's pngcairo terminal.
+# tools/plot: snake-plot, time-series figures through gnuplot's pngcairo terminal.  Reads
+# logs with tools/render's reader.
 $(call objs,tools/plot/snake_plot.c): CPPFLAGS += $(RENDER_CPPFLAGS)
-# (tools/render/module.mk is read after this file, so its library is named in full here.)
-$(BIN)/snake-plot: $(call objs,tools/plot/snake_plot.c) $(BUILD)/obj/tools/render/librender.a $(LIB)/libsnakelcm.a $(LIB)/libsnakenav.a $(LIB)/libsnaketools.a ; $(link)
+$(BIN)/snake-plot: $(call objs,tools/plot/snake_plot.c) $$(RENDER_LIBS) $$(TOOLS_COMMON_LIBS)
+	$(link)
 $(BIN)/snake-plot: LDLIBS += $(RENDER_LDLIBS)
 PROGRAMS += $(BIN)/snake-plot
-$(call objs,tools/plot/snake_plot.c): CPPFLAGS += -Itools/common

@@ -5,16 +5,16 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "nodes.h"
-#include "sb_bus.h"
-#include "sb_ctrlside.h"
+#include "snakeplant/nodes.h"
+#include "snakebus/sb_bus.h"
+#include "snakectl/sc_host.h"
 
 #define MEM_QUEUE 1024 /* frames each way; one period needs fewer than 100 */
 
 typedef struct {
     sb_bus *plant_end, *ctrl_end;
     sp_nodes nodes;
-    sb_ctrlside cs;
+    sc_host cs;
     sc_input in; /* the input the controller was given this period */
 } mem_link;
 
@@ -23,7 +23,7 @@ static int drain_to_ctrl(mem_link *m, long period, char *err, size_t errlen)
     sw_frame f;
     int synced = 0;
     while (sb_recv(m->ctrl_end, &f, 0) == 1)
-        synced |= sb_ctrlside_rx(&m->cs, &f, NULL);
+        synced |= sc_host_rx(&m->cs, &f, NULL);
     if (!synced || m->cs.step != period) {
         snprintf(err, errlen, "in-memory bus: period %ld: the SYNC frame did not arrive", period);
         return -1;
@@ -45,7 +45,7 @@ static int to_ctrl(void *self, const run_sensors *s, double hc, double vc, long 
             return -1;
         }
     if (drain_to_ctrl(m, period, err, errlen)) return -1;
-    sb_ctrlside_input(&m->cs, in);
+    sc_host_input(&m->cs, in);
     m->in = *in;
     return 0;
 }
@@ -54,8 +54,8 @@ static int to_plant(void *self, const sc_output *out, int nj, long period, doubl
                     char *err, size_t errlen)
 {
     mem_link *m = self;
-    sw_frame f[SW_PORT_MAX_TX];
-    int n = sb_ctrlside_output(&m->cs, out, &m->in, false, f);
+    sw_frame f[SC_PORT_MAX_TX];
+    int n = sc_host_output(&m->cs, out, &m->in, false, f);
     for (int i = 0; i < n; i++)
         if (sb_send(m->ctrl_end, &f[i])) {
             snprintf(err, errlen, "%s", sb_error(m->ctrl_end));
@@ -72,7 +72,7 @@ static int to_plant(void *self, const sc_output *out, int nj, long period, doubl
     return 0;
 }
 
-json_t *bus_counts_json(const sw_counts *c)
+json_t *run_bus_counts_json(const sw_counts *c)
 {
     return json_pack("{sI sI sI sI sI sI}", "ok", (json_int_t)c->ok, "length",
                      (json_int_t)c->length, "unknown_id", (json_int_t)c->unknown_id, "crc",
@@ -80,7 +80,7 @@ json_t *bus_counts_json(const sw_counts *c)
                      (json_int_t)c->range);
 }
 
-void bus_tx_by_id_json(json_t *obj, const uint64_t tx_by_id[0x800])
+void run_bus_tx_by_id_json(json_t *obj, const uint64_t tx_by_id[0x800])
 {
     for (int id = 0; id < 0x800; id++) {
         if (!tx_by_id[id]) continue;
@@ -96,12 +96,12 @@ static json_t *summary(void *self)
     json_t *tx = json_object();
     sb_bus *ends[2] = { m->plant_end, m->ctrl_end };
     for (int e = 0; e < 2; e++)
-        bus_tx_by_id_json(tx, sb_get_stats(ends[e])->tx_by_id);
+        run_bus_tx_by_id_json(tx, sb_get_stats(ends[e])->tx_by_id);
     return json_pack("{ss so so so}", "transport", "mem", "frames_by_id", tx, "ctrl_rx",
-                     bus_counts_json(&m->cs.port.rx.n), "plant_rx", bus_counts_json(&m->nodes.rx.n));
+                     run_bus_counts_json(&m->cs.port.rx.n), "plant_rx", run_bus_counts_json(&m->nodes.rx.n));
 }
 
-int bus_link_mem_open(run_link *link, const scn_scenario *s, char *err, size_t errlen)
+int run_bus_open(run_link *link, const scn_scenario *s, char *err, size_t errlen)
 {
     memset(link, 0, sizeof *link);
     mem_link *m = calloc(1, sizeof *m);
@@ -113,7 +113,7 @@ int bus_link_mem_open(run_link *link, const scn_scenario *s, char *err, size_t e
     double tc = s->timing.control_period;
     long every = lround(0.1 / tc); /* commands repeated at 10 Hz */
     sp_nodes_init(&m->nodes, s->robot.links, every < 1 ? 1 : every);
-    sb_ctrlside_init(&m->cs, s->robot.links, tc);
+    sc_host_init(&m->cs, s->robot.links, tc);
     link->name = "inmem-can";
     link->self = m;
     link->to_ctrl = to_ctrl;
@@ -122,7 +122,7 @@ int bus_link_mem_open(run_link *link, const scn_scenario *s, char *err, size_t e
     return 0;
 }
 
-void bus_link_mem_close(run_link *link)
+void run_bus_close(run_link *link)
 {
     mem_link *m = link->self;
     if (!m) return;
@@ -132,7 +132,7 @@ void bus_link_mem_close(run_link *link)
     link->self = NULL;
 }
 
-const uint64_t *bus_link_mem_counts(const run_link *link, int ctrl_end)
+const uint64_t *run_bus_counts(const run_link *link, int ctrl_end)
 {
     const mem_link *m = link->self;
     return sb_get_stats(ctrl_end ? m->ctrl_end : m->plant_end)->tx_by_id;

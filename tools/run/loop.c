@@ -16,20 +16,10 @@
  *                         (zero-order hold, like a motor driver holding its last
  *                         command) and the kernel advances from t to t + Tc.
  *
- * Seams for the other modules, kept small on purpose:
- *  - BUS (in-memory CAN bus): provide a run_link whose to_ctrl encodes the readings as
- *    the joint-node / IMU / body-velocity / command frames, passes them through the bus
- *    and decodes them into sc_input, and whose to_plant does the same for the torque
- *    frames.  Nothing else here changes; the log shows what crossed the bus (the phi
- *    columns are sc_input.phi, the tau columns the torques the plant applied).
- *    snake-run's default link is this one (tools/run/bus_link.c); snake-sim uses the
- *    same loop with a link whose step waits for the remote controller's frames.
- *  - NAV (navigation): provide a run_commander whose command() reads the plant truth
- *    (L->data, as motion capture and for the range sensor) and returns the heading
- *    and speed commands, 1 when the mission is over; its extra log columns and its
- *    summary section are appended by the loop and by snake-run.
- * Both are passed to run_loop_init; snake-run picks them in tools/run/seams.c (the one
- * place naming the modules) from the scenario's sections.
+ * Seams (loop.h): seam 1, the run_link, carries readings to sc_input and sc_output.tau
+ * back (the in-memory CAN bus of bus_link.c, or snake-sim's remote controller); seam 2,
+ * the run_commander, gives the commands (navigation).  Programs choose them
+ * (tools/app/seams.c).  docs/processes.md describes both.
  *
  * Determinism: fixed steps, no clocks, no threads, no randomness here; the same
  * scenario gives the same bytes.

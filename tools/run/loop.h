@@ -30,7 +30,7 @@ typedef struct {
 
 typedef struct run_loop run_loop;
 
-/* Seam 1, plant <-> controller (the BUS helper's in-memory CAN bus plugs in here).
+/* Seam 1, plant <-> controller (the in-memory CAN bus plugs in here).
  * to_ctrl carries one period's sensor readings and the commands to the controller's
  * input; to_plant carries its torque commands back to the plant.  Return 0, or -1
  * with a one-line message in err.  NULL functions mean the direct (memory) link. */
@@ -48,7 +48,7 @@ typedef struct {
                 size_t errlen);
 } run_link;
 
-/* Seam 2, the command source (the NAV helper's navigation plugs in here).  Called once
+/* Seam 2, the command source (navigation plugs in here).  Called once
  * per control period before the controller; may read the loop (plant truth as motion
  * capture, the scenario) and sets the heading (rad) and speed (m/s) commands.
  * Returns 0 to go on, 1 when the mission is over (the run ends), -1 on error.

@@ -5,7 +5,7 @@
  * the forward speed is the centre-of-mass velocity along theta_bar (eq. 6).  Both
  * oscillate with the gait, so the times (heading reached, speed rise) are taken on the
  * signals averaged over one base gait period 2 pi / omega0, a centred window (no lag);
- * the paper does not say how its "average velocity" is averaged (DESIGN.md, "Where the
+ * the paper does not say how its "average velocity" is averaged (docs/design.md, "Where the
  * paper is loose").  Errors and bands (+-4 deg) are on the raw signals.
  */
 #include "loop.h"

@@ -1,28 +1,24 @@
-# tools/sim: snake-sim (the plant as a command) and snake-step-study (kernel step study).
-# Other modes of snake-sim add their sources to SNAKE_SIM_SRCS (own file, one line in
-# sim_modes.c) and their libraries to SNAKE_SIM_LDLIBS.
+# tools/sim: snake-sim (the plant as a command: open loop, or its nodes and sensors on a bus
+# against a controller process) and snake-step-study (the kernel's step study).
+# Uses tools/app (the scenario sections), tools/run, plant/, bus/, lcmtypes/, kernel/.
 SNAKE_SIM_SRCS := tools/sim/sim_main.c tools/sim/sim_options.c tools/sim/sim_modes.c \
-                  tools/sim/sim_openloop.c
-SNAKE_SIM_CPPFLAGS := -Itools/sim -Itools/common $(KERNEL_INC)
-SNAKE_SIM_LDLIBS := -lm
-# --bus (sim_bus.c, docs/processes.md): snake-run's loop, the plant's nodes, the bus.
-SNAKE_SIM_SRCS += tools/sim/sim_bus.c
-$(call objs,tools/sim/sim_bus.c): CPPFLAGS += $(RUN_CPPFLAGS) $(BUS_CPPFLAGS) $(PLANT_INC) $(NAVT_CPPFLAGS)
-$(call objs,tools/sim/sim_bus.c): | $(GEN)/lcmtypes/.stamp
-SNAKE_SIM_BUS_LIBS := $(RUN_LIBS) $(PLANT_LIB) $(BUS_LIB) $(LIB)/libsnakelcm.a $(LIB)/libsnakectl.a \
-                      $(KERNEL_LIB)
-$(BIN)/snake-sim: $(SNAKE_SIM_BUS_LIBS)
-SNAKE_SIM_LDLIBS += $(SNAKE_SIM_BUS_LIBS) $(LCM_LIBS) $(JANSSON_LIBS) -lm
-
-PROGRAMS += $(BIN)/snake-sim
+                  tools/sim/sim_openloop.c tools/sim/sim_bus.c
+SNAKE_SIM_CPPFLAGS = -Itools/sim $(TOOLS_COMMON_CPPFLAGS) $(KERNEL_CPPFLAGS)
 $(call objs,$(SNAKE_SIM_SRCS)): CPPFLAGS += $(SNAKE_SIM_CPPFLAGS)
-$(BIN)/snake-sim: $(call objs,$(SNAKE_SIM_SRCS)) $(LIB)/libsnaketools.a $(KERNEL_LIB)
+# --bus (sim_bus.c, docs/processes.md): snake-run's loop, the plant's nodes, the bus.
+$(call objs,tools/sim/sim_bus.c): CPPFLAGS += $(APP_CPPFLAGS) $(BUS_CPPFLAGS) $(SCHOST_CPPFLAGS) \
+                                             $(LCMTYPES_CPPFLAGS)
+$(call objs,tools/sim/sim_bus.c): | $$(LCMTYPES_HDRS)
+
+$(BIN)/snake-sim: $(call objs,$(SNAKE_SIM_SRCS)) $$(APP_LIBS) $$(BUS_LIBS) $$(TOOLS_COMMON_LIBS) \
+                  $$(KERNEL_LIBS)
 	$(link)
-$(BIN)/snake-sim: LDLIBS += $(SNAKE_SIM_LDLIBS)
+$(BIN)/snake-sim: LDLIBS += $(APP_LDLIBS) $(BUS_LDLIBS) $(LDLIBS_M)
+PROGRAMS += $(BIN)/snake-sim
 SCRIPT_TESTS += tests/test_kernel_sim_cli.sh
 
 PROGRAMS += $(BIN)/snake-step-study
-$(call objs,tools/sim/step_study.c): CPPFLAGS += $(KERNEL_INC)
-$(BIN)/snake-step-study: $(call objs,tools/sim/step_study.c) $(KERNEL_LIB)
+$(call objs,tools/sim/step_study.c): CPPFLAGS += $(KERNEL_CPPFLAGS)
+$(BIN)/snake-step-study: $(call objs,tools/sim/step_study.c) $$(KERNEL_LIBS)
 	$(link)
 $(BIN)/snake-step-study: LDLIBS += -lm

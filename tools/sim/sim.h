@@ -30,7 +30,8 @@ typedef struct {
     const char *arg_name; /* a positional argument the mode takes ("SCENARIO.json"), or NULL */
 } sim_mode;
 
-/* Options common to every mode (defaults: the paper's robot, DESIGN.md table). */
+/* Options common to every mode (defaults: the paper's robot; docs/design.md, "The paper's
+ * parameters"). */
 struct sim_options {
     int links;             /* --links N                                    */
     double mu_t, mu_n;     /* --mu-t, --mu-n                               */

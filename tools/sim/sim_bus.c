@@ -28,13 +28,13 @@
 #include "lcmtypes/snake_pose_t.h"
 #include "lcmtypes/snake_range_scan_t.h"
 #include "lcmtypes/snake_sensors_t.h"
-#include "range_sensor.h"
+#include "snakeplant/range_sensor.h"
 #include "scenario_nav.h"
 #include "loop.h"
-#include "nodes.h"
-#include "sb_bus.h"
-#include "sb_ctrlside.h"
-#include "sb_rt.h"
+#include "snakeplant/nodes.h"
+#include "snakebus/sb_bus.h"
+#include "snakectl/sc_host.h"
+#include "snakebus/sb_rt.h"
 #include "seams.h"
 #include "sim.h"
 
@@ -47,7 +47,7 @@ static const sim_opt bus_opts[] = {
 typedef struct {
     sb_bus *bus;
     sp_nodes nodes;
-    sb_ctrlside monitor;  /* decodes our own frames as the controller does: the log's phi */
+    sc_host monitor;  /* decodes our own frames as the controller does: the log's phi */
     bool lockstep, commands, telem_seen;
     double timeout;       /* s of silence before giving up (lockstep)                 */
     int64_t *sent_ns;     /* SYNC send time by step mod 2^16, for the round trip       */
@@ -130,7 +130,7 @@ static int to_ctrl(void *self, const run_sensors *s, double hc, double vc, long 
     if (b->commands) n += sp_nodes_command(&b->nodes, period, hc, vc, &f[n]);
     sp_nodes_sync(&b->nodes, period, &f[n++]);
     for (int i = 0; i < n; i++) {
-        sb_ctrlside_rx(&b->monitor, &f[i], NULL);
+        sc_host_rx(&b->monitor, &f[i], NULL);
         if (sb_send(b->bus, &f[i])) {
             snprintf(err, errlen, "%s", sb_error(b->bus));
             return -1;
@@ -141,7 +141,7 @@ static int to_ctrl(void *self, const run_sensors *s, double hc, double vc, long 
         snprintf(err, errlen, "%s", sb_error(b->bus));
         return -1;
     }
-    sb_ctrlside_input(&b->monitor, in);
+    sc_host_input(&b->monitor, in);
     if (b->pose) publish_pose(b, period);
     if (b->typed) publish_sensors(b, period, in);
     return 0;
@@ -210,7 +210,7 @@ static json_t *bus_summary(bus_link *b, long misses, sb_lat *cyc)
 {
     const sb_stats *st = sb_get_stats(b->bus);
     json_t *tx = json_object();
-    bus_tx_by_id_json(tx, st->tx_by_id);
+    run_bus_tx_by_id_json(tx, st->tx_by_id);
     uint64_t lost = b->nodes.rx.n.counter + st->rx_dropped;
     const uint8_t *cr = b->nodes.rejects; /* the controller's last CTRL_REJECTS frame */
     json_t *ctrl_rej = json_pack("{si si si si si}", "length", cr[0], "unknown_id", cr[1], "crc",
@@ -218,7 +218,7 @@ static json_t *bus_summary(bus_link *b, long misses, sb_lat *cyc)
     json_t *j = json_pack(
         "{ss ss sI so so sI sI sI sI s{sf sf sf} s{sf sf sf}}", "transport", sb_name(b->bus),
         "mode", b->lockstep ? "lockstep" : "realtime", "periods", (json_int_t)b->periods,
-        "frames_by_id", tx, "plant_rx", bus_counts_json(&b->nodes.rx.n), "frames_lost",
+        "frames_by_id", tx, "plant_rx", run_bus_counts_json(&b->nodes.rx.n), "frames_lost",
         (json_int_t)lost, "stale_periods", (json_int_t)b->stale, "deadline_misses",
         (json_int_t)misses, "rx_frames", (json_int_t)st->rx_frames, "round_trip_us", "median",
         (double)sb_lat_quantile(&b->rtt, 0.5) * 1e-3, "p99",
@@ -262,7 +262,7 @@ static int wait_for_ctrl(bus_link *b, char *err, size_t errlen)
  * fill the log's navigation columns. */
 typedef struct {
     bus_link *b;
-    nvs_setup setup;
+    nt_scn_setup setup;
     sp_range_sensor sensor;
     long scan_every;
     double ranges[SP_RANGE_MAX_BEAMS];
@@ -372,7 +372,7 @@ static int remote_nav_open(remote_nav *r, bus_link *b, const scn_scenario *s, ru
                  "LCM process)", s->path);
         return -1;
     }
-    if (nvs_build(s, &r->setup, err, errlen)) return -1;
+    if (nt_scn_build(s, &r->setup, err, errlen)) return -1;
     char e2[160];
     if (sp_range_init(&r->sensor, &r->setup.sensor, e2, sizeof e2)) {
         snprintf(err, errlen, "%s: %s", s->path, e2);
@@ -442,7 +442,7 @@ static int run_bus(const sim_options *o)
     }
     char err[1024];
     scn_scenario s;
-    if (scn_load_file(&s, o->arg, run_sections, run_n_sections, err, sizeof err)) {
+    if (scn_load_file(&s, o->arg, app_sections, app_n_sections, err, sizeof err)) {
         fprintf(stderr, "snake-sim: %s\n", err);
         return 2;
     }
@@ -468,7 +468,7 @@ static int run_bus(const sim_options *o)
         sp_nodes_set_watchdog(&b.nodes, 0);
     }
     b.wd_timeout_s = wd_s;
-    sb_ctrlside_init(&b.monitor, s.robot.links, s.timing.control_period);
+    sc_host_init(&b.monitor, s.robot.links, s.timing.control_period);
     long n_periods = (long)floor(s.timing.duration / s.timing.control_period + 0.5);
     sb_lat cyc;
     b.sent_ns = calloc(65536, sizeof *b.sent_ns);
@@ -506,7 +506,7 @@ static int run_bus(const sim_options *o)
     /* A navigation scenario: the commands come from snake-nav over LCM, relayed as NAV_CMD. */
     static remote_nav rn;
     run_commander navcmd, *cmdp = NULL;
-    if (nvs_present(&s)) {
+    if (nt_scn_present(&s)) {
         if (!lockstep) {
             fprintf(stderr, "snake-sim: %s: navigation runs over the bus are lockstep only\n", o->arg);
             return 2;

@@ -44,7 +44,6 @@ typedef struct {
     float sensor_timeout; /* s without joint/IMU/velocity data -> safe stop      */
     float cmd_timeout;    /* s without a navigation command -> safe stop         */
     float speed_cmd_max;  /* commanded speed limit, m/s                          */
-    /* added after the first version of this header (keep at the end) */
     float phi_max;        /* |phi_d| limit (joint range), rad: alpha, gamma_max <= it */
     float start_ramp;     /* s to ramp the gait amplitude 0 -> 1 on start (0 = step)  */
     float stop_ramp;      /* s to ramp it 1 -> 0 in safe stop (0 = at once)           */
@@ -80,14 +79,13 @@ typedef struct {
     float omega_c;                  /* gait frequency, rad/s                      */
     sc_mode mode;
     uint32_t faults;                /* SC_FAULT_* bits                            */
-    /* added after the first version of this header */
     float heading_cmd;              /* heading command in use, rad                */
     float speed_cmd;                /* speed command in use (after limits), m/s   */
     float heading_err;              /* wrap(heading_cmd - heading), rad, (-pi, pi] */
     float gait_scale;               /* amplitude ramp 0..1 (1 when running)       */
 } sc_output;
 
-/* The paper's parameters for an n-link robot (DESIGN.md table). */
+/* The paper's parameters for an n-link robot (docs/design.md, "The paper's parameters"). */
 void sc_config_default(sc_config *cfg, uint8_t n_links);
 
 /* The controller instance: configuration, derived values and the state of every

@@ -12,7 +12,7 @@
  *    heading theta_bar (paper section III.A), in closed form:
  *      theta_bar = theta_m + (1/N) (sum_{j<m} (j+1) phi_j - sum_{j>=m} (N-1-j) phi_j)
  *  - Forward speed v_t = v . (cos theta_bar, sin theta_bar): the body velocity
- *    projected on the heading (DESIGN.md; the paper's J^t q-dot).
+ *    projected on the heading (docs/design.md; the paper's J^t q-dot).
  *  - Optional first-order low-pass on each (time constant tc, 0 = none), backward
  *    Euler: y += a (x - y), a = Tc / (tc + Tc); started at the first sample.  The
  *    gait makes both signals oscillate at 2 omega; the filter trades that ripple for

@@ -5,7 +5,7 @@
  * allocates.  Featherstone's articulated-body algorithm in planar spatial algebra
  * (3-vectors [w, vx, vy]), three O(N) passes (paper eqs. 1, 2, 4).
  *
- * Conventions (paper section II, DESIGN.md "The model"):
+ * Conventions (paper section II, docs/design.md "The model"):
  *  - links 1..N, link 1 = tail, link N = head; arrays are 0-based (index i-1).
  *  - q = [x, y, theta_1 .. theta_N]  (N+2): (x, y) is the tail tip P1, the rear end
  *    of link 1; theta_i are absolute link angles (rad) from the world x axis.

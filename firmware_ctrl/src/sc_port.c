@@ -1,9 +1,9 @@
-/* sw_port.c: controller side of the bus (see sw_port.h). */
-#include "snakectl/sw_port.h"
+/* sc_port.c: controller side of the bus (see sc_port.h). */
+#include "snakectl/sc_port.h"
 
 #include <string.h>
 
-void sw_port_init(sw_port *p, uint8_t n_links, uint16_t rejects_every)
+void sc_port_init(sc_port *p, uint8_t n_links, uint16_t rejects_every)
 {
     memset(p, 0, sizeof *p);
     p->n_joints = (uint8_t)(n_links > 1 ? n_links - 1 : 0);
@@ -14,7 +14,7 @@ void sw_port_init(sw_port *p, uint8_t n_links, uint16_t rejects_every)
     sw_tx_init(&p->tx);
 }
 
-sw_result sw_port_rx(sw_port *p, const sw_frame *f)
+sw_result sc_port_rx(sc_port *p, const sw_frame *f)
 {
     sw_msg m;
     sw_result r = sw_rx_accept(&p->rx, f, p->n_joints, &m);
@@ -71,7 +71,7 @@ sw_result sw_port_rx(sw_port *p, const sw_frame *f)
     return SW_OK;
 }
 
-void sw_port_input(sw_port *p, sc_input *in)
+void sc_port_input(sc_port *p, sc_input *in)
 {
     *in = p->in;
     p->in.fresh = 0;
@@ -81,7 +81,7 @@ void sw_port_input(sw_port *p, sc_input *in)
     p->sync_seen = false;
 }
 
-int sw_port_output(sw_port *p, const sc_output *o, const sc_input *in, uint16_t step,
+int sc_port_output(sc_port *p, const sc_output *o, const sc_input *in, uint16_t step,
                    bool telemetry, sw_frame *out)
 {
     int n = 0;

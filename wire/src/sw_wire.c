@@ -1,5 +1,5 @@
 /* sw_wire.c: CAN frame codec, E2E protection and receiver checks (docs/wire.md). */
-#include "snakectl/sw_wire.h"
+#include "snakewire/sw_wire.h"
 
 #include <string.h>
 

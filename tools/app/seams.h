@@ -7,15 +7,15 @@
 #include "loop.h"
 
 /* Extension sections (scn_section) snake-run passes to the loader. */
-extern const scn_section *const run_sections[];
-extern const int run_n_sections;
+extern const scn_section *const app_sections[];
+extern const int app_n_sections;
 
 /* Chooses the link and the command source for a loaded scenario.  On return *link and
  * *cmd are set (the defaults: direct link, the scenario's schedule).  Returns 0, or -1
  * with a one-line message. */
-int run_seams_open(const scn_scenario *s, run_link *link, run_commander *cmd, char *err,
+int app_seams_open(const scn_scenario *s, run_link *link, run_commander *cmd, char *err,
                    size_t errlen);
-/* Releases what run_seams_open made. */
-void run_seams_close(run_link *link, run_commander *cmd);
+/* Releases what app_seams_open made. */
+void app_seams_close(run_link *link, run_commander *cmd);
 
 #endif

@@ -1,5 +1,5 @@
 /* nodes.c: the plant's joint nodes and sensors on the CAN bus (see nodes.h). */
-#include "nodes.h"
+#include "snakeplant/nodes.h"
 
 #include <string.h>
 

@@ -3,7 +3,7 @@
  * On the robot each joint module reports its angle and rate in its own CAN frame and
  * applies the torque command addressed to it; the IMU and the velocity sensor send one
  * frame each.  sp_nodes packs what the plant's sensors read into exactly those frames
- * with the firmware's codec (firmware_ctrl/wire), then a SYNC frame stamped with the
+ * with the firmware's codec (wire/), then a SYNC frame stamped with the
  * step, and unpacks the controller's frames: torque commands (held by each joint until
  * the next, for at most the command watchdog's timeout: see sp_nodes_apply), status
  * (mode, faults, step echo) and telemetry (its internal signals for the log).  It also
@@ -17,7 +17,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "snakectl/sw_wire.h"
+#include "snakewire/sw_wire.h"
 
 /* Frames one period of sensor output can take: joints + IMU + velocity + command + SYNC. */
 #define SP_NODES_MAX_TX (SW_MAX_JOINTS + 4)

@@ -5,7 +5,7 @@
  *   lcm[:URL]   the frames of a period as one snake.can_batch_t on channel SNAKE_CAN;
  *               URL is udpm://239.255.76.67:7667?ttl=0 (the default) or memq://
  *
- * Every backend carries exactly the codec's frames (firmware_ctrl/wire); a node does not
+ * Every backend carries exactly the codec's frames (wire/); a node does not
  * receive its own frames.  sb_send queues or writes a frame, sb_flush ends the period
  * (LCM publishes the batch; CAN and memory have nothing to do), sb_recv takes one frame.
  */
@@ -15,7 +15,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "snakectl/sw_wire.h"
+#include "snakewire/sw_wire.h"
 
 typedef struct sb_bus sb_bus;
 

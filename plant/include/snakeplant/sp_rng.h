@@ -3,7 +3,7 @@
  * xoshiro256** (Blackman and Vigna) seeded through splitmix64, as its authors recommend.
  * Header-only (static inline) so the plant library and the tools that generate seeded
  * inputs (tools/nav/field.c) draw the same sequence from the same seed; the tools may use
- * kernel/plant/, never the reverse.  Changing anything here changes every seeded result
+ * plant/, never the reverse.  Changing anything here changes every seeded result
  * (sensor noise, generated fields): keep the output bit for bit.
  */
 #ifndef SP_RNG_H

@@ -1,34 +1,34 @@
-/* sb_ctrlside.h: the controller's end of one lockstep period, shared by snake-ctrl and
+/* sc_host.h: the controller's end of one lockstep period, shared by snake-ctrl and
  * the in-process run (tools/run/bus_link.c) so that both compute the same inputs from
- * the same frames: the port (firmware_ctrl/wire/sw_port.h) plus the plant step taken
+ * the same frames: the port (firmware_ctrl/src/sc_port.h) plus the plant step taken
  * from the SYNC frames (16-bit on the wire, unwrapped here) and the controller clock
  * derived from it exactly as the direct link does (t_us = round(k Tc 1e6) mod 2^32). */
-#ifndef SB_CTRLSIDE_H
-#define SB_CTRLSIDE_H
+#ifndef SC_HOST_H
+#define SC_HOST_H
 
 #include <stdbool.h>
 
-#include "snakectl/sw_port.h"
+#include "snakectl/sc_port.h"
 
 typedef struct {
-    sw_port port;
+    sc_port port;
     double tc;        /* control period, s                          */
     long step;        /* plant step of the last SYNC (unwrapped)    */
     bool have_step;
     uint16_t last_raw;
     long syncs;       /* SYNC frames accepted                       */
-} sb_ctrlside;
+} sc_host;
 
-void sb_ctrlside_init(sb_ctrlside *c, int n_links, double tc);
+void sc_host_init(sc_host *c, int n_links, double tc);
 /* One received frame.  Returns 1 when it was an accepted SYNC (the period's sensor
  * frames are complete), else 0; *res is the receiver's verdict. */
-int sb_ctrlside_rx(sb_ctrlside *c, const sw_frame *f, sw_result *res);
+int sc_host_rx(sc_host *c, const sw_frame *f, sw_result *res);
 /* The controller input of the current step (t_us from the step). */
-void sb_ctrlside_input(sb_ctrlside *c, sc_input *in);
+void sc_host_input(sc_host *c, sc_input *in);
 /* The controller's frames for the current step (step echo = c->step). */
-int sb_ctrlside_output(sb_ctrlside *c, const sc_output *o, const sc_input *in, bool telemetry,
+int sc_host_output(sc_host *c, const sc_output *o, const sc_input *in, bool telemetry,
                        sw_frame *out);
 /* Controller clock at step k. */
-uint32_t sb_step_t_us(long k, double tc);
+uint32_t sc_host_step_t_us(long k, double tc);
 
 #endif

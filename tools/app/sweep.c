@@ -28,7 +28,7 @@
 typedef struct {
     int seed;           /* field index 0..K-1 */
     int status;         /* 0 ran, -1 the run failed (message in err) */
-    nvr_result r;
+    nt_run_result r;
     double t_end;       /* simulated time at the end, s */
     char err[200];
 } result_msg;
@@ -49,15 +49,15 @@ static void run_field(scn_scenario *s, uint64_t base_field, uint64_t base_noise,
 {
     memset(m, 0, sizeof *m);
     m->seed = k;
-    nvs_obstacles *o = scn_ext_data(s, "obstacles");
-    nvs_sensor *se = scn_ext_data(s, "sensor");
+    nt_scn_obstacles *o = scn_ext_data(s, "obstacles");
+    nt_scn_sensor *se = scn_ext_data(s, "sensor");
     o->random.seed = base_field + (uint64_t)k;
     if (se)
         se->cfg.seed = base_noise + (uint64_t)k;
     run_link link;
     run_commander cmd;
     run_loop *L = calloc(1, sizeof *L);
-    if (!L || run_seams_open(s, &link, &cmd, m->err, sizeof m->err)) {
+    if (!L || app_seams_open(s, &link, &cmd, m->err, sizeof m->err)) {
         m->status = -1;
         free(L);
         return;
@@ -71,11 +71,11 @@ static void run_field(scn_scenario *s, uint64_t base_field, uint64_t base_noise,
         if (rc < 0)
             m->status = -1;
         m->t_end = L->data->t;
-        nvr_result_get(&L->cmd, &m->r);
+        nt_run_result_get(&L->cmd, &m->r);
         run_loop_free(L);
     }
     free(L);
-    run_seams_close(&link, &cmd);
+    app_seams_close(&link, &cmd);
 }
 
 static int write_all(int fd, const void *buf, size_t n)
@@ -148,7 +148,7 @@ static int sweep_abort(scn_scenario *s, result_msg *res, char *got)
     return 1;
 }
 
-int nvw_sweep(const char *scenario, const char *seeds_arg, int jobs, const char *out, int quiet)
+int app_sweep(const char *scenario, const char *seeds_arg, int jobs, const char *out, int quiet)
 {
     char *end;
     errno = 0;
@@ -159,19 +159,19 @@ int nvw_sweep(const char *scenario, const char *seeds_arg, int jobs, const char 
     }
     static scn_scenario s;
     char err[SCN_ERR_LEN];
-    if (scn_load_file(&s, scenario, run_sections, run_n_sections, err, sizeof err)) {
+    if (scn_load_file(&s, scenario, app_sections, app_n_sections, err, sizeof err)) {
         fprintf(stderr, "snake-run: %s\n", err);
         return 2;
     }
     run_fill_defaults(&s);
-    nvs_obstacles *o = scn_ext_data(&s, "obstacles");
+    nt_scn_obstacles *o = scn_ext_data(&s, "obstacles");
     if (!scn_ext_data(&s, "waypoints") || !o || !o->has_random) {
         fprintf(stderr, "snake-run: %s: obstacles.random: required for --sweep (the fields to "
                         "draw; docs/nav.md)\n", scenario);
         scn_free(&s);
         return 2;
     }
-    nvs_sensor *se = scn_ext_data(&s, "sensor");
+    nt_scn_sensor *se = scn_ext_data(&s, "sensor");
     uint64_t bf = o->random.seed, bn = se ? se->cfg.seed : 1;
     if (jobs <= 0) {
         long n = sysconf(_SC_NPROCESSORS_ONLN);

@@ -8,6 +8,6 @@
 
 /* seeds_arg: K as given on the command line; jobs 0: one per online core; out may be NULL
  * (no files).  Returns the exit status (0 done, 1 a worker failed, 2 bad input). */
-int nvw_sweep(const char *scenario, const char *seeds_arg, int jobs, const char *out, int quiet);
+int app_sweep(const char *scenario, const char *seeds_arg, int jobs, const char *out, int quiet);
 
 #endif

@@ -1,5 +1,5 @@
 /* sb_rt.c: monotonic clock, absolute-deadline sleep, latency quantiles. */
-#include "sb_rt.h"
+#include "snakebus/sb_rt.h"
 
 #include <errno.h>
 #include <math.h>

@@ -1,10 +1,10 @@
-/* sb_internal.h: what the bus backends share (private to firmware_ctrl/host). */
+/* sb_internal.h: what the bus backends share (private to bus/). */
 #ifndef SB_INTERNAL_H
 #define SB_INTERNAL_H
 
 #include <stdio.h>
 
-#include "sb_bus.h"
+#include "snakebus/sb_bus.h"
 
 typedef struct {
     int (*send)(sb_bus *b, const sw_frame *f);

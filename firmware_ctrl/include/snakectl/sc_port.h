@@ -1,4 +1,4 @@
-/* sw_port.h: the controller's side of the CAN bus.
+/* sc_port.h: the controller's side of the CAN bus.
  *
  * Turns received frames into the controller's sc_input (latest value of every signal,
  * presence bits for what arrived since the last period) and the controller's
@@ -7,46 +7,46 @@
  * rejects_every periods, and optionally the telemetry frames that carry its internal
  * signals to the logger.  Portable C99 like the codec; the caller owns the struct.
  */
-#ifndef SW_PORT_H
-#define SW_PORT_H
+#ifndef SC_PORT_H
+#define SC_PORT_H
 
 #include "snakectl/controller.h"
-#include "snakectl/sw_wire.h"
+#include "snakewire/sw_wire.h"
 
 /* Frames one period can need: torque groups + status + rejects + telemetry. */
-#define SW_PORT_MAX_TX (SW_MAX_TORQUE_GROUPS + 2 + SW_TEL_PHI_REF + SW_MAX_JOINTS)
+#define SC_PORT_MAX_TX (SW_MAX_TORQUE_GROUPS + 2 + SW_TEL_PHI_REF + SW_MAX_JOINTS)
 
 typedef struct {
     uint8_t n_joints;
     sw_rx rx;
     sw_tx tx;
-    sc_input in;          /* latest values; fresh bits since the last sw_port_input */
+    sc_input in;          /* latest values; fresh bits since the last sc_port_input */
     int32_t yaw_count;    /* unwrapped IMU yaw, counts of SW_RES_YAW                */
     uint16_t yaw_raw;     /* last raw yaw                                           */
     bool yaw_seen;
-    bool sync_seen;       /* a SYNC arrived since the last sw_port_input            */
+    bool sync_seen;       /* a SYNC arrived since the last sc_port_input            */
     bool ended;           /* a SYNC with the end flag arrived: the plant has stopped */
     uint16_t sync_step;   /* its step                                               */
     bool nav_seen;        /* at least one NAV_CMD ever                              */
     uint16_t period_count;/* periods sent, for the rejects frame decimation          */
     uint16_t rejects_every;
-} sw_port;
+} sc_port;
 
 /* n_links of the robot; rejects_every: periods between rejected-counter frames
  * (e.g. 50 at 500 Hz for 10 Hz; 0 = never). */
-void sw_port_init(sw_port *p, uint8_t n_links, uint16_t rejects_every);
+void sc_port_init(sc_port *p, uint8_t n_links, uint16_t rejects_every);
 
 /* One received frame: checked (sw_rx_accept) and applied.  Frames of other nodes'
  * outputs (torque, status, rejects, telemetry) are valid bus traffic and ignored. */
-sw_result sw_port_rx(sw_port *p, const sw_frame *f);
+sw_result sc_port_rx(sc_port *p, const sw_frame *f);
 
 /* The input for this period (latest values and fresh bits), then clears the bits. */
-void sw_port_input(sw_port *p, sc_input *in);
+void sc_port_input(sc_port *p, sc_input *in);
 
 /* Frames for this period into out[0..]: torques, status (step echo), rejects when due,
  * telemetry when telemetry is true (in is kept for
  * frames that may need the input; the commands in use come from o).  Returns the count. */
-int sw_port_output(sw_port *p, const sc_output *o, const sc_input *in, uint16_t step,
+int sc_port_output(sc_port *p, const sc_output *o, const sc_input *in, uint16_t step,
                    bool telemetry, sw_frame *out);
 
 #endif

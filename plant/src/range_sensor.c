@@ -1,6 +1,6 @@
 /* range_sensor.c: simulated head-mounted range sensor and body clearance (range_sensor.h). */
-#include "range_sensor.h"
-#include "sp_rng.h"
+#include "snakeplant/range_sensor.h"
+#include "snakeplant/sp_rng.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -16,7 +16,7 @@
 #include "atomic_file.h"
 #include "loop.h"
 #include "seams.h"
-#include "sweep.h" /* --sweep: cluttered-field sweeps (tools/nav/sweep.c, docs/nav.md) */
+#include "sweep.h" /* --sweep: cluttered-field sweeps (tools/app/sweep.c, docs/nav.md) */
 
 static volatile sig_atomic_t stop_requested;
 
@@ -122,7 +122,7 @@ int main(int argc, char **argv)
     if (sweep || seeds) {
         if (!sweep || !seeds) return usage_error("%s", "--sweep SCENARIO and --seeds K go together");
         if (optind < argc) return usage_error("--sweep: unexpected argument %s", argv[optind]);
-        return nvw_sweep(sweep, seeds, jobs, out_dir, quiet);
+        return app_sweep(sweep, seeds, jobs, out_dir, quiet);
     }
     if (optind >= argc) return usage_error("%s", "no scenario file given");
     if (optind + 1 < argc) return usage_error("one scenario file only (extra: %s)", argv[optind + 1]);
@@ -131,7 +131,7 @@ int main(int argc, char **argv)
 
     char err[8192];
     scn_scenario s;
-    if (scn_load_file(&s, path, run_sections, run_n_sections, err, sizeof err)) {
+    if (scn_load_file(&s, path, app_sections, app_n_sections, err, sizeof err)) {
         fprintf(stderr, "snake-run: %s\n", err);
         return 2;
     }
@@ -144,7 +144,7 @@ int main(int argc, char **argv)
 
     run_link link;
     run_commander cmd;
-    if (run_seams_open(&s, &link, &cmd, err, sizeof err)) {
+    if (app_seams_open(&s, &link, &cmd, err, sizeof err)) {
         fprintf(stderr, "snake-run: %s\n", err);
         scn_free(&s);
         return 2;
@@ -152,7 +152,7 @@ int main(int argc, char **argv)
     if (dirs_make(out_dir)) {
         fprintf(stderr, "snake-run: cannot create the output folder %s: %s\n", out_dir,
                 strerror(errno));
-        run_seams_close(&link, &cmd);
+        app_seams_close(&link, &cmd);
         scn_free(&s);
         return 1;
     }
@@ -165,7 +165,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "snake-run: %s\n", err);
         atomic_file_abort(&log);
         atomic_file_abort(&sum);
-        run_seams_close(&link, &cmd);
+        app_seams_close(&link, &cmd);
         scn_free(&s);
         return 1;
     }
@@ -178,7 +178,7 @@ int main(int argc, char **argv)
         free(L);
         atomic_file_abort(&log);
         atomic_file_abort(&sum);
-        run_seams_close(&link, &cmd);
+        app_seams_close(&link, &cmd);
         scn_free(&s);
         return 2;
     }
@@ -199,7 +199,7 @@ int main(int argc, char **argv)
         atomic_file_abort(&sum);
         run_loop_free(L);
         free(L);
-        run_seams_close(&link, &cmd);
+        app_seams_close(&link, &cmd);
         scn_free(&s);
         return 1;
     }
@@ -238,7 +238,7 @@ int main(int argc, char **argv)
     json_decref(root);
     run_loop_free(L);
     free(L);
-    run_seams_close(&link, &cmd);
+    app_seams_close(&link, &cmd);
     scn_free(&s);
     if (werr) snprintf(err, sizeof err, "%s: cannot write: %s", sum_path, strerror(errno));
     if (werr || atomic_file_commit(&log, err, sizeof err) ||

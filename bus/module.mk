@@ -1,0 +1,21 @@
+# bus/: the host transports that carry wire/'s frames between processes: an in-memory pair,
+# LCM (udpm on the host, memq in the process) and SocketCAN, behind one interface, plus the
+# real-time pacing helpers.  Uses wire/ and lcmtypes/ (the LCM frame batch).
+BUS_CPPFLAGS = -Ibus/include $(WIRE_CPPFLAGS)
+BUS_LIB  := $(LIB)/libsnakebus.a
+BUS_LIBS = $(BUS_LIB) $(LCMTYPES_LIBS) $(WIRE_LIBS)
+BUS_LDLIBS = $(LCM_LIBS)
+BUS_SRCS := bus/src/sb_rt.c bus/src/sb_bus.c bus/src/sb_open.c bus/src/sb_can.c bus/src/sb_lcm.c
+
+$(call objs,$(BUS_SRCS)): CPPFLAGS += $(BUS_CPPFLAGS) -Ibus/src $(LCMTYPES_CPPFLAGS)
+$(call objs,$(BUS_SRCS)): | $$(LCMTYPES_HDRS)
+$(BUS_LIB): $(call objs,$(BUS_SRCS))
+	$(archive)
+LIBS += $(BUS_LIB)
+
+# cmocka: the bus interface and the controller's host port on it.
+TESTS += $(TESTBIN)/test_wire_bus
+$(call objs,tests/test_wire_bus.c): CPPFLAGS += $(BUS_CPPFLAGS) $(SCHOST_CPPFLAGS) $(CMOCKA_CFLAGS)
+$(TESTBIN)/test_wire_bus: $(call objs,tests/test_wire_bus.c) $$(BUS_LIBS) $$(SCHOST_LIBS)
+	$(link)
+$(TESTBIN)/test_wire_bus: LDLIBS += $(CMOCKA_LIBS) $(BUS_LDLIBS) $(LDLIBS_M)

@@ -1,0 +1,28 @@
+# tools/app: what the programs plug into the closed loop: the scenario sections they know and
+# the seams chosen from them (seams.c: navigation as command source, the in-memory bus as the
+# link), the cluttered-field sweep, and snake-run itself.  Uses tools/run and tools/nav.
+APP_CPPFLAGS = -Itools/app $(NAVT_CPPFLAGS)
+APP_LIB  := $(LIB)/libsnakeapp.a
+APP_LIBS = $(APP_LIB) $(NAVT_LIBS)
+APP_LDLIBS = $(NAVT_LDLIBS)
+APP_SRCS := tools/app/seams.c tools/app/sweep.c
+
+$(call objs,$(APP_SRCS) tools/app/main.c): CPPFLAGS += $(APP_CPPFLAGS)
+$(APP_LIB): $(call objs,$(APP_SRCS))
+	$(archive)
+LIBS += $(APP_LIB)
+
+$(BIN)/snake-run: $(call objs,tools/app/main.c) $$(APP_LIBS)
+	$(link)
+$(BIN)/snake-run: LDLIBS += $(APP_LDLIBS)
+PROGRAMS += $(BIN)/snake-run
+
+# The paper's heading and velocity results (section V.A-B), and snake-run at the command line.
+SCRIPT_TESTS += tests/test_scenario_cli.sh tests/paper/paper_results.py
+
+# make sweep: the moderate-clutter field of docs/nav.md (not part of make test)
+SWEEP_SCENARIO ?= scenarios/nav_clutter.json
+SWEEP_SEEDS ?= 40
+.PHONY: sweep
+sweep: $(BIN)/snake-run
+	$(BIN)/snake-run --sweep $(SWEEP_SCENARIO) --seeds $(SWEEP_SEEDS) --out out/sweep

@@ -1,1 +1,0 @@
-include $(sort $(wildcard tools/*/module.mk))

@@ -1,0 +1,34 @@
+# wire/: the CAN wire protocol every part speaks: the frame codec (CRC-8 SAE J1850, alive
+# counters, scaled signals) and the DBC file.  Portable C99, freestanding, float32; built
+# for the host here and for the MCU targets by firmware_ctrl/arm/.  Uses nothing else.
+WIRE_CPPFLAGS = -Iwire/include
+WIRE_LIB  := $(LIB)/libsnakewire.a
+WIRE_LIBS = $(WIRE_LIB)
+WIRE_SRCS := wire/src/sw_wire.c
+WIRE_DBC  := wire/snake.dbc
+# The same portable-core flags as the controller library (last, so they win over C11).
+WIRE_CFLAGS := -std=c99 -ffreestanding -Wdouble-promotion -Wfloat-conversion
+
+$(call objs,$(WIRE_SRCS)): CPPFLAGS += $(WIRE_CPPFLAGS)
+$(call objs,$(WIRE_SRCS)): CFLAGS += $(WIRE_CFLAGS)
+$(WIRE_LIB): $(call objs,$(WIRE_SRCS))
+	$(archive)
+LIBS += $(WIRE_LIB)
+INSTALL_HEADERS += wire/include/snakewire/sw_wire.h
+PCFILES += $(BUILD)/pkgconfig/snakewire.pc
+PC_snakewire_DESC := Snake robot CAN wire protocol (frame codec, CRC-8, alive counters)
+PC_snakewire_LIBS :=
+
+# The codec and the controller's port (cmocka).
+TESTS += $(TESTBIN)/test_wire
+$(call objs,tests/test_wire.c): CPPFLAGS += $(SC_CPPFLAGS) $(CMOCKA_CFLAGS)
+$(TESTBIN)/test_wire: $(call objs,tests/test_wire.c) $$(SC_LIBS)
+	$(link)
+$(TESTBIN)/test_wire: LDLIBS += $(CMOCKA_LIBS) $(LDLIBS_M)
+
+# DBC cross-check against cantools (tests/bus/test_dbc.sh) uses the codec as a filter.
+all: $(TESTBIN)/wire-codec
+$(call objs,tests/bus/wire_codec.c): CPPFLAGS += $(WIRE_CPPFLAGS)
+$(TESTBIN)/wire-codec: $(call objs,tests/bus/wire_codec.c) $$(WIRE_LIBS)
+	$(link)
+SCRIPT_TESTS += tests/bus/test_dbc.sh
