@@ -27,12 +27,15 @@ MODULE_MKS := $(shell printf '%s\n' $(MODULE_MKS) | tac)
 endif
 include $(MODULE_MKS)
 
-.PHONY: all deps test run bench firmware clean install check-deps
+.PHONY: all deps deps-run test run bench firmware clean install check-deps
 all: $(LIBS) $(PROGRAMS) $(PCFILES)
 
 # Installs missing Debian packages (apt-get, sudo when not root); quick when all are there.
+# deps-run: the same without the VM kernel that only the vcan tests need (make run).
 deps:
 	@scripts/deps.sh
+deps-run:
+	@scripts/deps.sh --no-vm
 
 test: deps
 	@$(MAKE) --no-print-directory all $(TESTS)

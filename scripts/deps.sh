@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages this project needs, when they are missing.
 # Uses apt-get (through sudo when not root) and says what it installs.
-# Also fetches, once, the Debian kernel package used by the vcan VM tests (see scripts/vm/).
+# Also fetches, once, the Debian kernel package used by the vcan VM tests (see scripts/vm/),
+# unless called with --no-vm.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -38,7 +39,8 @@ if [ ${#missing[@]} -gt 0 ]; then
   $SUDO apt-get install -y -q "${missing[@]}"
 fi
 
-# The vcan VM needs Debian's stock kernel; fetched once into the cache folder.
-if [ -x scripts/vm/fetch-kernel.sh ]; then
+# The vcan VM needs Debian's stock kernel; fetched once into the cache folder, for the
+# tests and benchmarks only (`deps.sh --no-vm`, as `make run` calls it, skips it).
+if [ "${1:-}" != "--no-vm" ] && [ -x scripts/vm/fetch-kernel.sh ]; then
   scripts/vm/fetch-kernel.sh
 fi

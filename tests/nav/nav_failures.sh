@@ -23,6 +23,14 @@ $RUN "$tmp/in_obstacle.json" --out "$tmp/o1" --quiet || fail "in_obstacle: exit 
 t_end=$(tail -n 1 "$tmp/o1/log.csv" | cut -d, -f1)
 python3 -c "import sys; sys.exit(0 if float('$t_end') < 100 else 1)" || fail "in_obstacle: ran to $t_end s"
 echo "waypoint inside an obstacle: mission failed at t = $t_end s"
+# a completed mission's line names every waypoint and its time
+cat > "$tmp/ok.json" <<J
+{ $base, "waypoints":{"points":[[0.5,0]]} }
+J
+line=$($RUN "$tmp/ok.json" --out "$tmp/o0" | grep '^snake-run: mission') || fail "ok: no mission line"
+echo "$line" | grep -Eq "^snake-run: mission complete: 1 of 1 waypoints at [0-9.]+ s; path [0-9.]+ m$" ||
+  fail "ok: mission line '$line'"
+echo "mission line: $line"
 
 # 2. a mission that cannot finish in time
 cat > "$tmp/timeout.json" <<J
@@ -31,6 +39,11 @@ J
 $RUN "$tmp/timeout.json" --out "$tmp/o2" --quiet || fail "timeout: exit $?"
 [ "$(field "$tmp/o2/summary.json" failure)" = "mission timeout" ] || fail "timeout: failure not timeout"
 echo "timeout: mission failed as 'mission timeout'"
+# the printed mission line says so too (not --quiet)
+line=$($RUN "$tmp/timeout.json" --out "$tmp/o2b" | grep '^snake-run: mission') || fail "timeout: no mission line"
+echo "$line" | grep -q "^snake-run: mission failed (mission timeout): 0 of 1 waypoints" ||
+  fail "timeout: mission line '$line'"
+echo "mission line: $line"
 
 # 3. refusals: one line naming the key, exit 2, no output folder content
 check_refused() { # name json expected-substring

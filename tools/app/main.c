@@ -56,6 +56,28 @@ static void usage(FILE *f)
           f);
 }
 
+/* The mission result of a navigation run (summary.json "nav"), one line. */
+static void print_mission(const json_t *nav)
+{
+    const json_t *m = json_object_get(nav, "mission");
+    if (!json_is_string(m)) return;
+    const json_t *wt = json_object_get(nav, "waypoint_times");
+    const json_t *wp = json_object_get(nav, "waypoints");
+    printf("snake-run: mission %s", json_string_value(m));
+    const json_t *f = json_object_get(nav, "failure");
+    if (json_is_string(f) && strcmp(json_string_value(f), "none") != 0)
+        printf(" (%s)", json_string_value(f));
+    printf(": %zu of %zu waypoints", json_array_size(wt), json_array_size(wp));
+    for (size_t i = 0; i < json_array_size(wt); i++)
+        printf("%s%.1f", i ? ", " : " at ", json_number_value(json_array_get(wt, i)));
+    if (json_array_size(wt)) printf(" s");
+    const json_t *c = json_object_get(nav, "min_clearance");
+    if (json_is_number(c)) printf("; smallest clearance body-obstacle %.3f m", json_number_value(c));
+    const json_t *p = json_object_get(nav, "path_length");
+    if (json_is_number(p)) printf("; path %.2f m", json_number_value(p));
+    printf("\n");
+}
+
 static int usage_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 static int usage_error(const char *fmt, ...)
 {
@@ -234,6 +256,7 @@ int main(int argc, char **argv)
                "%s/summary.json%s\n",
                path, sim, wall, wall > 0 ? sim / wall : 0.0, steady, out_dir, out_dir,
                interrupted ? " (interrupted)" : "");
+        print_mission(json_object_get(root, "nav"));
     }
     json_decref(root);
     run_loop_free(L);

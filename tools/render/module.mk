@@ -40,7 +40,7 @@ RUN_NAME := $(basename $(notdir $(RUN_SCENARIO)))
 RUN_OUT  := out/$(RUN_NAME)
 # Frames as a time-lapse (4 run seconds per video second) so a 200 s run is a 50 s video.
 RUN_RENDER_FLAGS ?= --speed 4
-run: deps
+run: deps-run
 	@$(MAKE) --no-print-directory all
 	$(BIN)/snake-run $(RUN_SCENARIO) --out $(RUN_OUT)
 	$(BIN)/snake-render $(RUN_OUT)/log.csv --out $(RUN_OUT) $(RUN_RENDER_FLAGS)
