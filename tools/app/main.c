@@ -67,10 +67,13 @@ static void print_mission(const json_t *nav)
     const json_t *f = json_object_get(nav, "failure");
     if (json_is_string(f) && strcmp(json_string_value(f), "none") != 0)
         printf(" (%s)", json_string_value(f));
-    printf(": %zu of %zu waypoints", json_array_size(wt), json_array_size(wp));
-    for (size_t i = 0; i < json_array_size(wt); i++)
-        printf("%s%.1f", i ? ", " : " at ", json_number_value(json_array_get(wt, i)));
-    if (json_array_size(wt)) printf(" s");
+    size_t reached = 0; /* waypoint_times: null when not reached */
+    for (size_t i = 0; i < json_array_size(wt); i++) reached += json_is_number(json_array_get(wt, i));
+    printf(": %zu of %zu waypoints", reached, json_array_size(wp));
+    for (size_t i = 0, k = 0; i < json_array_size(wt); i++)
+        if (json_is_number(json_array_get(wt, i)))
+            printf("%s%.1f", k++ ? ", " : " at ", json_number_value(json_array_get(wt, i)));
+    if (reached) printf(" s");
     const json_t *c = json_object_get(nav, "min_clearance");
     if (json_is_number(c)) printf("; smallest clearance body-obstacle %.3f m", json_number_value(c));
     const json_t *p = json_object_get(nav, "path_length");
