@@ -28,7 +28,7 @@ endif
 include $(MODULE_MKS)
 
 .PHONY: all deps deps-run test run bench firmware clean install check-deps
-all: $(LIBS) $(PROGRAMS) $(PCFILES)
+all: $(LIBS) $(SHLIBS) $(PROGRAMS) $(PCFILES)
 
 # Installs missing Debian packages (apt-get, sudo when not root); quick when all are there.
 # deps-run: the same without the VM kernel that only the vcan tests need (make run).
@@ -48,14 +48,25 @@ bench: deps
 clean:
 	rm -rf $(BUILD) out
 
+# Installs the programs and the installed libraries (static and shared, each with its
+# headers and .pc file; the programs' own libraries stay in build/), the generated LCM
+# headers and the .lcm files (share/snake/lcmtypes/).
 install: all
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include
 	$(if $(PROGRAMS),install -m 755 $(PROGRAMS) $(DESTDIR)$(PREFIX)/bin/)
-	$(if $(LIBS),install -m 644 $(LIBS) $(DESTDIR)$(PREFIX)/lib/)
+	$(if $(INSTALL_LIBS),install -m 644 $(INSTALL_LIBS) $(DESTDIR)$(PREFIX)/lib/)
+	@set -e; for s in $(notdir $(SHLIBS)); do b=$${s%.so.*}; \
+	  ln -sf $$s $(DESTDIR)$(PREFIX)/lib/$$b.so.$(SOVERSION); \
+	  ln -sf $$b.so.$(SOVERSION) $(DESTDIR)$(PREFIX)/lib/$$b.so; done
 	$(if $(PCFILES),install -m 644 $(PCFILES) $(DESTDIR)$(PREFIX)/lib/pkgconfig/)
 	@set -e; for h in $(INSTALL_HEADERS); do \
 	  dst=$(DESTDIR)$(PREFIX)/include/$${h#*/include/}; \
 	  install -d $$(dirname $$dst); install -m 644 $$h $$dst; done
+	@set -e; for h in $(INSTALL_GEN_HEADERS); do \
+	  dst=$(DESTDIR)$(PREFIX)/include/$${h#$(GEN)/}; \
+	  install -d $$(dirname $$dst); install -m 644 $$h $$dst; done
+	$(if $(INSTALL_DATA),install -d $(DESTDIR)$(PREFIX)/share/snake/lcmtypes)
+	$(if $(INSTALL_DATA),install -m 644 $(INSTALL_DATA) $(DESTDIR)$(PREFIX)/share/snake/lcmtypes/)
 
 # pkg-config file for a library: $(BUILD)/pkgconfig/NAME.pc, from PC_<NAME>_DESC and PC_<NAME>_LIBS.
 # The .pc files carry PREFIX: a stamp that changes with it makes them follow.
@@ -67,7 +78,7 @@ $(PREFIX_STAMP): FORCE
 FORCE:
 $(BUILD)/pkgconfig/%.pc: Makefile $(PREFIX_STAMP)
 	@mkdir -p $(@D)
-	@printf 'prefix=%s\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\nName: %s\nDescription: %s\nVersion: 0.1.0\nLibs: -L$${libdir} -l%s %s\nCflags: -I$${includedir}\n' \
+	@printf 'prefix=%s\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\nName: %s\nDescription: %s\nVersion: $(VERSION)\nLibs: -L$${libdir} -l%s %s\nCflags: -I$${includedir}\n' \
 	  '$(PREFIX)' '$*' '$(PC_$*_DESC)' '$*' '$(PC_$*_LIBS)' > $@
 
 -include $(shell find $(OBJDIR) -name '*.d' 2>/dev/null)

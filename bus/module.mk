@@ -12,6 +12,12 @@ $(call objs,$(BUS_SRCS)): | $$(LCMTYPES_HDRS)
 $(BUS_LIB): $(call objs,$(BUS_SRCS))
 	$(archive)
 LIBS += $(BUS_LIB)
+BUS_OWN_CPPFLAGS = $(BUS_CPPFLAGS) -Ibus/src $(LCMTYPES_CPPFLAGS)
+$(eval $(call installed_lib,snakebus,$(BUS_SRCS),BUS_OWN_CPPFLAGS,BUS_OWN_CFLAGS,snakelcm snakewire,$(LCM_LIBS)))
+$(call picobjs,$(BUS_SRCS)): | $$(LCMTYPES_HDRS)
+INSTALL_HEADERS += $(sort $(wildcard bus/include/snakebus/*.h))
+PC_snakebus_DESC := Snake robot host transports for CAN frames: in-memory, LCM, SocketCAN
+PC_snakebus_LIBS := -lsnakelcm -lsnakewire $(LCM_LIBS)
 
 # cmocka: the bus interface and the controller's host port on it.
 TESTS += $(TESTBIN)/test_wire_bus

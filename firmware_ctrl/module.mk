@@ -14,10 +14,10 @@ $(SC_OBJS): CPPFLAGS += $(SC_CPPFLAGS)
 $(SC_OBJS): CFLAGS += $(SC_CFLAGS)
 $(SC_LIB): $(SC_OBJS)
 	$(archive)
+$(eval $(call installed_lib,snakectl,$(SC_SRCS),SC_CPPFLAGS,SC_CFLAGS,snakewire,))
 
 LIBS += $(SC_LIB)
 INSTALL_HEADERS += $(SC_HEADERS)
-PCFILES += $(BUILD)/pkgconfig/snakectl.pc
 PC_snakectl_DESC := Snake robot controller (gait, PD, heading and speed laws, supervision)
 PC_snakectl_LIBS := -lsnakewire
 

@@ -7,7 +7,6 @@ KERNEL_LDLIBS = -lm
 KERNEL_SRCS := $(sort $(wildcard kernel/src/*.c))
 
 LIBS            += $(KERNEL_LIB)
-PCFILES         += $(BUILD)/pkgconfig/snakekernel.pc
 PC_snakekernel_DESC := Planar N-link snake robot forward dynamics (articulated-body algorithm)
 PC_snakekernel_LIBS := -lm
 INSTALL_HEADERS += kernel/include/snake/kernel.h
@@ -17,6 +16,8 @@ $(call objs,$(KERNEL_SRCS)): CPPFLAGS += $(KERNEL_CPPFLAGS)
 $(call objs,$(KERNEL_SRCS)): CFLAGS += -fno-math-errno
 $(KERNEL_LIB): $(call objs,$(KERNEL_SRCS))
 	$(archive)
+KERNEL_OWN_CFLAGS := -fno-math-errno
+$(eval $(call installed_lib,snakekernel,$(KERNEL_SRCS),KERNEL_CPPFLAGS,KERNEL_OWN_CFLAGS,,-lm))
 
 # Verification tests (tests/test_kernel_*.c) with the O(N^3) reference in tests/ref/.
 KERNEL_REF_SRCS := $(sort $(wildcard tests/ref/*.c))

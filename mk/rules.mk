@@ -25,6 +25,34 @@ $(OBJDIR)/%.o: %.c
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
 
+# Position-independent objects for the shared libraries: build/obj/pic/<path>.o.
+picobjs = $(patsubst %.c,$(OBJDIR)/pic/%.o,$(1))
+$(OBJDIR)/pic/%.o: %.c
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(CFLAGS) -fPIC -c $< -o $@
+
+# An installed library (headers in INSTALL_HEADERS, a .pc file): the static archive the
+# module builds, plus a versioned shared library with its soname and links.
+#   $(eval $(call installed_lib,NAME,SRCS,CPPFLAGS_VAR,CFLAGS_VAR,SHARED_DEPS,LDLIBS))
+# NAME: snakekernel for libsnakekernel; CPPFLAGS_VAR/CFLAGS_VAR: names of the variables with
+# the flags its objects get; SHARED_DEPS: names of the installed libraries it needs
+# (DT_NEEDED); LDLIBS: system libraries.  Also writes PC_<NAME>_LIBS's default.
+VERSION   := 0.1.0
+SOVERSION := 0
+define installed_lib
+INSTALL_LIBS += $(LIB)/lib$(1).a $(LIB)/lib$(1).so.$(VERSION)
+SHLIBS += $(LIB)/lib$(1).so.$(VERSION)
+PCFILES += $(BUILD)/pkgconfig/$(1).pc
+$(call picobjs,$(2)): CPPFLAGS += $$($(3))
+$(call picobjs,$(2)): CFLAGS += $$($(4))
+$(LIB)/lib$(1).so.$(VERSION): $(call picobjs,$(2)) $(foreach d,$(5),$(LIB)/lib$(d).so.$(VERSION))
+	@mkdir -p $$(@D)
+	$$(CC) -shared $$(LDFLAGS) -Wl,-soname,lib$(1).so.$(SOVERSION) -o $$@ $$(filter %.o,$$^) \
+	  -L$(LIB) $(foreach d,$(5),-l$(d)) $(6)
+	ln -sf lib$(1).so.$(VERSION) $(LIB)/lib$(1).so.$(SOVERSION)
+	ln -sf lib$(1).so.$(SOVERSION) $(LIB)/lib$(1).so
+endef
+
 # Archive:  $(LIB)/libfoo.a: $(call objs,...) ; $(archive)
 define archive
 @mkdir -p $(@D)

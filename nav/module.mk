@@ -7,9 +7,9 @@ NAV_LIBS = $(NAV_LIB)
 
 $(call objs,$(NAV_SRCS)): CPPFLAGS += $(NAV_CPPFLAGS)
 $(NAV_LIB): $(call objs,$(NAV_SRCS)) ; $(archive)
+$(eval $(call installed_lib,snakenav,$(NAV_SRCS),NAV_CPPFLAGS,NAV_OWN_CFLAGS,,-lm))
 
 LIBS += $(NAV_LIB)
-PCFILES += $(BUILD)/pkgconfig/snakenav.pc
 PC_snakenav_DESC := Snake robot navigation: PTEM from range scans, virtual-target guidance, decision rules
 PC_snakenav_LIBS := -lm
 INSTALL_HEADERS += $(wildcard nav/include/snakenav/*.h)

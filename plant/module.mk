@@ -10,6 +10,10 @@ $(call objs,$(PLANT_SRCS)): CPPFLAGS += $(PLANT_CPPFLAGS)
 $(PLANT_LIB): $(call objs,$(PLANT_SRCS))
 	$(archive)
 LIBS += $(PLANT_LIB)
+$(eval $(call installed_lib,snakeplant,$(PLANT_SRCS),PLANT_CPPFLAGS,PLANT_OWN_CFLAGS,snakekernel snakewire,-lm))
+INSTALL_HEADERS += $(sort $(wildcard plant/include/snakeplant/*.h))
+PC_snakeplant_DESC := Snake robot plant hardware: joint nodes and sensors on the CAN bus, range sensor
+PC_snakeplant_LIBS := -lsnakekernel -lsnakewire -lm
 
 # range sensor tests (ray-circle, scans from the plant's head, clearance)
 $(TESTBIN)/test_nav_range_sensor: $(OBJDIR)/tests/test_nav_range_sensor.o $$(PLANT_LIBS)

@@ -13,9 +13,9 @@ $(call objs,$(WIRE_SRCS)): CPPFLAGS += $(WIRE_CPPFLAGS)
 $(call objs,$(WIRE_SRCS)): CFLAGS += $(WIRE_CFLAGS)
 $(WIRE_LIB): $(call objs,$(WIRE_SRCS))
 	$(archive)
+$(eval $(call installed_lib,snakewire,$(WIRE_SRCS),WIRE_CPPFLAGS,WIRE_CFLAGS,,))
 LIBS += $(WIRE_LIB)
 INSTALL_HEADERS += wire/include/snakewire/sw_wire.h
-PCFILES += $(BUILD)/pkgconfig/snakewire.pc
 PC_snakewire_DESC := Snake robot CAN wire protocol (frame codec, CRC-8, alive counters)
 PC_snakewire_LIBS :=
 

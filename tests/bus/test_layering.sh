@@ -44,6 +44,7 @@ def module_of(path):
     path = os.path.normpath(path)
     if path.startswith('build/gen/lcmtypes/'): return 'lcmtypes'
     if path.startswith('build/obj/'): path = path[len('build/obj/'):]
+    if path.startswith('pic/'): path = path[len('pic/'):]
     best = None
     for m in allow:
         if path == m or path.startswith(m + '/'):
@@ -88,11 +89,11 @@ for line in open(db):
     if not mm: continue
     if re.search(r'(^|\s)[A-Za-z_]+\s*[+:?]?=', mm.group(2)): continue
     t = mm.group(1)
-    if not (t.endswith(('.a', '.elf')) or t.startswith(('build/bin/', 'build/bench/', 'build/tests/', 'build/arm/'))): continue
+    if not (t.endswith(('.a', '.elf')) or '.so.' in t or t.startswith(('build/bin/', 'build/bench/', 'build/tests/', 'build/arm/'))): continue
     rules.setdefault(t, set()).update(mm.group(2).split('|')[0].split())
 lib_mod = {}
 for t, pre in rules.items():
-    if t.endswith('.a'):
+    if t.endswith('.a') or '.so.' in t:
         ms = {module_of(p) for p in pre if p.endswith('.o')}
         if len(ms) == 1: lib_mod[t] = ms.pop()
 links = 0
@@ -105,7 +106,7 @@ for t, pre in sorted(rules.items()):
         owners |= closure(o)
     # a program built from objects of several modules: each object's module is its owner's
     for p in pre:
-        pm = lib_mod.get(p) if p.endswith('.a') else (module_of(p) if p.endswith('.o') else None)
+        pm = lib_mod.get(p) if (p.endswith('.a') or '.so.' in p) else (module_of(p) if p.endswith('.o') else None)
         if pm is None: continue
         links += 1
         if pm == 'tests' or pm not in owners:
