@@ -27,7 +27,7 @@ MODULE_MKS := $(shell printf '%s\n' $(MODULE_MKS) | tac)
 endif
 include $(MODULE_MKS)
 
-.PHONY: all deps deps-run test run bench firmware clean install check-deps
+.PHONY: all deps deps-run test test-unit run bench firmware clean install check-deps
 all: $(LIBS) $(SHLIBS) $(PROGRAMS) $(PCFILES)
 
 # Installs missing Debian packages (apt-get, sudo when not root); quick when all are there.
@@ -40,6 +40,11 @@ deps-run:
 test: deps
 	@$(MAKE) --no-print-directory all $(TESTS)
 	@scripts/run-tests.sh $(TESTS) $(SCRIPT_TESTS)
+
+# The cmocka unit tests only (CI runs them once more under SANITIZE=address,undefined).
+test-unit: deps
+	@$(MAKE) --no-print-directory $(TESTS)
+	@scripts/run-tests.sh $(TESTS)
 
 bench: deps
 	@$(MAKE) --no-print-directory all $(filter-out %.sh %.py,$(BENCHES))
@@ -74,8 +79,6 @@ PREFIX_STAMP := $(BUILD)/pkgconfig/.prefix
 $(PREFIX_STAMP): FORCE
 	@mkdir -p $(@D)
 	@echo '$(PREFIX)' | cmp -s - $@ || echo '$(PREFIX)' > $@
-.PHONY: FORCE
-FORCE:
 $(BUILD)/pkgconfig/%.pc: Makefile $(PREFIX_STAMP)
 	@mkdir -p $(@D)
 	@printf 'prefix=%s\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\nName: %s\nDescription: %s\nVersion: $(VERSION)\nLibs: -L$${libdir} -l%s %s\nCflags: -I$${includedir}\n' \

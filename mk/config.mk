@@ -24,6 +24,18 @@ CFLAGS   += -std=c11 $(WARN) -fno-strict-aliasing
 CPPFLAGS += -D_POSIX_C_SOURCE=200809L -MMD -MP
 LDLIBS_M := -lm
 
+# Sanitizers: make test SANITIZE=address,undefined (every host object and program; the
+# MCU builds are untouched).  Errors abort the test that hit them (scripts/run-tests.sh
+# sets the runtime options and the suppressions of tests/sanitize/).
+SANITIZE ?=
+ifneq ($(SANITIZE),)
+CFLAGS  += -fsanitize=$(SANITIZE) -fno-omit-frame-pointer -fno-sanitize-recover=all
+LDFLAGS += -fsanitize=$(SANITIZE)
+endif
+# Objects follow a change of compiler or flags (e.g. SANITIZE or OPT on the command line).
+CONFIG_STAMP := $(BUILD)/.config
+CONFIG_TEXT := $(CC) $(CFLAGS) $(LDFLAGS)
+
 CMOCKA_CFLAGS := $(shell $(PKG_CONFIG) --cflags cmocka 2>/dev/null)
 CMOCKA_LIBS   := $(shell $(PKG_CONFIG) --libs cmocka 2>/dev/null || echo -lcmocka)
 LCM_CFLAGS    := $(shell $(PKG_CONFIG) --cflags lcm 2>/dev/null)

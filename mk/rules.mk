@@ -21,13 +21,18 @@
 objs = $(patsubst %.c,$(OBJDIR)/%.o,$(1))
 .SECONDEXPANSION:
 
-$(OBJDIR)/%.o: %.c
+$(OBJDIR)/%.o: %.c $(CONFIG_STAMP)
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
+$(CONFIG_STAMP): FORCE
+	@mkdir -p $(@D)
+	@echo '$(CONFIG_TEXT)' | cmp -s - $@ || echo '$(CONFIG_TEXT)' > $@
+.PHONY: FORCE
+FORCE:
 
 # Position-independent objects for the shared libraries: build/obj/pic/<path>.o.
 picobjs = $(patsubst %.c,$(OBJDIR)/pic/%.o,$(1))
-$(OBJDIR)/pic/%.o: %.c
+$(OBJDIR)/pic/%.o: %.c $(CONFIG_STAMP)
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -fPIC -c $< -o $@
 

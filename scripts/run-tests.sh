@@ -8,6 +8,11 @@ set -u
 cd "$(dirname "$0")/.."
 logdir=build/test-logs
 mkdir -p "$logdir"
+# Sanitizer runtime options (used when the build has SANITIZE=...): stop at the first
+# error with a stack, and the checked-in leak suppressions (OSMesa's own allocations).
+export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1:allocator_may_return_null=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tests/sanitize/lsan.supp:print_suppressions=0}
 pass=0; fail=0; skip=0; failed=()
 for t in "$@"; do
   name=$(basename "$t")
