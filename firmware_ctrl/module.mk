@@ -35,3 +35,9 @@ TESTS += $(SC_TESTS)
 # test_ctrl_turn checks the signs on the plant: it links the kernel too.
 $(OBJDIR)/tests/test_ctrl_turn.o: CPPFLAGS += $(KERNEL_CPPFLAGS)
 $(TESTBIN)/test_ctrl_turn: $$(KERNEL_LIBS)
+
+# MISRA C:2012 over firmware_ctrl/src and wire/src (cppcheck addon; docs/misra.md).
+SCRIPT_TESTS += tests/firmware/test_misra.sh
+.PHONY: misra
+misra:
+	@firmware_ctrl/misra/misra.sh
