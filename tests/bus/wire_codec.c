@@ -88,7 +88,7 @@ static int decode(const char *line)
     if (sscanf(line, "%x %u %39s", &id, &dlc, hex) != 3 || dlc > 8 || strlen(hex) != 2 * dlc)
         return -1;
     sw_frame f = { .id = (uint16_t)id, .dlc = (uint8_t)dlc };
-    for (unsigned i = 0; i < dlc; i++) {
+    for (unsigned i = 0; i < dlc && i < sizeof f.data; i++) {
         unsigned b;
         sscanf(hex + 2 * i, "%2x", &b);
         f.data[i] = (uint8_t)b;

@@ -79,7 +79,10 @@ static double now_s(void)
 static int write_json(const char *path, json_t *j)
 {
     char tmp[4200];
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    if ((size_t)snprintf(tmp, sizeof tmp, "%s.tmp", path) >= sizeof tmp) {
+        fprintf(stderr, "snake-nav: %s: path too long\n", path);
+        return -1;
+    }
     if (json_dump_file(j, tmp, JSON_INDENT(2) | JSON_REAL_PRECISION(9)) || rename(tmp, path)) {
         fprintf(stderr, "snake-nav: %s: %s\n", path, strerror(errno));
         remove(tmp);
