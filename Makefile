@@ -43,7 +43,7 @@ test: deps
 
 # The cmocka unit tests only (CI runs them once more under SANITIZE=address,undefined).
 test-unit: deps
-	@$(MAKE) --no-print-directory $(TESTS)
+	@$(MAKE) --no-print-directory all $(TESTS)
 	@scripts/run-tests.sh $(TESTS)
 
 bench: deps
