@@ -253,155 +253,172 @@ void sn_guide_advance(sn_guide *g, const double c[2])
     sn_guide_set_next(g, c);
 }
 
-unsigned sn_guide_step(sn_guide *g, const sn_guide_cfg *cfg, const sn_pose *p,
-                       const sn_gauss *gs, int n, double fr, double dt,
-                       double *heading_cmd, double *speed_cmd)
+/* Passing waypoints: how far along the path the target may go this step (path_end), held at
+ * the waypoint (or where it already is past it: it never moves back, a robot that was lined
+ * up has turned toward it since) while the robot is not lined up with it. */
+static double pass_limit(const sn_guide *g, const sn_guide_cfg *cfg, const sn_pose *p,
+                         unsigned *flags)
 {
-    unsigned flags = 0;
-    const double robot[2] = {p->x, p->y};
     double len = path_end(g, cfg);
     double leg_len = hypot(g->b[0] - g->a[0], g->b[1] - g->a[1]);
     if (g->has_c && !g->no_pass && len > leg_len && !lined_up(g, cfg, p)) {
-        /* not lined up with the waypoint: the target goes no further past it (it never
-         * moves back: a robot that was lined up has turned toward it since) */
         len = g->s > leg_len ? g->s : leg_len;
-        flags |= SN_G_PASS_HELD;
+        *flags |= SN_G_PASS_HELD;
     }
+    return len;
+}
+
+/* Lead: how far the nominal point may advance this step; the robot's lag slows and stops
+ * it.  A robot that has (nearly) stopped following is waited for; once waiting, the target
+ * resumes only at RESUME_FRAC (hysteresis: the body's gait sways d back and forth). */
+static double lead_advance(sn_guide *g, const sn_guide_cfg *cfg, const double robot[2],
+                           double dt, unsigned *flags)
+{
     double lead = cfg->v_max * cfg->lead_time;
     double d = hypot(g->target[0] - robot[0], g->target[1] - robot[1]);
-
-    /* how far the nominal point may advance: the robot's lag slows and stops it */
     double ds = cfg->v_max * dt;
     if (d > lead) {
         double k = 1.0 - (d - lead) / cfg->slack;
-        /* the robot has (nearly) stopped following: wait for it; once waiting, resume only
-         * at RESUME_FRAC (hysteresis: the body's gait sways d back and forth) */
         if (k < STOP_FRAC || (g->waiting && k < RESUME_FRAC)) {
             ds = 0.0;
-            flags |= SN_G_WAIT_LAG;
+            *flags |= SN_G_WAIT_LAG;
         } else {
             ds *= k;
-            flags |= SN_G_SLOWED;
+            *flags |= SN_G_SLOWED;
         }
     }
-    g->waiting = (flags & SN_G_WAIT_LAG) != 0;
+    g->waiting = (*flags & SN_G_WAIT_LAG) != 0;
+    return ds;
+}
 
-    /* missed approach (banner): decided on the last step's state, before the target moves */
-    if (cfg->approach_out > 0.0) {
-        /* judged from the point the waypoint is judged at (ref_back behind the steered one) */
-        const double at[2] = {robot[0] - cfg->ref_back * cos(p->heading),
-                              robot[1] - cfg->ref_back * sin(p->heading)};
-        double db = hypot(g->b[0] - at[0], g->b[1] - at[1]);
-        double e = sn_wrap(atan2(g->b[1] - at[1], g->b[0] - at[0]) - p->heading);
-        if (g->go_out) {
-            if (db > cfg->approach_out)
-                g->go_out = 0;
-        } else if ((g->flags & SN_G_AT_END) && db < cfg->approach_in && fabs(e) > cfg->approach_angle) {
-            double ahead[2] = {robot[0] + (cfg->approach_out + db) * cos(p->heading),
-                               robot[1] + (cfg->approach_out + db) * sin(p->heading)};
-            g->go_out = sn_ptem_segment_clear(gs, n, fr, robot, ahead, cfg->los_step);
-            if (g->go_out && g->has_c) {
-                /* passed an intermediate waypoint: the target comes back to it and waits
-                 * there (no more passing) until the robot has reached it */
-                g->no_pass = 1;
-                double l1 = hypot(g->b[0] - g->a[0], g->b[1] - g->a[1]);
-                if (g->s > l1)
-                    g->s = l1;
-                g->offset = 0.0;
-            }
+/* Missed approach (banner), decided on the last step's state before the target moves and
+ * judged from the point the waypoint is judged at (ref_back behind the steered one).
+ * Returns whether the robot goes (or keeps going) straight out; the target then waits. */
+static int missed_approach(sn_guide *g, const sn_guide_cfg *cfg, const sn_pose *p,
+                           const sn_gauss *gs, int n, double fr)
+{
+    const double robot[2] = {p->x, p->y};
+    const double at[2] = {robot[0] - cfg->ref_back * cos(p->heading),
+                          robot[1] - cfg->ref_back * sin(p->heading)};
+    double db = hypot(g->b[0] - at[0], g->b[1] - at[1]);
+    double e = sn_wrap(atan2(g->b[1] - at[1], g->b[0] - at[0]) - p->heading);
+    if (g->go_out) {
+        if (db > cfg->approach_out)
+            g->go_out = 0;
+    } else if ((g->flags & SN_G_AT_END) && db < cfg->approach_in && fabs(e) > cfg->approach_angle) {
+        double ahead[2] = {robot[0] + (cfg->approach_out + db) * cos(p->heading),
+                           robot[1] + (cfg->approach_out + db) * sin(p->heading)};
+        g->go_out = sn_ptem_segment_clear(gs, n, fr, robot, ahead, cfg->los_step);
+        if (g->go_out && g->has_c) {
+            /* passed an intermediate waypoint: the target comes back to it and waits
+             * there (no more passing) until the robot has reached it */
+            g->no_pass = 1;
+            double l1 = hypot(g->b[0] - g->a[0], g->b[1] - g->a[1]);
+            if (g->s > l1)
+                g->s = l1;
+            g->offset = 0.0;
         }
-        if (g->go_out)
-            ds = 0.0; /* the target waits where it is while the robot goes out */
     }
+    return g->go_out;
+}
 
-    double end[2];
-    int end_ok = sn_guide_end_point(cfg, gs, n, fr, g->b, robot, end) == 0;
-    if (!end_ok)
-        flags |= SN_G_END_BLOCKED;
+/* End of the last leg: the target stands at the (free) end point, when there is one. */
+static void hold_at_end(sn_guide *g, int end_ok, const double end[2], unsigned *flags)
+{
+    if (end_ok) {
+        g->target[0] = end[0];
+        g->target[1] = end[1];
+    }
+    g->offset = 0.0;
+    *flags |= SN_G_AT_END;
+}
 
-    /* the target's own point at the current progress (the map may have grown under it) */
-    double side = g->side, pt[2], off;
-    int moved = 0;
-    if (g->s >= len && !g->has_c) {
-        if (end_ok) {
-            g->target[0] = end[0];
-            g->target[1] = end[1];
-        }
-        g->offset = 0.0;
-        flags |= SN_G_AT_END;
-    } else {
-        /* the target stays where it is while that is free; when the map has grown over
-         * it, it moves to the nearest free offset (the only jump it makes) */
-        int cur_ok = 1;
-        if (!is_free(gs, n, fr, g->target[0], g->target[1])) {
-            double cur[2];
-            cur_ok = leg_point(g, cfg, gs, n, fr, g->s, &side, cur, &off) == 0;
-            if (!cur_ok) {
-                flags |= SN_G_BLOCKED;
-            } else {
-                g->target[0] = cur[0];
-                g->target[1] = cur[1];
-                g->offset = off;
-                g->side = off != 0.0 ? side : 0.0;
-            }
-        }
-        if (cur_ok && ds > 0.0) {
-            double try_ds = ds;
-            int los_blocked = 0;
-            for (int k = 0; k < ADVANCE_TRIES; k++, try_ds *= 0.5) {
-                double s_new = g->s + try_ds;
-                if (s_new >= len && !g->has_c) {
-                    /* the last leg's end: stop at the (free) end point */
-                    if (!end_ok)
-                        break;
-                    pt[0] = end[0];
-                    pt[1] = end[1];
-                    off = 0.0;
-                    s_new = len;
-                } else {
-                    if (s_new > len)
-                        s_new = len;
-                    double sd = g->side;
-                    if (leg_point(g, cfg, gs, n, fr, s_new, &sd, pt, &off) != 0) {
-                        flags |= SN_G_BLOCKED;
-                        break;
-                    }
-                    side = sd;
-                }
-                /* line of sight from the robot; a robot that has come within los_near
-                 * of a waiting target sees on from the target's place (else a robot that
-                 * has run up to or past it, hugging the area, waits there for ever) */
-                int seen = sn_ptem_segment_clear(gs, n, fr, robot, pt, cfg->los_step);
-                if (!seen && hypot(g->target[0] - robot[0], g->target[1] - robot[1]) < cfg->los_near)
-                    seen = sn_ptem_segment_clear(gs, n, fr, g->target, pt, cfg->los_step);
-                if (!seen) {
-                    los_blocked = 1;
-                    continue;
-                }
-                g->s = s_new;
-                g->target[0] = pt[0];
-                g->target[1] = pt[1];
-                g->offset = off;
-                g->side = off != 0.0 ? side : 0.0;
-                moved = 1;
+/* Bending: the target stays where it is while that is free; when the map has grown over
+ * it, it moves to the nearest free offset at its progress (the only jump it makes).
+ * Returns 0, or -1 (SN_G_BLOCKED) when no offset is free. */
+static int keep_free(sn_guide *g, const sn_guide_cfg *cfg, const sn_gauss *gs, int n,
+                     double fr, unsigned *flags)
+{
+    if (is_free(gs, n, fr, g->target[0], g->target[1]))
+        return 0;
+    double side = g->side, cur[2], off;
+    if (leg_point(g, cfg, gs, n, fr, g->s, &side, cur, &off) != 0) {
+        *flags |= SN_G_BLOCKED;
+        return -1;
+    }
+    g->target[0] = cur[0];
+    g->target[1] = cur[1];
+    g->offset = off;
+    g->side = off != 0.0 ? side : 0.0;
+    return 0;
+}
+
+/* Line of sight to pt from the robot; a robot that has come within los_near of a waiting
+ * target sees on from the target's place (else a robot that has run up to or past it,
+ * hugging the area, waits there for ever). */
+static int seen(const sn_guide *g, const sn_guide_cfg *cfg, const sn_gauss *gs, int n,
+                double fr, const double robot[2], const double pt[2])
+{
+    int ok = sn_ptem_segment_clear(gs, n, fr, robot, pt, cfg->los_step);
+    if (!ok && hypot(g->target[0] - robot[0], g->target[1] - robot[1]) < cfg->los_near)
+        ok = sn_ptem_segment_clear(gs, n, fr, g->target, pt, cfg->los_step);
+    return ok;
+}
+
+/* The advance: the target moves ds along the path (at most to len; on the last leg to the
+ * free end point), to a point it sees; halved up to ADVANCE_TRIES times, else it waits
+ * (SN_G_WAIT_LOS, or SN_G_BLOCKED when no offset is free). */
+static void advance(sn_guide *g, const sn_guide_cfg *cfg, const sn_gauss *gs, int n,
+                    double fr, const double robot[2], double len, double ds, int end_ok,
+                    const double end[2], unsigned *flags)
+{
+    double try_ds = ds, pt[2], off, side = g->side;
+    int los_blocked = 0;
+    for (int k = 0; k < ADVANCE_TRIES; k++, try_ds *= 0.5) {
+        double s_new = g->s + try_ds;
+        if (s_new >= len && !g->has_c) {
+            /* the last leg's end: stop at the (free) end point */
+            if (!end_ok)
+                break;
+            pt[0] = end[0];
+            pt[1] = end[1];
+            off = 0.0;
+            s_new = len;
+        } else {
+            if (s_new > len)
+                s_new = len;
+            double sd = g->side;
+            if (leg_point(g, cfg, gs, n, fr, s_new, &sd, pt, &off) != 0) {
+                *flags |= SN_G_BLOCKED;
                 break;
             }
-            if (!moved && los_blocked && !(flags & SN_G_BLOCKED))
-                flags |= SN_G_WAIT_LOS;
+            side = sd;
         }
-        if (g->s >= len)
-            flags |= SN_G_AT_END;
+        if (!seen(g, cfg, gs, n, fr, robot, pt)) {
+            los_blocked = 1;
+            continue;
+        }
+        g->s = s_new;
+        g->target[0] = pt[0];
+        g->target[1] = pt[1];
+        g->offset = off;
+        g->side = off != 0.0 ? side : 0.0;
+        return;
     }
-    if (g->offset != 0.0)
-        flags |= SN_G_BENT;
-    (void)moved;
+    if (los_blocked && !(*flags & SN_G_BLOCKED))
+        *flags |= SN_G_WAIT_LOS;
+}
 
-    /* commands: heading toward the target, speed by the distance to it */
-    d = hypot(g->target[0] - robot[0], g->target[1] - robot[1]);
+/* Heading command toward the target at distance d, continuous with the heading.  A target
+ * on the path within aim_hold is aimed at along the path's bearing there (atan2 of so
+ * short a vector points anywhere, even backward, as at the start); a bent one within
+ * aim_min keeps the last command; a missed approach goes straight out (SN_G_GO_OUT). */
+static void heading_command(sn_guide *g, const sn_guide_cfg *cfg, const sn_pose *p, double d,
+                            unsigned *flags)
+{
+    const double robot[2] = {p->x, p->y};
     if (d < cfg->aim_hold && g->offset == 0.0) {
-        /* the target on the path right at (or behind) the steered point, as at the start:
-         * atan2 of that short vector points anywhere, even backward; the path's bearing
-         * at the target is where the robot should go */
+        double leg_len = hypot(g->b[0] - g->a[0], g->b[1] - g->a[1]);
         const double *la = g->a, *lb = g->b;
         if (g->s > leg_len && g->has_c) {
             la = g->b;
@@ -419,22 +436,61 @@ unsigned sn_guide_step(sn_guide *g, const sn_guide_cfg *cfg, const sn_pose *p,
     }
     if (g->go_out) {
         g->heading_cmd = p->heading; /* straight out */
-        flags |= SN_G_GO_OUT;
+        *flags |= SN_G_GO_OUT;
     }
+}
+
+/* Speed command as a fraction of v_max: clamp(d / lead, v_min_frac, 1), times
+ * max(1 - |e| / turn_slow, v_turn_frac) with e the heading error (a snake turns by biasing
+ * its gait, and a fast, strongly biased gait stalls rather than turns). */
+static double speed_frac(const sn_guide *g, const sn_guide_cfg *cfg, const sn_pose *p, double d)
+{
+    double lead = cfg->v_max * cfg->lead_time;
     double frac = lead > 0 ? d / lead : 1.0;
     if (frac < cfg->v_min_frac)
         frac = cfg->v_min_frac;
     if (frac > 1.0)
         frac = 1.0;
-    /* slow down while the heading error is large: a snake turns by biasing its gait, and
-     * a fast, strongly biased gait stalls rather than turns */
     if (cfg->turn_slow > 0.0) {
         double e = fabs(g->heading_cmd - p->heading);
         double k = 1.0 - e / cfg->turn_slow;
         frac *= k > cfg->v_turn_frac ? k : cfg->v_turn_frac;
     }
+    return frac;
+}
+
+unsigned sn_guide_step(sn_guide *g, const sn_guide_cfg *cfg, const sn_pose *p,
+                       const sn_gauss *gs, int n, double fr, double dt,
+                       double *heading_cmd, double *speed_cmd)
+{
+    unsigned flags = 0;
+    const double robot[2] = {p->x, p->y};
+    double len = pass_limit(g, cfg, p, &flags);
+    double ds = lead_advance(g, cfg, robot, dt, &flags);
+    if (cfg->approach_out > 0.0 && missed_approach(g, cfg, p, gs, n, fr))
+        ds = 0.0; /* the target waits where it is while the robot goes out */
+
+    double end[2];
+    int end_ok = sn_guide_end_point(cfg, gs, n, fr, g->b, robot, end) == 0;
+    if (!end_ok)
+        flags |= SN_G_END_BLOCKED;
+
+    /* the target's own point at the current progress (the map may have grown under it) */
+    if (g->s >= len && !g->has_c) {
+        hold_at_end(g, end_ok, end, &flags);
+    } else {
+        if (keep_free(g, cfg, gs, n, fr, &flags) == 0 && ds > 0.0)
+            advance(g, cfg, gs, n, fr, robot, len, ds, end_ok, end, &flags);
+        if (g->s >= len)
+            flags |= SN_G_AT_END;
+    }
+    if (g->offset != 0.0)
+        flags |= SN_G_BENT;
+
+    double d = hypot(g->target[0] - robot[0], g->target[1] - robot[1]);
+    heading_command(g, cfg, p, d, &flags);
     *heading_cmd = g->heading_cmd;
-    *speed_cmd = cfg->v_max * frac;
+    *speed_cmd = cfg->v_max * speed_frac(g, cfg, p, d);
     g->flags = flags;
     return flags;
 }
