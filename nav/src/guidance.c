@@ -1,5 +1,5 @@
 /* guidance.c: the virtual target that leads the robot along the waypoints and around the
- * restricted areas of the PTEM (paper section IV.C; rules in snakenav/guidance.h). */
+ * restricted areas of the PTEM (paper section IV.C; rules in docs/nav.md, "Guidance rules"). */
 #include "snakenav/guidance.h"
 
 #include <math.h>

@@ -1,45 +1,9 @@
-/* snakenav/guidance.h: the virtual target (paper section IV.C).
+/* snakenav/guidance.h: the virtual target (paper section IV.C) and the commands toward it.
  *
- * The target moves along the current leg (from the previous waypoint, or the start, to the
- * next waypoint) ahead of the robot, and the robot is commanded toward it.
- *  - Lead: while the target is at most lead = v_max lead_time from the robot it advances at
- *    v_max; beyond that it slows linearly, to zero `slack` metres further, and stops (waits)
- *    once its speed would fall below 5 % of v_max (the robot lags: its dynamic limits), so
- *    the robot is never left behind; it moves on again when its speed would be 25 % of
- *    v_max (hysteresis: the gait sways the distance back and forth).
- *  - Bending: the target is the leg's nominal point shifted sideways (offsets on an
- *    offset_step grid up to offset_max) out of the restricted area A_r (eq. 11), keeping
- *    bend_extra from it on both sides.  The offset is continuous: within the free interval
- *    of offsets that holds the current one (when that one is closed, the nearest free one,
- *    on the side away from the centre of the Gaussian that restricts the point most first),
- *    the one nearest the leg.  So the target slides along an area's boundary rather than
- *    jumping across obstacles, and comes back to the leg once past.
- *  - Line of sight: the target advances only to points the robot sees in a straight line
- *    outside A_r (sampled every los_step), or, with the robot within los_near of it, that
- *    the target sees from its place; otherwise it waits for the robot.
- *  - Passing waypoints: at an intermediate waypoint the target does not stop; it runs on
- *    up to pass_lead along the next leg, so the robot follows the path through the
- *    waypoint instead of homing on a point (a snake, turning on a circle of some 0.3 m,
- *    would orbit it); until the robot has entered the proximity circle the target goes no
- *    further.  It goes past the waypoint only while the robot is lined up with it (the
- *    waypoint ahead with the heading line within pass_tol of it, or the robot within
- *    pass_near): a snake's heading lags its command by seconds, and a target running on
- *    while the robot still turns in from the side pulls it across the corner, outside the
- *    circle.
- *  - End of the last leg: the target stops at the waypoint, or, when the waypoint itself is in
- *    A_r, at the nearest free point of its proximity circle; if there is none, the leg's end
- *    is blocked (the decision rules fail the mission).
- *  - Missed approach: a snake turns on a circle of some 0.3 m; with the target standing at
- *    the waypoint it can orbit it for ever.  When the target is at the leg's end, the robot
- *    within approach_in of the waypoint and the waypoint more than approach_angle off its
- *    heading, the robot holds its heading (if that line is clear) until it is approach_out
- *    away, then turns back: it comes in again from far enough to line up.
- * Commands: heading toward the target (continuous; a target on the path within aim_hold is
- * aimed at along the path's bearing, atan2 of so short a vector being meaningless or
- * backward; a bent one within aim_min holds the command), speed v_max clamp(d / lead, v_min_frac, 1) max(1 - |e| / turn_slow,
- * v_turn_frac) <= v_max, e the heading error: a snake turns by biasing its gait, and a
- * fast gait with a strong bias stalls instead of turning, so it slows down in turns.
- */
+ *   v = v_max clamp(d / lead, v_min_frac, 1) max(1 - |e| / turn_slow, v_turn_frac)
+ *
+ * d: robot to target, m; lead = v_max lead_time; e = heading_cmd - heading, rad.  Offsets
+ * are + to the left of the leg.  The rules and their reasons: docs/nav.md, "Guidance rules". */
 #ifndef SNAKENAV_GUIDANCE_H
 #define SNAKENAV_GUIDANCE_H
 
@@ -126,8 +90,14 @@ void sn_guide_set_next(sn_guide *g, const double c[2]);
  * after c (NULL: none). */
 void sn_guide_advance(sn_guide *g, const double c_next[2]);
 
-/* One guidance step of dt seconds for the robot pose p and the map (n Gaussians, threshold
- * fr): moves the target, writes heading and speed commands, returns SN_G_* flags. */
+/* One step of dt s for the steered pose p and the map (n Gaussians, threshold fr); returns
+ * SN_G_* flags.  The target's progress grows by v_max dt, times 1 - (d - lead) / slack for
+ * d > lead (0 below 5 %, until back at 25 %), up to the waypoint, or pass_lead past an
+ * intermediate one while the robot is lined up with it (pass_tol, pass_near), and only to
+ * a point outside A_r (offset up to +-offset_max, bend_extra clear) in line of sight
+ * (los_step, los_near).  heading_cmd = p->heading + wrap(bearing to the target), rad: the
+ * path's bearing within aim_hold, held within aim_min, p->heading while a missed approach
+ * (approach_in, approach_angle, approach_out) goes straight out.  speed_cmd = v <= v_max. */
 unsigned sn_guide_step(sn_guide *g, const sn_guide_cfg *cfg, const sn_pose *p,
                        const sn_gauss *gs, int n, double fr, double dt,
                        double *heading_cmd, double *speed_cmd);
@@ -137,7 +107,7 @@ unsigned sn_guide_step(sn_guide *g, const sn_guide_cfg *cfg, const sn_pose *p,
 int sn_guide_end_point(const sn_guide_cfg *cfg, const sn_gauss *gs, int n, double fr,
                        const double b[2], const double from[2], double out[2]);
 
-/* Angle a - b wrapped to (-pi, pi]. */
+/* Angle a wrapped to (-pi, pi], rad. */
 double sn_wrap(double a);
 
 #ifdef __cplusplus
