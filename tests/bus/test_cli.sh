@@ -35,4 +35,11 @@ expect 2 "not a number" $BIN/snake-busload --rate fast
 expect 1 "OVER THE LIMIT" $BIN/snake-busload --rate 1000
 expect 2 "needs --heading" $BIN/snake-canframe nav --speed 0.1
 expect 2 "not a frame" sh -c "echo hello | $BIN/snake-canframe decode"
+# decode accepts exactly ID#HEX (1-3 hex digits, 11 bits; whole bytes, at most 8; nothing after)
+expect 0 "NAV_CMD heading=1.0000" $BIN/snake-canframe decode 010#8D10E803E803
+expect 0 "NAV_CMD heading=1.0000" sh -c "echo '(1.000) vcan0 010#8D10E803E803' | $BIN/snake-canframe decode"
+for bad in 0x10#8D10 +10#8D 010#8D1 010#8D10E803E803zz '010#8D10E803E803 x' \
+           010#001122334455667788 1234#00 800#00 '#00'; do
+  expect 2 "is not ID#HEX" $BIN/snake-canframe decode "$bad"
+done
 echo "ok: command lines"

@@ -46,23 +46,49 @@ static double num(const char *opt, const char *s, double lo, double hi)
 
 static const char *verdict[] = { "ok", "unknown-id", "length", "crc", "counter", "range" };
 
-static int decode_one(sw_rx *rx, uint8_t nj, const char *text, unsigned long *n)
+static int hexval(char c)
+{
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+}
+
+/* A classic frame in cansend/candump -L form, ID#HEX: the identifier 1 to 3 hex digits
+ * (11 bits, no sign, no 0x), then 0 to 8 bytes as pairs of hex digits, then the end of the
+ * text or of the line.  In a candump -L line the frame is the last field.  0, or -1. */
+static int parse_frame(const char *text, sw_frame *f)
 {
     const char *hash = strchr(text, '#');
     if (!hash) return -1;
     const char *id_start = hash;
     while (id_start > text && id_start[-1] != ' ') id_start--;
-    char *end;
-    unsigned long id = strtoul(id_start, &end, 16);
-    if (end != hash || id > 0x7FF) return -1;
-    sw_frame f = { .id = (uint16_t)id, .dlc = 0 };
+    unsigned long id = 0;
+    int digits = 0;
+    for (const char *p = id_start; p < hash; p++, digits++) {
+        int v = hexval(*p);
+        if (v < 0 || digits == 3) return -1;
+        id = id * 16 + (unsigned long)v;
+    }
+    if (digits == 0 || id > 0x7FF) return -1;
+    memset(f, 0, sizeof *f);
+    f->id = (uint16_t)id;
     const char *h = hash + 1;
-    while (h[0] && h[1] && h[0] != ' ' && h[0] != '\n' && f.dlc < 8) {
-        char b[3] = { h[0], h[1], 0 };
-        f.data[f.dlc++] = (uint8_t)strtoul(b, &end, 16);
-        if (*end) return -1;
+    while (hexval(h[0]) >= 0) {
+        int hi = hexval(h[0]), lo = hexval(h[1]);
+        if (lo < 0 || f->dlc == 8) return -1; /* an odd nibble, or more than 8 bytes */
+        f->data[f->dlc++] = (uint8_t)(hi * 16 + lo);
         h += 2;
     }
+    while (*h == '\n' || *h == '\r') h++;
+    return *h ? -1 : 0; /* nothing may follow the data */
+}
+
+static int decode_one(sw_rx *rx, uint8_t nj, const char *text, unsigned long *n)
+{
+    sw_frame f;
+    if (parse_frame(text, &f)) return -1;
+    unsigned long id = f.id;
     sw_msg m;
     sw_result r = sw_rx_accept(rx, &f, nj, &m);
     n[r]++;
