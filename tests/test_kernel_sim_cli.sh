@@ -32,6 +32,7 @@ printf '%s\n0,0,0,0,0,0\n0.2,0,0,0,0,0\n0.1,0,0,0,0,0\n' "$H" > "$T/order.csv"
 printf '%s\n' "$H" > "$T/norows.csv"
 : > "$T/empty.csv"
 printf '%s\n0,0,0,0,0,0\n1,0,0,0,0,0\n' "$H" > "$T/good.csv"
+printf '%s\n0,0,0,0,0,0\n4.6e15,0,0,0,0,0\n' "$H" > "$T/far.csv"
 
 expect_refusal "missing file" "$T/nope.csv: cannot open" --open-loop "$T/nope.csv"
 expect_refusal "malformed number" "malformed.csv:3: column 2 (tau1): 'abc' is not a finite number" --open-loop "$T/malformed.csv"
@@ -42,6 +43,7 @@ expect_refusal "wrong column name" "names.csv:1: header column 4 is 'tau4', expe
 expect_refusal "time going back" "order.csv:4: t = 0.1 does not increase" --open-loop "$T/order.csv"
 expect_refusal "no data rows" "norows.csv:1: no data rows" --open-loop "$T/norows.csv"
 expect_refusal "empty file" "empty.csv:1: empty file" --open-loop "$T/empty.csv"
+expect_refusal "last t too far" "far.csv: the torques' last t = 4.6e+15 s is beyond the 1e6 s" --open-loop "$T/far.csv"
 expect_refusal "N too small" "--links: '1' is not a whole number" --open-loop "$T/good.csv" --links 1
 expect_refusal "N too large" "--links: '5000' is not a whole number" --open-loop "$T/good.csv" --links 5000
 expect_refusal "N vs file" "good.csv:1: header has 5 torque columns, --links 4 needs 3" --open-loop "$T/good.csv" --links 4

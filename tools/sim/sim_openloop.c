@@ -195,9 +195,11 @@ static int run_open_loop(const sim_options *o)
     double duration = o->duration;
     if (duration <= 0.0) {
         duration = tt.t[tt.rows - 1];
-        if (!(duration > 0.0)) {
-            fprintf(stderr, "snake-sim: %s: the torques span no time (last t = 0): give "
-                            "--duration\n", in);
+        if (!(duration > 0.0) || !(duration <= 1e6)) {
+            fprintf(stderr, duration > 0.0 ? "snake-sim: %s: the torques' last t = %g s is beyond "
+                                             "the 1e6 s a run may last: give --duration\n"
+                                           : "snake-sim: %s: the torques span no time (last t = %g): "
+                                             "give --duration\n", in, duration);
             free(tt.t);
             free(tt.tau);
             sk_model_free(m);
