@@ -132,6 +132,37 @@ void sk_link_centres(const sk_model *m, const sk_data *d, double *xy, double *vx
 /* Human-readable text of a warning: "non-finite state at step 123, link 4". */
 const char *sk_warning_str(const sk_warning *w, char *buf, size_t len);
 
+
+/* ---- Inverse dynamics, mass matrix, Jacobians (kernel/src/inverse.c) ----
+ * All O(N) per call except where noted, no allocation; q, qd, qdd are (N+2), in the
+ * coordinates above; gf are generalized forces (N+2) dual to q:
+ *   gf = M(q) qdd + b(q, qd) - Q_ext(wext),
+ * gf[0], gf[1] the force on the tail tip P1 (N), gf[2 + i] the moment conjugate to
+ * theta_{i+1} (N m).  A chain driven by joint torques tau alone has
+ *   gf = [0, 0, tau_1, tau_2 - tau_1, ..., -tau_{N-1}]. */
+
+/* Recursive Newton-Euler: gf for q, qd (NULL: zero), qdd and total external link
+ * wrenches wext (3N, as fext, friction included by the caller; NULL: none). */
+void sk_rnea(const sk_model *m, sk_workspace *ws, const double *q, const double *qd,
+             const double *qdd, const double *wext, double *gf);
+/* Splits gf into joint torques tau (N-1; tau_i = minus the moment the joint transmits
+ * to the links ahead of it) and the wrench base = [f_x, f_y, n_z] the tail tip would
+ * need from outside (zero when gf is due to joint torques alone).  Either may be NULL. */
+void sk_gf_to_torques(const sk_model *m, const double *gf, double *tau, double base[3]);
+/* Inverse of sk_forward: the torques tau (N-1) and base wrench (3) that give qdd at
+ * d->q, d->qd with d->fext and the model's friction (evaluated into d->ffric).
+ * sk_inverse(m, d, qdd_of_sk_forward, tau, base) returns d->tau and base = 0. */
+void sk_inverse(const sk_model *m, sk_data *d, const double *qdd, double *tau,
+                double base[3]);
+/* Joint-space mass matrix M(q), (N+2) x (N+2) row-major, symmetric positive definite:
+ * kinetic energy = qd^T M qd / 2.  N+2 RNEA passes with unit accelerations: O(N^2). */
+void sk_mass_matrix(const sk_model *m, sk_workspace *ws, const double *q, double *M);
+/* Jacobian of link idx's (0-based) centre pose [x, y, theta] w.r.t. q: 3 x (N+2)
+ * row-major, so [vx, vy, omega] of sk_link_pose = jac qd.  Nothing written on bad idx. */
+void sk_link_jacobian(const sk_model *m, const double *q, int idx, double *jac);
+/* All of them stacked: 3N x (N+2) row-major (rows 3i..3i+2 are link i's). O(N^2). */
+void sk_link_jacobians(const sk_model *m, const double *q, double *jac);
+
 #ifdef __cplusplus
 }
 #endif
