@@ -1,0 +1,30 @@
+/* _glue.h: C helpers of the Python package (see _glue.c). */
+#ifndef SNKPY_GLUE_H
+#define SNKPY_GLUE_H
+
+#include "snake/kernel.h"
+#include "snakectl/controller.h"
+
+/* Steps count robots that share model m.  Robot r, when active is NULL or active[r]
+ * is not 0, gets joint torques tau[r*(N-1)..] (tau NULL: keeps d[r]->tau), then
+ * substeps steps of h with integrator integ (stopping at the first warning).  For every
+ * robot, q, qd (count x (N+2)), comd (count x 2, centre-of-mass velocity) and status
+ * (count, sk_status) receive the state; each may be NULL.  Returns the number of
+ * robots with a warning. */
+int snkpy_batch_step(const sk_model *m, sk_data *const *d, int count, const double *tau,
+                     const unsigned char *active, int substeps, double h, int integ, double *q,
+                     double *qd, double *comd, int *status);
+
+/* The controller's input from the plant's truth, as snake-run's direct link makes it:
+ * phi_i = theta_i - theta_{i+1}, IMU yaw (wrapped) and rate of link imu_link (1-based),
+ * centre-of-mass velocity, the commands; every input fresh. */
+void snkpy_sense(const sk_model *m, const sk_data *d, int imu_link, double heading_cmd,
+                 double speed_cmd, int start, sc_input *in);
+
+/* One control period in closed loop: sense, sc_step, apply out->tau, substeps kernel
+ * steps.  Returns the sk_status after the steps. */
+int snkpy_closed_loop(const sk_model *m, sk_data *d, sc_ctrl *c, int imu_link,
+                      double heading_cmd, double speed_cmd, int start, int substeps, double h,
+                      int integ, sc_output *out);
+
+#endif
