@@ -119,6 +119,9 @@ void snkpy_sense(const sk_model *m, const sk_data *d, int imu_link, double headi
 int snkpy_closed_loop(const sk_model *m, sk_data *d, sc_ctrl *c, int imu_link,
                       double heading_cmd, double speed_cmd, int start, int substeps, double h,
                       int integ, sc_output *out);
+void snkpy_track_observe(const sk_model *m, sk_data *const *d, int count, const double *cmd,
+                         const double *lo, const double *hi, double big, float *obs,
+                         double *err, double *vpar, double *vperp);
 const char *snkpy_repo_root(void);
 """
 

@@ -87,3 +87,53 @@ int snkpy_closed_loop(const sk_model *m, sk_data *d, sc_ctrl *c, int imu_link,
         st = sk_step(m, d, h, (sk_integrator)integ);
     return (int)st;
 }
+
+/* atan2 form of the wrap: exact for any finite angle's sine and cosine */
+static double wrap_atan2(double a) { return atan2(sin(a), cos(a)); }
+
+static double clampd(double v, double lo, double hi, double big)
+{
+    if (v != v)
+        v = 0.0;
+    else if (v > big)
+        v = big;
+    else if (v < -big)
+        v = -big;
+    return v < lo ? lo : (v > hi ? hi : v);
+}
+
+void snkpy_track_observe(const sk_model *m, sk_data *const *d, int count, const double *cmd,
+                         const double *lo, const double *hi, double big, float *obs,
+                         double *err, double *vpar, double *vperp)
+{
+    const int n = m->n, nj = n - 1, no = 2 * nj + 6;
+    for (int r = 0; r < count; r++) {
+        const sk_data *dr = d[r];
+        const double *th = dr->q + 2, *thd = dr->qd + 2;
+        float *o = obs + (size_t)r * (size_t)no;
+        double sum = 0.0, sumd = 0.0;
+        for (int i = 0; i < n; i++) {
+            sum += th[i];
+            sumd += thd[i];
+        }
+        for (int j = 0; j < nj; j++) {
+            o[j] = (float)clampd(wrap_atan2(th[j] - th[j + 1]), lo[j], hi[j], big);
+            o[nj + j] = (float)clampd(thd[j] - thd[j + 1], lo[nj + j], hi[nj + j], big);
+        }
+        const double hc = cmd[2 * r], vc = cmd[2 * r + 1];
+        const double e = wrap_atan2(hc - sum / n);
+        double com[2], v[2];
+        sk_com(m, dr, com, v);
+        const double c = cos(hc), s = sin(hc);
+        const double vp = v[0] * c + v[1] * s, vq = -v[0] * s + v[1] * c;
+        const double rest[6] = {sin(e), cos(e), vp, vq, sumd / n, vc};
+        for (int k = 0; k < 6; k++)
+            o[2 * nj + k] = (float)clampd(rest[k], lo[2 * nj + k], hi[2 * nj + k], big);
+        if (err)
+            err[r] = e;
+        if (vpar)
+            vpar[r] = vp;
+        if (vperp)
+            vperp[r] = vq;
+    }
+}

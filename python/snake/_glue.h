@@ -27,4 +27,15 @@ int snkpy_closed_loop(const sk_model *m, sk_data *d, sc_ctrl *c, int imu_link,
                       double heading_cmd, double speed_cmd, int start, int substeps, double h,
                       int integ, sc_output *out);
 
+
+/* The tracking environment's observation of count robots (python/snake/envs.py):
+ * row r of obs (2(N-1) + 6 floats) = [phi (wrapped to [-pi, pi]), phi rates, sin e,
+ * cos e, v_par, v_perp, mean link rate, v_d] for commands cmd[2r] (heading, rad) and
+ * cmd[2r+1] (speed, m/s), e = wrap(heading - mean link angle), v_par/v_perp the
+ * centre-of-mass velocity along/across the heading; NaN becomes 0, beyond +-big becomes
+ * +-big, then each entry is clipped to [lo, hi].  err, vpar, vperp (count, may be NULL)
+ * get e, v_par, v_perp unclipped. */
+void snkpy_track_observe(const sk_model *m, sk_data *const *d, int count, const double *cmd,
+                         const double *lo, const double *hi, double big, float *obs,
+                         double *err, double *vpar, double *vperp);
 #endif

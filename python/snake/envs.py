@@ -70,14 +70,13 @@ class _Batch:
                              f"kernel steps of {self.h} s")
         self.period = self.substeps * self.h
         self.tau_max = float(tau_max)
-        self.q = np.zeros((count, self.nq))
-        self.qd = np.zeros((count, self.nq))
-        self.comd = np.zeros((count, 2))
         self.status = np.zeros(count, dtype=np.intc)
+        self._status_p = ffi.from_buffer("int[]", self.status)
+        self.err, self.vpar, self.vperp = np.zeros(count), np.zeros(count), np.zeros(count)
         self.tau = np.zeros((count, self.nj))
         self.active = np.ones(count, dtype=np.uint8)
         self.cmd = np.zeros((count, 2))  # heading_cmd, speed_cmd
-        self.lo = self.hi = None  # observation bounds (float64), set by the env
+        self.lo = self.hi = self.obs = None  # observation bounds and buffer: set_bounds
         self.t = np.zeros(count)
 
     def step(self, action, active=None):
@@ -85,10 +84,8 @@ class _Batch:
         act = ffi.NULL if active is None else ffi.from_buffer("unsigned char[]", active)
         lib.snkpy_batch_step(self.model._m, self.ptrs, self.count,
                              ffi.from_buffer("double[]", self.tau), act, self.substeps,
-                             self.h, self.integ, ffi.from_buffer("double[]", self.q),
-                             ffi.from_buffer("double[]", self.qd),
-                             ffi.from_buffer("double[]", self.comd),
-                             ffi.from_buffer("int[]", self.status))
+                             self.h, self.integ, ffi.NULL, ffi.NULL, ffi.NULL,
+                             self._status_p)
 
     def reset_row(self, r, rng, heading_range, speed_range, init_noise, options):
         d = self.data[r]
@@ -104,27 +101,26 @@ class _Batch:
         if vc is not None and not speed_range[0] <= float(vc) <= speed_range[1]:
             raise ValueError(f"options speed_cmd = {vc}: outside speed_range {speed_range}")
         self.cmd[r, 1] = rng.uniform(*speed_range) if vc is None else float(vc)
-        self.q[r] = d.q
-        self.qd[r] = d.qd
-        self.comd[r] = 0.0
         self.status[r] = 0
         self.t[r] = 0.0
 
-    def observe(self, rows=slice(None)):
-        q, qd, comd, cmd = self.q[rows], self.qd[rows], self.comd[rows], self.cmd[rows]
-        th, thd = q[:, 2:], qd[:, 2:]
-        phi = np.angle(np.exp(1j * (th[:, :-1] - th[:, 1:])))  # wrapped to (-pi, pi]
-        phid = thd[:, :-1] - thd[:, 1:]
-        err = np.angle(np.exp(1j * (cmd[:, 0] - th.mean(axis=1))))
-        c, s = np.cos(cmd[:, 0]), np.sin(cmd[:, 0])
-        vpar = comd[:, 0] * c + comd[:, 1] * s
-        vperp = -comd[:, 0] * s + comd[:, 1] * c
-        obs = np.concatenate([phi, phid, np.sin(err)[:, None], np.cos(err)[:, None],
-                              vpar[:, None], vperp[:, None], thd.mean(axis=1)[:, None],
-                              cmd[:, 1:2]], axis=1)
-        obs = np.nan_to_num(obs, nan=0.0, posinf=RATE_BOUND, neginf=-RATE_BOUND)
-        np.clip(obs, self.lo, self.hi, out=obs)
-        return obs.astype(np.float32), err, vpar, vperp
+    def set_bounds(self, space):
+        self.lo = np.ascontiguousarray(space.low, dtype=np.float64)
+        self.hi = np.ascontiguousarray(space.high, dtype=np.float64)
+        self.obs = np.zeros((self.count, space.shape[0]), dtype=np.float32)
+        self._obs_args = (ffi.from_buffer("double[]", self.cmd),
+                          ffi.from_buffer("double[]", self.lo),
+                          ffi.from_buffer("double[]", self.hi), RATE_BOUND,
+                          ffi.from_buffer("float[]", self.obs),
+                          ffi.from_buffer("double[]", self.err),
+                          ffi.from_buffer("double[]", self.vpar),
+                          ffi.from_buffer("double[]", self.vperp))
+
+    def observe(self):
+        """Observations (a new array), heading errors, v_par, v_perp of every robot
+        (snkpy_track_observe)."""
+        lib.snkpy_track_observe(self.model._m, self.ptrs, self.count, *self._obs_args)
+        return self.obs.copy(), self.err.copy(), self.vpar.copy(), self.vperp.copy()
 
     def com(self, r):
         return self.data[r].com()[0]
@@ -182,8 +178,7 @@ class SnakeTrackingEnv(gym.Env):
         self.p = _Params(**kwargs)
         self.batch = _Batch(1, self.p.n_links, **self.p.kw)
         self.observation_space, self.action_space = self.p.spaces()
-        self.batch.lo = self.observation_space.low.astype(np.float64)
-        self.batch.hi = self.observation_space.high.astype(np.float64)
+        self.batch.set_bounds(self.observation_space)
         self.max_steps = int(round(self.p.episode_seconds / self.batch.period))
         self._steps = 0
         self._started = False
@@ -252,8 +247,7 @@ class SnakeTrackingVectorEnv(gym.vector.VectorEnv):
         self.p = _Params(**kwargs)
         self.batch = _Batch(self.num_envs, self.p.n_links, **self.p.kw)
         self.single_observation_space, self.single_action_space = self.p.spaces()
-        self.batch.lo = self.single_observation_space.low.astype(np.float64)
-        self.batch.hi = self.single_observation_space.high.astype(np.float64)
+        self.batch.set_bounds(self.single_observation_space)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.max_steps = int(round(self.p.episode_seconds / self.batch.period))

@@ -123,3 +123,24 @@ def test_bad_arguments():
     v.reset(seed=0)
     with pytest.raises(ValueError, match="actions"):
         v.step(np.zeros((3, 5)))
+
+
+def test_observation_is_what_the_docstring_says():
+    """The C observation against numpy on the robot's state."""
+    env = SnakeTrackingEnv()
+    env.reset(seed=3)
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        obs, r, term, trunc, info = env.step(rng.uniform(-1, 1, 5).astype(np.float32))
+    d = env.data
+    th, thd = d.q[2:], d.qd[2:]
+    hc, vc = info["heading_cmd"], info["speed_cmd"]
+    e = np.angle(np.exp(1j * (hc - th.mean())))
+    _, v = d.com()
+    vpar = v @ [np.cos(hc), np.sin(hc)]
+    vperp = v @ [-np.sin(hc), np.cos(hc)]
+    want = np.concatenate([np.angle(np.exp(1j * (th[:-1] - th[1:]))), thd[:-1] - thd[1:],
+                           [np.sin(e), np.cos(e), vpar, vperp, thd.mean(), vc]])
+    np.testing.assert_allclose(obs, want.astype(np.float32), rtol=1e-6, atol=1e-6)
+    track = np.hypot(vpar - vc, vperp) / 0.1
+    assert r < -track + 1e-9 and r > -track - env.p.ctrl_cost - 1e-9  # ctrl cost <= 0.01
