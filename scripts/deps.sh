@@ -15,6 +15,7 @@ PACKAGES=(
   gnuplot-nox                         # plots (pngcairo terminal)
   ffmpeg                              # MP4 from rendered frames
   can-utils python3-can python3-venv  # tools on the CAN bus; venv for cantools
+  python3-dev                         # Python.h for the Python package's C extension (python/)
   gcc-arm-none-eabi libnewlib-arm-none-eabi   # firmware build for Cortex-M4F
   qemu-system-x86 busybox-static cpio iproute2 xz-utils # the vcan VM
   libmujoco-dev                       # side-by-side benchmark
