@@ -37,15 +37,16 @@ def find_program(name="snake-run"):
                             f"with `make` in {REPO_ROOT} or set SNAKE_BIN")
 
 
-def read_log(path, frame=None):
-    """log.csv as a dict of column name -> float64 array, or a pandas DataFrame when
-    ``frame`` is True (or None and pandas is installed)."""
+def read_log(path, frame=False):
+    """log.csv as a dict of column name -> float64 array (``frame=False``), a pandas
+    DataFrame (``frame=True``, needs pandas), or a DataFrame when pandas is installed
+    and the dict otherwise (``frame=None``)."""
     with open(path, newline="") as f:
         header = next(csv.reader(f))
     data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
     if data.shape[1] != len(header):
         raise ValueError(f"{path}: {data.shape[1]} values per row, header has {len(header)}")
-    if frame is None or frame:
+    if frame is None or frame is True:
         try:
             import pandas as pd
         except ImportError:
@@ -68,7 +69,7 @@ class Run:
     columns: list = field(default_factory=list)
 
 
-def run_scenario(scenario, *, duration=None, out_dir=None, frame=None, program=None,
+def run_scenario(scenario, *, duration=None, out_dir=None, frame=False, program=None,
                  timeout=None):
     """Run a scenario with snake-run and return a :class:`Run`.
 

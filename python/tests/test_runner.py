@@ -13,7 +13,7 @@ def heading_run(tmp_path_factory):
     repo = snake.runner.REPO_ROOT
     out = tmp_path_factory.mktemp("run")
     return snake.run_scenario(os.path.join(repo, "scenarios", "tuned_heading_45.json"),
-                              duration=4.0, out_dir=out, frame=False)
+                              duration=4.0, out_dir=out)
 
 
 def test_summary_and_log(heading_run):
@@ -39,7 +39,7 @@ def test_scenario_as_dict_and_frame():
     pd = pytest.importorskip("pandas")
     scn = {"preset": "tuned", "timing": {"duration": 1.0},
            "commands": {"heading_deg": 0, "speed": 0.14}}
-    r = snake.run_scenario(scn)
+    r = snake.run_scenario(scn, frame=True)
     assert isinstance(r.log, pd.DataFrame) and r.out_dir is None
     assert r.summary["settings"]["commands"]["schedule"][0]["speed"] == pytest.approx(0.14)
     assert r.summary["metrics"]["speed"]["cmd"] == pytest.approx(0.14)
