@@ -1,5 +1,6 @@
-"""cffi (API mode) builder of ``snake._csnake``: the repository's kernel (kernel/src) and
-controller (firmware_ctrl/src) sources compiled into one extension module, with the
+"""cffi (API mode) builder of ``snake._csnake``: the repository's kernel (kernel/src),
+controller (firmware_ctrl/src) and wire codec (wire/src) sources compiled into one
+extension module, with the
 package's C helpers (_glue.c).  The sources are taken from the repository this package
 sits in (the folder above python/), never from a copy."""
 import glob
@@ -134,8 +135,11 @@ def _rel(paths):
     return [os.path.relpath(p, SETUP_DIR).replace(os.sep, "/") for p in paths]
 
 
+# The controller library as the Makefile builds it: its sources and the wire codec its
+# bus port (sc_port) speaks.
 SOURCES = _rel(sorted(glob.glob(os.path.join(ROOT, "kernel", "src", "*.c")))
                + sorted(glob.glob(os.path.join(ROOT, "firmware_ctrl", "src", "*.c")))
+               + sorted(glob.glob(os.path.join(ROOT, "wire", "src", "*.c")))
                + [os.path.join(HERE, "_glue.c")])
 
 ffibuilder = FFI()
@@ -146,7 +150,8 @@ ffibuilder.set_source(
     "const char *snkpy_repo_root(void) { return SNKPY_REPO_ROOT; }\n",
     sources=SOURCES,
     include_dirs=[os.path.join(ROOT, "kernel", "include"),
-                  os.path.join(ROOT, "firmware_ctrl", "include"), HERE],
+                  os.path.join(ROOT, "firmware_ctrl", "include"),
+                  os.path.join(ROOT, "wire", "include"), HERE],
     define_macros=[("SNKPY_REPO_ROOT", '"%s"' % ROOT.replace("\\", "\\\\").replace('"', '\\"')),
                    ("_POSIX_C_SOURCE", "200809L")],
     # As the Makefile builds the kernel: no -ffast-math (bit-identical runs), no errno
@@ -158,6 +163,7 @@ ffibuilder.set_source(
                         + glob.glob(os.path.join(ROOT, "kernel", "src", "*.h"))
                         + glob.glob(os.path.join(ROOT, "firmware_ctrl", "include", "snakectl",
                                                  "*.h"))
+                        + glob.glob(os.path.join(ROOT, "wire", "include", "snakewire", "*.h"))
                         + [os.path.join(HERE, "_glue.h")])),
 )
 
