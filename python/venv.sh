@@ -14,7 +14,7 @@ if [ ! -x "$venv/bin/python" ]; then
 fi
 # What the package is built from: its own files and the kernel's and controller's.
 stamp=$( (find python/snake python/setup.py python/pyproject.toml kernel/src kernel/include \
-           firmware_ctrl/src firmware_ctrl/include wire/src wire/include -type f \( -name '*.c' -o -name '*.h' \
+           firmware_ctrl/src firmware_ctrl/include wire/src wire/include plant/src plant/include -type f \( -name '*.c' -o -name '*.h' \
            -o -name '*.py' -o -name '*.toml' \) | LC_ALL=C sort | xargs cat; echo "$*") | sha1sum | cut -c1-40)
 if [ "$(cat "$venv/.snake-stamp" 2>/dev/null)" != "$stamp" ]; then
   if ! "$venv/bin/pip" install -q --disable-pip-version-check setuptools wheel cffi numpy "$@" >>"$log" 2>&1; then

@@ -1,6 +1,6 @@
 """cffi (API mode) builder of ``snake._csnake``: the repository's kernel (kernel/src),
-controller (firmware_ctrl/src) and wire codec (wire/src) sources compiled into one
-extension module, with the
+controller (firmware_ctrl/src), wire codec (wire/src) and range sensor
+(plant/src/range_sensor.c) sources compiled into one extension module, with the
 package's C helpers (_glue.c).  The sources are taken from the repository this package
 sits in (the folder above python/), never from a copy."""
 import glob
@@ -111,6 +111,22 @@ sc_status sc_init(sc_ctrl *c, const sc_config *cfg);
 void sc_reset(sc_ctrl *c);
 void sc_step(sc_ctrl *c, const sc_input *in, sc_output *out);
 
+/* ---- snakeplant/range_sensor.h ---- */
+typedef struct { double x, y, r; } sp_circle;
+typedef struct {
+    double fov; double resolution; double range_max; double noise_sd; uint64_t seed;
+    double mount;
+    ...;
+} sp_range_cfg;
+typedef struct { int n_beams; double angle_min; ...; } sp_range_sensor;
+void sp_range_cfg_default(sp_range_cfg *cfg);
+int sp_range_init(sp_range_sensor *s, const sp_range_cfg *cfg, char *err, size_t errlen);
+void sp_range_reset(sp_range_sensor *s);
+int sp_range_scan(sp_range_sensor *s, const sk_model *m, const sk_data *d,
+                  const sp_circle *obs, int n_obs, double pose[3], double *ranges);
+double sp_body_clearance(const sk_model *m, const sk_data *d, const sp_circle *obs, int n_obs,
+                         int *link, int *obstacle);
+
 /* ---- _glue.h ---- */
 int snkpy_batch_step(const sk_model *m, sk_data *const *d, int count, const double *tau,
                      const unsigned char *active, int substeps, double h, int integ, double *q,
@@ -123,6 +139,10 @@ int snkpy_closed_loop(const sk_model *m, sk_data *d, sc_ctrl *c, int imu_link,
 void snkpy_track_observe(const sk_model *m, sk_data *const *d, int count, const double *cmd,
                          const double *lo, const double *hi, double big, float *obs,
                          double *err, double *vpar, double *vperp);
+int snkpy_nav_step(const sk_model *m, sk_data *d, sc_ctrl *c, int imu_link,
+                   double heading_cmd, double speed_cmd, int start, int periods, int substeps,
+                   double h, int integ, const sp_circle *obs, int n_obs, double *min_clear,
+                   sp_range_sensor *sensor, double *ranges, sc_output *out);
 const char *snkpy_repo_root(void);
 """
 
@@ -140,6 +160,7 @@ def _rel(paths):
 SOURCES = _rel(sorted(glob.glob(os.path.join(ROOT, "kernel", "src", "*.c")))
                + sorted(glob.glob(os.path.join(ROOT, "firmware_ctrl", "src", "*.c")))
                + sorted(glob.glob(os.path.join(ROOT, "wire", "src", "*.c")))
+               + [os.path.join(ROOT, "plant", "src", "range_sensor.c")]
                + [os.path.join(HERE, "_glue.c")])
 
 ffibuilder = FFI()
@@ -151,7 +172,8 @@ ffibuilder.set_source(
     sources=SOURCES,
     include_dirs=[os.path.join(ROOT, "kernel", "include"),
                   os.path.join(ROOT, "firmware_ctrl", "include"),
-                  os.path.join(ROOT, "wire", "include"), HERE],
+                  os.path.join(ROOT, "wire", "include"),
+                  os.path.join(ROOT, "plant", "include"), HERE],
     define_macros=[("SNKPY_REPO_ROOT", '"%s"' % ROOT.replace("\\", "\\\\").replace('"', '\\"')),
                    ("_POSIX_C_SOURCE", "200809L")],
     # As the Makefile builds the kernel: no -ffast-math (bit-identical runs), no errno
@@ -164,6 +186,7 @@ ffibuilder.set_source(
                         + glob.glob(os.path.join(ROOT, "firmware_ctrl", "include", "snakectl",
                                                  "*.h"))
                         + glob.glob(os.path.join(ROOT, "wire", "include", "snakewire", "*.h"))
+                        + glob.glob(os.path.join(ROOT, "plant", "include", "snakeplant", "*.h"))
                         + [os.path.join(HERE, "_glue.h")])),
 )
 

@@ -9,6 +9,7 @@
 #include "snake/kernel.h"
 #include "snakectl/controller.h"
 #include "_glue.h"
+#include "snakeplant/range_sensor.h"
 
 int snkpy_batch_step(const sk_model *m, sk_data *const *d, int count, const double *tau,
                      const unsigned char *active, int substeps, double h, int integ, double *q,
@@ -136,4 +137,27 @@ void snkpy_track_observe(const sk_model *m, sk_data *const *d, int count, const 
         if (vperp)
             vperp[r] = vq;
     }
+}
+
+int snkpy_nav_step(const sk_model *m, sk_data *d, sc_ctrl *c, int imu_link,
+                   double heading_cmd, double speed_cmd, int start, int periods, int substeps,
+                   double h, int integ, const sp_circle *obs, int n_obs, double *min_clear,
+                   sp_range_sensor *sensor, double *ranges, sc_output *out)
+{
+    int st = (int)d->warn.code;
+    double clear = INFINITY;
+    for (int k = 0; k < periods && st == SK_OK; k++) {
+        st = snkpy_closed_loop(m, d, c, imu_link, heading_cmd, speed_cmd, start && k == 0,
+                               substeps, h, integ, out);
+        if (n_obs > 0) {
+            const double cl = sp_body_clearance(m, d, obs, n_obs, NULL, NULL);
+            if (cl < clear)
+                clear = cl;
+        }
+    }
+    if (min_clear)
+        *min_clear = clear;
+    if (sensor && ranges && st == SK_OK)
+        sp_range_scan(sensor, m, d, obs, n_obs, NULL, ranges);
+    return st;
 }

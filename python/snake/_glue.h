@@ -4,6 +4,7 @@
 
 #include "snake/kernel.h"
 #include "snakectl/controller.h"
+#include "snakeplant/range_sensor.h"
 
 /* Steps count robots that share model m.  Robot r, when active is NULL or active[r]
  * is not 0, gets joint torques tau[r*(N-1)..] (tau NULL: keeps d[r]->tau), then
@@ -38,4 +39,14 @@ int snkpy_closed_loop(const sk_model *m, sk_data *d, sc_ctrl *c, int imu_link,
 void snkpy_track_observe(const sk_model *m, sk_data *const *d, int count, const double *cmd,
                          const double *lo, const double *hi, double big, float *obs,
                          double *err, double *vpar, double *vperp);
+/* The navigation environment's step: periods closed-loop control periods (as
+ * snkpy_closed_loop, start only in the first) with the commands held, the smallest
+ * body-obstacle clearance after any of them into *min_clear (INFINITY without
+ * obstacles), then, when the plant is still sound, one scan of sensor into ranges.
+ * Returns the sk_status. */
+int snkpy_nav_step(const sk_model *m, sk_data *d, sc_ctrl *c, int imu_link,
+                   double heading_cmd, double speed_cmd, int start, int periods, int substeps,
+                   double h, int integ, const sp_circle *obs, int n_obs, double *min_clear,
+                   sp_range_sensor *sensor, double *ranges, sc_output *out);
+
 #endif

@@ -44,7 +44,7 @@ from gymnasium.vector.utils import batch_space
 from ._csnake import ffi, lib
 from .kernel import Data, Model, integrator_code
 
-__all__ = ["SnakeTrackingEnv", "SnakeTrackingVectorEnv"]
+__all__ = ["SnakeTrackingEnv", "SnakeTrackingVectorEnv", "SnakeNavigationEnv"]
 
 SPEED_SCALE = 0.1
 # Observation bound of rates and velocities: far beyond the kernel's runaway limit
@@ -313,3 +313,5 @@ class SnakeTrackingVectorEnv(gym.vector.VectorEnv):
 
 gym.register(id="snake/Tracking-v0", entry_point="snake.envs:SnakeTrackingEnv",
              vector_entry_point="snake.envs:SnakeTrackingVectorEnv")
+
+from .nav_env import SnakeNavigationEnv  # noqa: E402,F401  (registers snake/Navigation-v0)
