@@ -10,6 +10,8 @@ and "sim s per wall s" say how much simulated time a step covers (snake: 0.02 s 
 RK4 steps of 0.25 ms of the N = 6 chain on Coulomb friction; Swimmer: 0.04 s = 4 MuJoCo
 steps of 10 ms of a 3-link swimmer in a viscous fluid), "physics steps/s" how many
 integrator steps that is.
+snake/Navigation-v0 (heading and speed commands to the controller, 0.1 s = 50 control
+periods per step) has no MuJoCo counterpart; it is there for its own figure.
 Figures only, no pass/fail (the machine is shared: compare within one run)."""
 import statistics
 import sys
@@ -48,6 +50,8 @@ def sim_dt(env):
     u = env.unwrapped
     if hasattr(u, "batch"):
         return u.batch.period, u.batch.substeps
+    if hasattr(u, "nav_period"):
+        return u.nav_period, u.periods * u.substeps
     return u.dt, u.frame_skip
 
 
@@ -66,6 +70,10 @@ def main():
     except Exception as e:  # noqa: BLE001  (MuJoCo missing: say so, bench the rest)
         swim = None
         print(f"# Swimmer-v5 not available: {type(e).__name__}: {e}")
+    nav = gym.make("snake/Navigation-v0")
+    cases.append(("snake/Navigation-v0", "single", nav,
+                  rng.uniform(-1, 1, (SINGLE_STEPS // 5,) + nav.action_space.shape)
+                  .astype(np.float32)))
     for n in (16, 256):
         v = gym.make_vec("snake/Tracking-v0", num_envs=n, vectorization_mode="vector_entry_point")
         cases.append((f"snake/Tracking-v0 x{n} (one C call)", "vector", v,
