@@ -27,7 +27,7 @@ MODULE_MKS := $(shell printf '%s\n' $(MODULE_MKS) | tac)
 endif
 include $(MODULE_MKS)
 
-.PHONY: all deps deps-run test test-unit run bench firmware clean install check-deps
+.PHONY: all deps deps-run test test-unit bench-record run bench firmware clean install check-deps
 all: $(LIBS) $(SHLIBS) $(PROGRAMS) $(PCFILES)
 
 # Installs missing Debian packages (apt-get, sudo when not root); quick when all are there.
@@ -49,6 +49,10 @@ test-unit: deps
 bench: deps
 	@$(MAKE) --no-print-directory all $(filter-out %.sh %.py,$(BENCHES))
 	@scripts/run-benches.sh $(BENCHES)
+
+# docs/bench.md: make bench, make firmware, snake-busload and make soak, recorded together.
+bench-record: all
+	@scripts/record-bench.sh
 
 clean:
 	rm -rf $(BUILD) out
