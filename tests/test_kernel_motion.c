@@ -270,12 +270,24 @@ static void test_trouble_detected(void **st)
     const double h = sk_default_dt(SK_RK4);
     for (int k = 0; k < 10; k++)
         assert_int_equal(sk_step(m, d, h, SK_RK4), SK_OK);
-    d->qd[2 + 4] = 2.0 * d->runaway_speed; /* link 5 spins away */
+    d->qd[2 + 4] = 2.0 * m->runaway_speed; /* link 5 spins away */
     assert_int_equal(sk_step(m, d, h, SK_EULER), SK_WARN_RUNAWAY);
     assert_int_equal(d->warn.step, 11);
     assert_int_equal(d->warn.link, 5);
     assert_string_equal(sk_warning_str(&d->warn, buf, sizeof buf),
                         "runaway speed at step 11, link 5");
+    /* The limit is the model's: sk_reset keeps a lowered one, and it applies. */
+    m->runaway_speed = 5.0;
+    assert_int_equal(sk_model_finish(m, buf, sizeof buf), 0);
+    sk_reset(m, d);
+    d->qd[0] = 6.0;
+    assert_int_equal(sk_step(m, d, h, SK_RK4), SK_WARN_RUNAWAY);
+    assert_int_equal(d->warn.link, 0);
+    m->runaway_speed = 0.0;
+    assert_int_equal(sk_model_finish(m, buf, sizeof buf), -1);
+    assert_non_null(strstr(buf, "runaway_speed"));
+    m->runaway_speed = 1e3;
+    assert_int_equal(sk_model_finish(m, buf, sizeof buf), 0);
     sk_reset(m, d);
     d->tau[2] = NAN;
     assert_int_equal(sk_step(m, d, h, SK_RK4), SK_WARN_NONFINITE);

@@ -87,6 +87,38 @@ static SK_INLINE void friction_slip(const fric_par *m, sk_friction mode, double 
     }
 }
 
+/* friction_slip_jac: friction_slip's Coulomb signs (the same values) and their slopes
+ * sgn_eps'(v) = v_eps^2 / (v^2 + v_eps^2)^(3/2), in (0, 1/v_eps], for the implicit step. */
+static SK_INLINE void friction_slip_jac(const fric_par *m, double c, double s, double vcx,
+                                        double vcy, double *zt, double *zn, double *dzt,
+                                        double *dzn)
+{
+    const double vt = vcx * c + vcy * s;
+    const double vn = vcy * c - vcx * s;
+#if defined(__GNUC__)
+    const sk_v2d v = {vt, vn};
+    const sk_v2d e2 = {m->eps2, m->eps2};
+    const sk_v2d q = v * v + e2;
+#if defined(__SSE2__)
+    const sk_v2d r = __builtin_ia32_sqrtpd(q);
+#else
+    const sk_v2d r = {sqrt(q[0]), sqrt(q[1])};
+#endif
+    const sk_v2d z = v / r, dz = e2 / (q * r);
+    *zt = z[0];
+    *zn = z[1];
+    *dzt = dz[0];
+    *dzn = dz[1];
+#else
+    const double qt = vt * vt + m->eps2, qn = vn * vn + m->eps2;
+    const double rt = sqrt(qt), rn = sqrt(qn);
+    *zt = vt / rt;
+    *zn = vn / rn;
+    *dzt = m->eps2 / (qt * rt);
+    *dzn = m->eps2 / (qn * rn);
+#endif
+}
+
 /* friction_force: the force (fx, fy) (world) of link i from friction_slip's (zt, zn).
  * mode is a constant at every call (the callers are specialized per model). */
 static SK_INLINE void friction_force(const fric_par *m, sk_friction mode, int i, double c,
@@ -110,11 +142,14 @@ static SK_INLINE void friction_force(const fric_par *m, sk_friction mode, int i,
 
 /* The three passes.  wext: applied wrenches at link centres (3N; read only when
  * has_wext); mode: the ground friction to add (SK_FRICTION_NONE for none), written to
- * ffric when ffric is not NULL. */
+ * ffric when ffric is not NULL.  implicit (a constant at every call): add hd G^T D G to
+ * each link's inertia, D the friction's 2x2 velocity Jacobian -df/dv_c at the centre and
+ * G the centre's velocity map (v_c = G v), so that qdd = (M + hd J^T D J)^-1 F.  (One
+ * function: split into three, the passes measured 5-9 % slower, docs/kernel-step.md.) */
 static SK_INLINE void aba_run(const sk_model *m, sk_workspace *ws, const double *q,
                               const double *qd, const double *tau, int has_wext,
                               const double *wext, sk_friction mode, double *ffric,
-                              double *qdd)
+                              int implicit, double hd, double *qdd)
 {
     const int n = m->n;
     sk_link_ws *restrict L = ws->link;
@@ -163,7 +198,9 @@ static SK_INLINE void aba_run(const sk_model *m, sk_workspace *ws, const double 
         k->vcx = vcx;
         k->vcy = vcy;
         k->vd = vx * cx + vy * cy;
-        if (mode != SK_FRICTION_NONE)
+        if (implicit && mode == SK_FRICTION_COULOMB)
+            friction_slip_jac(&fp, c, s, vcx, vcy, &k->zt, &k->zn, &k->ia[3], &k->ia[4]);
+        else if (mode != SK_FRICTION_NONE)
             friction_slip(&fp, mode, c, s, vcx, vcy, &k->zt, &k->zn);
         /* the next joint point: r = P_{i+1} - P_i = 2 l e_i (past the head: unused) */
         const double rx = 2.0 * cx, ry = 2.0 * cy;
@@ -176,6 +213,7 @@ static SK_INLINE void aba_run(const sk_model *m, sk_workspace *ws, const double 
     /* Forces: link i's rigid-body inertia at P_i is [J + m l^2, -m cy, m cx; ., m, 0;
      * ., 0, m] with (cx, cy) = l e_i the centre from P_i (only the first row is stored,
      * pass 2 adds the mass on the diagonal itself) and its bias force. */
+    double chx = 0.0, chy = 0.0; /* implicit: the link's velocity-product acceleration */
     for (int i = 0; i < n; i++) {
         sk_link_ws *k = &L[i];
         const double c = k->c, s = k->s;
@@ -208,6 +246,41 @@ static SK_INLINE void aba_run(const sk_model *m, sk_workspace *ws, const double 
         k->pa[0] = mw * k->vd - nP;
         k->pa[1] = -mw * k->vcy - fx;
         k->pa[2] = mw * k->vcx - fy;
+        if (implicit) {
+            /* Damping of the friction in the link frame, hd diag(kt, kn): Coulomb
+             * mu m g sgn_eps'(v) (pass 1 left sgn_eps' in ia[3], ia[4]); viscous c. */
+            double kt, kn;
+            if (mode == SK_FRICTION_COULOMB) {
+                const double mg = mass[i] * fp.g;
+                kt = hd * (fp.mu_t[i] * mg) * k->ia[3];
+                kn = hd * (fp.mu_n[i] * mg) * k->ia[4];
+            } else if (mode == SK_FRICTION_VISCOUS) {
+                kt = hd * fp.c_t[i];
+                kn = hd * fp.c_n[i];
+            } else {
+                kt = 0.0;
+                kn = 0.0;
+            }
+            /* in the world frame: H = kt e e^T + kn n n^T, e = (c, s), n = (-s, c) */
+            const double hxx = kt * c * c + kn * s * s, hyy = kt * s * s + kn * c * c;
+            const double hxy = (kt - kn) * c * s;
+            /* G = [rp | I2], rp = (-cy, cx): G^T H G = [rp.H rp, (H rp)^T; H rp, H] */
+            const double ux = hxy * cx - hxx * cy, uy = hyy * cx - hxy * cy; /* H rp */
+            k->ia[0] += -cy * ux + cx * uy;
+            k->ia[1] += ux;
+            k->ia[2] += uy;
+            k->ia[3] = hxx;
+            k->ia[4] = hxy;
+            k->ia[5] = hyy;
+            /* The passes apply the damping to the link's whole acceleration J qdd + c^_i,
+             * c^_i = sum_{j<=i} c_j ([0, chx, chy]: pure linear parts, unchanged by X);
+             * the bias takes back h K c^_i so that (M + h J^T D J) qdd = F exactly. */
+            chx += k->cb1;
+            chy += k->cb2;
+            k->pa[0] -= ux * chx + uy * chy;
+            k->pa[1] -= hxx * chx + hxy * chy;
+            k->pa[2] -= hxy * chx + hyy * chy;
+        }
     }
 
     /* Pass 2, head to tail (eq. 2): articulated inertias and bias forces.  With
@@ -219,6 +292,11 @@ static SK_INLINE void aba_run(const sk_model *m, sk_workspace *ws, const double 
      * inertia (a..f) and bias (q0..q2) stay in registers. */
     double a = L[n - 1].ia[0], b = L[n - 1].ia[1], c = L[n - 1].ia[2];
     double d = mass[n - 1], e = 0.0, f = mass[n - 1];
+    if (implicit) { /* pass 1's friction damping: the lower 2x2 block */
+        d += L[n - 1].ia[3];
+        e = L[n - 1].ia[4];
+        f += L[n - 1].ia[5];
+    }
     double q0 = L[n - 1].pa[0], q1 = L[n - 1].pa[1], q2 = L[n - 1].pa[2];
     for (int i = n - 1; i >= 1; i--) {
         sk_link_ws *k = &L[i];
@@ -252,9 +330,15 @@ static SK_INLINE void aba_run(const sk_model *m, sk_workspace *ws, const double 
         a = na;
         b = nb;
         c = nc;
-        d = mp + d2;
-        e = e2;
-        f = mp + f2;
+        if (implicit) {
+            d = (mp + p->ia[3]) + d2;
+            e = p->ia[4] + e2;
+            f = (mp + p->ia[5]) + f2;
+        } else {
+            d = mp + d2;
+            e = e2;
+            f = mp + f2;
+        }
     }
 
     /* Base: free joint, I^A_1 a_1 = -p^A_1.  The 3x3 articulated inertia is symmetric
@@ -300,27 +384,27 @@ static SK_INLINE void aba_run(const sk_model *m, sk_workspace *ws, const double 
 static void aba_wext(const sk_model *m, sk_workspace *ws, const double *q, const double *qd,
                      const double *tau, const double *wext, double *qdd)
 {
-    aba_run(m, ws, q, qd, tau, 1, wext, SK_FRICTION_NONE, NULL, qdd);
+    aba_run(m, ws, q, qd, tau, 1, wext, SK_FRICTION_NONE, NULL, 0, 0.0, qdd);
 }
 
 static void aba_nowext(const sk_model *m, sk_workspace *ws, const double *q,
                        const double *qd, const double *tau, double *qdd)
 {
-    aba_run(m, ws, q, qd, tau, 0, NULL, SK_FRICTION_NONE, NULL, qdd);
+    aba_run(m, ws, q, qd, tau, 0, NULL, SK_FRICTION_NONE, NULL, 0, 0.0, qdd);
 }
 
 static void aba_coulomb(const sk_model *m, sk_workspace *ws, const double *q,
                         const double *qd, const double *tau, const double *wext,
                         double *ffric, double *qdd)
 {
-    aba_run(m, ws, q, qd, tau, 1, wext, SK_FRICTION_COULOMB, ffric, qdd);
+    aba_run(m, ws, q, qd, tau, 1, wext, SK_FRICTION_COULOMB, ffric, 0, 0.0, qdd);
 }
 
 static void aba_viscous(const sk_model *m, sk_workspace *ws, const double *q,
                         const double *qd, const double *tau, const double *wext,
                         double *ffric, double *qdd)
 {
-    aba_run(m, ws, q, qd, tau, 1, wext, SK_FRICTION_VISCOUS, ffric, qdd);
+    aba_run(m, ws, q, qd, tau, 1, wext, SK_FRICTION_VISCOUS, ffric, 0, 0.0, qdd);
 }
 
 void sk_aba(const sk_model *m, sk_workspace *ws, const double *q, const double *qd,
@@ -344,9 +428,9 @@ void sk__forward_at(const sk_model *m, sk_workspace *ws, const double *q, const 
         return;
     }
     if (m->friction == SK_FRICTION_COULOMB)
-        aba_run(m, ws, q, qd, tau, 0, NULL, SK_FRICTION_COULOMB, ffric, qdd);
+        aba_run(m, ws, q, qd, tau, 0, NULL, SK_FRICTION_COULOMB, ffric, 0, 0.0, qdd);
     else if (m->friction == SK_FRICTION_VISCOUS)
-        aba_run(m, ws, q, qd, tau, 0, NULL, SK_FRICTION_VISCOUS, ffric, qdd);
+        aba_run(m, ws, q, qd, tau, 0, NULL, SK_FRICTION_VISCOUS, ffric, 0, 0.0, qdd);
     else
         sk_aba(m, ws, q, qd, tau, fext, qdd);
     if (m->friction == SK_FRICTION_NONE && ffric) {
@@ -355,9 +439,26 @@ void sk__forward_at(const sk_model *m, sk_workspace *ws, const double *q, const 
     }
 }
 
+void sk__forward_implicit(const sk_model *m, sk_workspace *ws, const double *q,
+                          const double *qd, const double *tau, const double *fext, double h,
+                          double *ffric, double *qdd)
+{
+    if (m->friction == SK_FRICTION_COULOMB)
+        aba_run(m, ws, q, qd, tau, fext != NULL, fext, SK_FRICTION_COULOMB, ffric, 1, h, qdd);
+    else if (m->friction == SK_FRICTION_VISCOUS)
+        aba_run(m, ws, q, qd, tau, fext != NULL, fext, SK_FRICTION_VISCOUS, ffric, 1, h, qdd);
+    else
+        sk__forward_at(m, ws, q, qd, tau, fext, ffric, qdd); /* no damping: explicit */
+}
+
 void sk_forward(const sk_model *m, sk_data *d)
 {
     sk__forward_at(m, d->ws, d->q, d->qd, d->tau, d->fext, d->ffric, d->qdd);
+}
+
+void sk_forward_damped(const sk_model *m, sk_data *d, double h)
+{
+    sk__forward_implicit(m, d->ws, d->q, d->qd, d->tau, d->fext, h, d->ffric, d->qdd);
 }
 
 void sk_friction_eval(const sk_model *m, sk_data *d)

@@ -5,10 +5,6 @@
 
 #include "kernel_internal.h"
 
-/* Default |qd| component limit for SK_WARN_RUNAWAY: 1e3 m/s or rad/s is far beyond
- * anything a snake robot can do, and well before a blow-up overflows. */
-#define SK_DEFAULT_RUNAWAY_SPEED 1e3
-
 typedef struct {
     sk_data pub;          /* first member: a sk_data * points here */
     sk_workspace ws;
@@ -79,7 +75,6 @@ void sk_reset(const sk_model *m, sk_data *d)
     memset(d->ffric, 0, 3 * n * sizeof(double));
     d->t = 0.0;
     d->step = 0;
-    d->runaway_speed = SK_DEFAULT_RUNAWAY_SPEED;
     d->warn.code = SK_OK;
     d->warn.step = 0;
     d->warn.link = 0;

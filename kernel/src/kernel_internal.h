@@ -16,7 +16,9 @@ typedef struct {
     double vd;          /* v(P_i) . (C_i - P_i), for the bias moment                 */
     double zt, zn;      /* friction slip along/across: regularised signs (Coulomb) or
                            velocities (viscous)                                      */
-    double ia[6];       /* rigid-body inertia [I00 I01 I02 I11 I12 I22] at P_i (pass 1) */
+    double ia[6];       /* rigid-body inertia [I00 I01 I02 I11 I12 I22] at P_i (pass 1;
+                           I11 I12 I22 only with the implicit step's damping, which
+                           keeps the friction slopes in ia[3], ia[4] in between)      */
     double pa[3];       /* bias force [n, fx, fy] at P_i (pass 1)                    */
     double ud;          /* (joint force - S^T p^A) / D, D = S^T I^A S                 */
     double h, kb, kc;   /* pass 3 gains: a0 + psidd = ud - kb a1' - kc a2' + h a0    */
@@ -37,5 +39,12 @@ struct sk_workspace {
  * NULL; qdd (N+2) gets the accelerations.  No allocation. */
 void sk__forward_at(const sk_model *m, sk_workspace *ws, const double *q, const double *qd,
                     const double *tau, const double *fext, double *ffric, double *qdd);
+
+/* The same with the friction's velocity Jacobian taken implicitly over a step h:
+ * qdd = (M + h J^T D J)^-1 (forces at q, qd), D = -df/dv_c per link centre (2x2).
+ * Without friction it is sk__forward_at.  No allocation. */
+void sk__forward_implicit(const sk_model *m, sk_workspace *ws, const double *q,
+                          const double *qd, const double *tau, const double *fext, double h,
+                          double *ffric, double *qdd);
 
 #endif

@@ -27,6 +27,9 @@ typedef struct {
 /* Velocity scale of the regularised sign (docs/kernel.md, docs/kernel-step.md):
  * 1 mm/s, small against the gait's link speeds (several cm/s). */
 #define SK_DEFAULT_V_EPS 1e-3
+/* |qd| component limit for SK_WARN_RUNAWAY: 1e3 m/s or rad/s is far beyond anything a
+ * snake robot can do, and well before a blow-up overflows. */
+#define SK_DEFAULT_RUNAWAY_SPEED 1e3
 
 sk_model *sk_model_new(int n)
 {
@@ -64,6 +67,7 @@ sk_model *sk_model_new(int n)
     m->gravity = SK_DEFAULT_GRAVITY;
     m->v_eps = SK_DEFAULT_V_EPS;
     m->friction = SK_FRICTION_COULOMB;
+    m->runaway_speed = SK_DEFAULT_RUNAWAY_SPEED;
     if (sk_model_finish(m, NULL, 0) != 0) {
         sk_model_free(m);
         return NULL;
@@ -120,6 +124,9 @@ int sk_model_finish(sk_model *m, char *err, size_t errlen)
         return bad(err, errlen, "gravity", 0, "finite and >= 0", m->gravity);
     if (!(m->v_eps > 0.0) || !isfinite(m->v_eps))
         return bad(err, errlen, "v_eps", 0, "positive and finite", m->v_eps);
+    if (!(m->runaway_speed > 0.0))
+        return bad(err, errlen, "runaway_speed", 0, "positive (or +inf: no check)",
+                   m->runaway_speed);
     if (m->friction != SK_FRICTION_NONE && m->friction != SK_FRICTION_COULOMB &&
         m->friction != SK_FRICTION_VISCOUS)
         return bad(err, errlen, "friction model", 0, "NONE, COULOMB or VISCOUS", (double)m->friction);

@@ -1,4 +1,5 @@
-/* step.c: fixed-step integrators (semi-implicit Euler, classic RK4) and state checks. */
+/* step.c: fixed-step integrators (semi-implicit Euler, classic RK4, Euler implicit in the
+ * friction) and state checks. */
 #include <math.h>
 
 #include "kernel_internal.h"
@@ -8,10 +9,15 @@
  * period. */
 #define SK_DEFAULT_DT_RK4 0.25e-3
 #define SK_DEFAULT_DT_EULER 0.0625e-3
+#define SK_DEFAULT_DT_IMPLICIT 1e-3
 
 double sk_default_dt(sk_integrator integ)
 {
-    return integ == SK_EULER ? SK_DEFAULT_DT_EULER : SK_DEFAULT_DT_RK4;
+    if (integ == SK_EULER)
+        return SK_DEFAULT_DT_EULER;
+    if (integ == SK_IMPLICIT)
+        return SK_DEFAULT_DT_IMPLICIT;
+    return SK_DEFAULT_DT_RK4;
 }
 
 /* Coordinate index k of q/qd/qdd to the 1-based link it belongs to (0: x, y). */
@@ -35,7 +41,7 @@ static void check_state(const sk_model *m, sk_data *d)
         }
     }
     for (int k = 0; k < nq; k++) {
-        if (fabs(d->qd[k]) > d->runaway_speed) {
+        if (fabs(d->qd[k]) > m->runaway_speed) {
             d->warn.code = SK_WARN_RUNAWAY;
             d->warn.step = d->step;
             d->warn.link = coord_link(k);
@@ -52,6 +58,47 @@ static void step_euler(const sk_model *m, sk_data *d, double h)
     for (int k = 0; k < nq; k++) {
         d->qd[k] += h * d->qdd[k];
         d->q[k] += h * d->qd[k];
+    }
+}
+
+/* Linearly implicit Euler in the friction, one step of h from (q, v) into (qo, vo):
+ * (M + h J^T D J) a = F(q, v), the friction's slope D taken at (q, v); vo = v + h a;
+ * qo = q + h vo.  Without friction it is semi-implicit Euler.  ffric (or NULL) gets the
+ * friction at (q, v). */
+static void lin_implicit(const sk_model *m, sk_data *d, const double *q, const double *v,
+                         double h, double *ffric, double *acc, double *qo, double *vo)
+{
+    const int nq = m->n + 2;
+    sk__forward_implicit(m, d->ws, q, v, d->tau, d->fext, h, ffric, acc);
+    for (int k = 0; k < nq; k++) {
+        vo[k] = v[k] + h * acc[k];
+        qo[k] = q[k] + h * vo[k];
+    }
+}
+
+/* IMPLICIT: lin_implicit extrapolated (Richardson): two steps of h/2 give (qa, va), one
+ * of h gives (qb, vb); the step's result is 2 (qa, va) - (qb, vb), second order, and
+ * still damps the friction's stiff modes (amplification 2 / (1 + z/2)^2 - 1 / (1 + z) for
+ * a damper of rate z / h, within (-0.04, 1) for every z > 0). */
+static void step_implicit(const sk_model *m, sk_data *d, double h)
+{
+    sk_workspace *ws = d->ws;
+    const int nq = m->n + 2;
+    double *q0 = ws->q0, *v0 = ws->qd0, *qa = ws->qs, *va = ws->qds;
+    double *qb = ws->dq, *vb = ws->dqd, *acc = ws->acc;
+    for (int k = 0; k < nq; k++) {
+        q0[k] = d->q[k];
+        v0[k] = d->qd[k];
+    }
+    lin_implicit(m, d, q0, v0, 0.5 * h, d->ffric, acc, qa, va);
+    lin_implicit(m, d, qa, va, 0.5 * h, NULL, acc, qa, va);
+    lin_implicit(m, d, q0, v0, h, NULL, acc, qb, vb);
+    const double inv_h = 1.0 / h;
+    for (int k = 0; k < nq; k++) {
+        const double q = 2.0 * qa[k] - qb[k], v = 2.0 * va[k] - vb[k];
+        d->qdd[k] = (v - v0[k]) * inv_h;
+        d->q[k] = q;
+        d->qd[k] = v;
     }
 }
 
@@ -103,6 +150,8 @@ sk_status sk_step(const sk_model *m, sk_data *d, double h, sk_integrator integ)
 {
     if (integ == SK_EULER)
         step_euler(m, d, h);
+    else if (integ == SK_IMPLICIT)
+        step_implicit(m, d, h);
     else
         step_rk4(m, d, h);
     d->t += h;

@@ -2,8 +2,8 @@
  * (docs/kernel-step.md).  The paper's 6-link robot under the paper's gait: a PD joint
  * controller (eq. 9, kp = 1.25, kd = 0.1) tracking the serpentine of eq. 7 (alpha = pi/12,
  * omega = 2 pi, beta = 2 pi/5, gamma = 0), torques computed every control period
- * (1 ms) and held.  For several steps and both integrators: error against RK4 at a
- * much finer step, and cost.  The controller is written here on purpose, so the study
+ * (1 ms) and held.  For several steps and each integrator: error against RK4 at a
+ * much finer step, and cost; then the energy of a free, frictionless chain.  The controller is written here on purpose, so the study
  * depends on the kernel alone. */
 #include <math.h>
 #include <stdio.h>
@@ -27,6 +27,15 @@
 #define REF_SUBSTEPS 128 /* reference step = control period / 128 */
 
 #define STABLE_ANGLE_TOL 1e-4 /* rad: the accuracy asked of the default step */
+
+/* Energy study: a frictionless, torque-free chain from a bent, spinning state (its kinetic
+ * energy is conserved exactly), ENERGY_T seconds. */
+#define ENERGY_T 10.0
+
+static const char *integ_name(sk_integrator integ)
+{
+    return integ == SK_RK4 ? "rk4" : integ == SK_EULER ? "euler" : "implicit";
+}
 
 static double CONTROL_PERIOD = CONTROL_PERIOD_DEFAULT;
 static double KD = KD_DEFAULT; /* --kd */
@@ -101,6 +110,49 @@ static void compare(run_result *r, const run_result *ref, long n)
     r->max_dth = r->ok ? e : INFINITY;
 }
 
+/* Kinetic energy of a free chain (no friction, no torques) over ENERGY_T s: its largest
+ * relative deviation and the relative change at the end, per integrator and step. */
+static void energy_study(void)
+{
+    printf("\nEnergy with friction off: 6 links, no torques, from a bent spinning state "
+           "(kinetic energy conserved exactly), %g s; relative deviation of the kinetic "
+           "energy\n\n",
+           ENERGY_T);
+    printf("| integrator | h (ms) | largest deviation | at the end |\n|---|---|---|---|\n");
+    const double hs[] = {2e-3, 1e-3, 0.25e-3};
+    for (int integ = 0; integ < 3; integ++) {
+        for (size_t k = 0; k < sizeof hs / sizeof hs[0]; k++) {
+            sk_model *m = sk_model_new(6);
+            m->friction = SK_FRICTION_NONE;
+            if (sk_model_finish(m, NULL, 0) != 0)
+                exit(2);
+            sk_data *d = sk_data_new(m);
+            for (int i = 0; i < 6; i++) {
+                d->q[2 + i] = 0.4 * sin(1.3 * i);
+                d->qd[2 + i] = 1.0 + 0.3 * cos(2.1 * i);
+            }
+            d->qd[0] = 0.05;
+            d->qd[1] = -0.03;
+            const double e0 = sk_kinetic_energy(m, d);
+            const long steps = lround(ENERGY_T / hs[k]);
+            double dev = 0.0;
+            int ok = 1;
+            for (long s = 0; s < steps && ok; s++) {
+                ok = sk_step(m, d, hs[k], (sk_integrator)integ) == SK_OK;
+                dev = fmax(dev, fabs(sk_kinetic_energy(m, d) / e0 - 1.0));
+            }
+            if (ok)
+                printf("| %s | %.4g | %.2e | %+.2e |\n", integ_name((sk_integrator)integ),
+                       1e3 * hs[k], dev, sk_kinetic_energy(m, d) / e0 - 1.0);
+            else
+                printf("| %s | %.4g | unstable | unstable |\n", integ_name((sk_integrator)integ),
+                       1e3 * hs[k]);
+            sk_data_free(d);
+            sk_model_free(m);
+        }
+    }
+}
+
 static void usage(FILE *f)
 {
     fprintf(f,
@@ -158,17 +210,17 @@ int main(int argc, char **argv)
     printf("| integrator | h (ms) | max angle error (rad) | final CoM error (m) | cost (ms per "
            "simulated s) |\n|---|---|---|---|---|\n");
     const int subs[] = {1, 2, 4, 8, 16, 32};
-    for (int integ = 0; integ < 2; integ++) {
+    for (int integ = 0; integ < 3; integ++) {
         for (size_t k = 0; k < sizeof subs / sizeof subs[0]; k++) {
             run_result r = run(v_eps, duration, subs[k], (sk_integrator)integ);
             compare(&r, &ref, n);
             const double ec = hypot(r.com[0] - ref.com[0], r.com[1] - ref.com[1]);
             if (r.ok)
-                printf("| %s | %.4g | %.2e | %.2e | %.2f |\n", integ == SK_RK4 ? "rk4" : "euler",
+                printf("| %s | %.4g | %.2e | %.2e | %.2f |\n", integ_name((sk_integrator)integ),
                        1e3 * CONTROL_PERIOD / subs[k], r.max_dth, ec, 1e-6 * r.ns_per_s);
             else
                 printf("| %s | %.4g | unstable | unstable | - |\n",
-                       integ == SK_RK4 ? "rk4" : "euler", 1e3 * CONTROL_PERIOD / subs[k]);
+                       integ_name((sk_integrator)integ), 1e3 * CONTROL_PERIOD / subs[k]);
             free(r.th_log);
         }
     }
@@ -193,5 +245,6 @@ int main(int argc, char **argv)
         free(r.th_log);
     }
     free(ref.th_log);
+    energy_study();
     return 0;
 }

@@ -36,7 +36,12 @@ typedef enum {
     SK_FRICTION_VISCOUS = 2  /* f = -[c_t v_t, c_n v_n]                                   */
 } sk_friction;
 
-typedef enum { SK_RK4 = 0, SK_EULER = 1 } sk_integrator; /* EULER: semi-implicit (symplectic) */
+/* Integrators of sk_step.  RK4: classic 4th order (the reference).  EULER: semi-implicit
+ * (symplectic) Euler, qd += h qdd; q += h qd.  IMPLICIT: EULER with the friction's
+ * velocity Jacobian taken implicitly (linearly implicit in the friction: qdd from
+ * (M + h J^T D J) qdd = F(q, qd), D = -df/dv per link centre), first order, stable for
+ * steps far above 1 / (mu g / v_eps); without friction it equals EULER. */
+typedef enum { SK_RK4 = 0, SK_EULER = 1, SK_IMPLICIT = 2 } sk_integrator;
 
 /* Constant model.  Per-link arrays have N entries.  Fill through sk_model_new (paper's
  * robot as defaults), change fields, then call sk_model_finish to derive and check. */
@@ -53,13 +58,15 @@ typedef struct {
     double gravity;       /* g, m/s^2                                                */
     double v_eps;         /* velocity scale of the regularised sign, m/s             */
     sk_friction friction; /* which ground model                                      */
+    double runaway_speed; /* |qd| component limit for SK_WARN_RUNAWAY (default 1e3;
+                             +inf: no check); positive                             */
 } sk_model;
 
 /* Numerical trouble, recorded with where it happened (never silently propagated). */
 typedef enum {
     SK_OK = 0,
     SK_WARN_NONFINITE = 1, /* NaN or Inf in q, qd or qdd                       */
-    SK_WARN_RUNAWAY = 2    /* a speed beyond sk_data.runaway_speed             */
+    SK_WARN_RUNAWAY = 2    /* a speed beyond sk_model.runaway_speed            */
 } sk_status;
 
 typedef struct {
@@ -80,13 +87,12 @@ typedef struct {
     double *tau;          /* (N-1) joint torques, input, N m                          */
     double *fext;         /* (3N)  external link wrenches, input (see header comment) */
     double *ffric;        /* (3N)  friction wrenches of the last sk_forward, output   */
-    double runaway_speed; /* |qd| component limit for SK_WARN_RUNAWAY (default 1e3)   */
     sk_warning warn;      /* first numerical problem, if any                          */
     sk_workspace *ws;     /* scratch for the passes and the integrators               */
 } sk_data;
 
 /* Model with the paper's robot (N links: m 0.1 kg, 2l 0.16 m, 2w 0.05 m, mu_t 0.05,
- * mu_n 0.5, g 9.81, Coulomb friction).  NULL on bad n or out of memory. */
+ * mu_n 0.5, g 9.81, Coulomb friction, runaway_speed 1e3).  NULL on bad n or out of memory. */
 sk_model *sk_model_new(int n);
 void sk_model_free(sk_model *m);
 /* Derives inertia and checks every parameter; returns 0, or -1 with a one-line
@@ -105,19 +111,25 @@ void sk_friction_eval(const sk_model *m, sk_data *d);
 /* Forward dynamics: qdd from q, qd, tau, fext and (per m->friction) ground friction. */
 void sk_forward(const sk_model *m, sk_data *d);
 
+/* Forward dynamics with the friction's velocity Jacobian taken implicitly over a step h
+ * (s, >= 0): qdd from (M + h J^T D J) qdd = F(q, qd), D = -df/dv_c (2x2 per link centre,
+ * positive semi-definite), F the forces of sk_forward; h = 0 or no friction: sk_forward's
+ * qdd.  The acceleration of one linearly implicit Euler step of h (SK_IMPLICIT). */
+void sk_forward_damped(const sk_model *m, sk_data *d, double h);
+
 /* Articulated-body algorithm alone: qdd for given q, qd, tau and total external
  * wrenches wext (3N, friction included by the caller).  No allocation. */
 void sk_aba(const sk_model *m, sk_workspace *ws, const double *q, const double *qd,
             const double *tau, const double *wext, double *qdd);
 
 /* One fixed step of length h; tau and fext are held over the step, friction is
- * re-evaluated at every stage.  d->qdd and d->ffric keep their values at the start of
- * the step.  Returns the d->warn.code after the step (SK_OK when the state is finite
+ * re-evaluated at every stage.  d->ffric keeps its value at the start of the step, and
+ * d->qdd too (RK4, EULER) or the step's (qd_new - qd) / h (IMPLICIT).  Returns the d->warn.code after the step (SK_OK when the state is finite
  * and bounded). */
 sk_status sk_step(const sk_model *m, sk_data *d, double h, sk_integrator integ);
 
 /* Default step (s), chosen by the convergence study in docs/kernel-step.md:
- * RK4 0.25 ms, semi-implicit Euler 0.0625 ms (both divide 1 ms and 2 ms). */
+ * RK4 0.25 ms, semi-implicit Euler 0.0625 ms, IMPLICIT 1 ms (all divide 1 ms and 2 ms). */
 double sk_default_dt(sk_integrator integ);
 
 /* Diagnostics for the current q, qd. */
