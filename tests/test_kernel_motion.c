@@ -232,11 +232,11 @@ static void test_euler_order(void **st)
 }
 
 /* Same inputs, bit-identical trajectories: two fresh data objects, Coulomb friction,
- * time-varying torques, both integrators. */
+ * time-varying torques, every integrator. */
 static void test_repeatable(void **st)
 {
     (void)st;
-    for (int integ = 0; integ < 2; integ++) {
+    for (int integ = 0; integ < 3; integ++) {
         double *traj[2];
         sk_model *m = sk_model_new(6);
         for (int r = 0; r < 2; r++) {

@@ -1,7 +1,7 @@
 /* test_kernel_noalloc.c: stepping never allocates.  The binary is linked with
  * --wrap=malloc/calloc/realloc/free (kernel/module.mk), so every allocation anywhere in
- * the process is counted; sk_forward, sk_aba, sk_step (both integrators, every friction
- * model) and the diagnostics must leave the count unchanged. */
+ * the process is counted; sk_forward, sk_forward_damped, sk_aba, sk_step (every
+ * integrator, every friction model) and the diagnostics must leave the count unchanged. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -64,6 +64,8 @@ static void test_no_allocation_when_stepping(void **st)
             for (int k = 0; k < 50; k++) {
                 sk_step(m, d, sk_default_dt(SK_RK4), SK_RK4);
                 sk_step(m, d, sk_default_dt(SK_EULER), SK_EULER);
+                sk_step(m, d, sk_default_dt(SK_IMPLICIT), SK_IMPLICIT);
+                sk_forward_damped(m, d, 1e-3);
                 sk_forward(m, d);
                 sk_aba(m, d->ws, d->q, d->qd, d->tau, d->fext, d->qdd);
                 sk_friction_eval(m, d);
