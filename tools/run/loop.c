@@ -25,6 +25,7 @@
  * scenario gives the same bytes.
  */
 #include "loop.h"
+#include "fmt_g9.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -275,6 +276,39 @@ void run_loop_free(run_loop *L)
 
 /* ---- stage 6: record ---------------------------------------------------------------- */
 
+/* A log.csv row being written: characters collect in buf and go to f in blocks. */
+typedef struct {
+    FILE *f;
+    size_t len;
+    char buf[4096];
+} log_row;
+
+static void row_flush(log_row *w)
+{
+    fwrite(w->buf, 1, w->len, w->f);
+    w->len = 0;
+}
+
+/* ",%.9g" (without the comma when comma is 0).  RUN_LOG_PRINTF: with snprintf instead
+ * of fmt_g9, the same bytes (the baseline of tools/run/bench_run.py). */
+static void row_num(log_row *w, double x, int comma)
+{
+    if (w->len + FMT_G9_MAX + 1 > sizeof w->buf) row_flush(w);
+    if (comma) w->buf[w->len++] = ',';
+#ifdef RUN_LOG_PRINTF
+    w->len += (size_t)snprintf(w->buf + w->len, FMT_G9_MAX, "%.9g", x);
+#else
+    w->len += (size_t)fmt_g9(w->buf + w->len, x);
+#endif
+}
+
+/* ",%d" */
+static void row_int(log_row *w, int v)
+{
+    if (w->len + 16 > sizeof w->buf) row_flush(w);
+    w->len += (size_t)snprintf(w->buf + w->len, 16, ",%d", v);
+}
+
 /* Mean of the absolute link angles theta_bar (plant truth), continuous. */
 static double truth_heading(const run_loop *L)
 {
@@ -306,24 +340,31 @@ static int record(run_loop *L)
     }
 
     if (!L->log || L->period % L->scn->analysis.log_every) return 0;
-    FILE *f = L->log;
+    /* One row, formatted by fmt_g9 (snprintf's "%.9g", byte for byte) into a buffer
+     * written when nearly full and at the end of the row. */
+    log_row w = {L->log, 0, {0}};
     const sc_output *o = &L->out;
-    fprintf(f, "%.9g,%.9g,%.9g", L->sens.t, d->q[0], d->q[1]);
-    for (int i = 0; i < n; i++) fprintf(f, ",%.9g", d->q[2 + i]);
-    fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", com[0], com[1], (double)o->heading,
-            (double)o->heading_cmd, (double)o->speed, (double)o->speed_cmd, (double)o->gamma_c,
-            (double)o->omega_c);
-    for (int j = 0; j < n - 1; j++) fprintf(f, ",%.9g", (double)L->in.phi[j]);
-    for (int j = 0; j < n - 1; j++) fprintf(f, ",%.9g", (double)o->phi_ref[j]);
-    for (int j = 0; j < n - 1; j++) fprintf(f, ",%.9g", L->tau[j]);
-    fprintf(f, ",%d", (int)o->mode);
+    row_num(&w, L->sens.t, 0);
+    row_num(&w, d->q[0], 1);
+    row_num(&w, d->q[1], 1);
+    for (int i = 0; i < n; i++) row_num(&w, d->q[2 + i], 1);
+    const double mid[8] = {com[0], com[1], (double)o->heading, (double)o->heading_cmd,
+                           (double)o->speed, (double)o->speed_cmd, (double)o->gamma_c,
+                           (double)o->omega_c};
+    for (int c = 0; c < 8; c++) row_num(&w, mid[c], 1);
+    for (int j = 0; j < n - 1; j++) row_num(&w, (double)L->in.phi[j], 1);
+    for (int j = 0; j < n - 1; j++) row_num(&w, (double)o->phi_ref[j], 1);
+    for (int j = 0; j < n - 1; j++) row_num(&w, L->tau[j], 1);
+    row_int(&w, (int)o->mode);
     if (L->cmd.n_cols > 0 && L->cmd.cols) {
         double vals[64];
         int nc = L->cmd.n_cols < 64 ? L->cmd.n_cols : 64;
         L->cmd.cols(L->cmd.self, vals);
-        for (int c = 0; c < nc; c++) fprintf(f, ",%.9g", vals[c]);
+        for (int c = 0; c < nc; c++) row_num(&w, vals[c], 1);
     }
-    fputc('\n', f);
+    if (w.len == sizeof w.buf) row_flush(&w);
+    w.buf[w.len++] = '\n';
+    row_flush(&w);
     return 0;
 }
 

@@ -21,5 +21,20 @@ $(TESTBIN)/test_scenario_loop: LDLIBS += $(RUN_LDLIBS) $(CMOCKA_LIBS)
 $(call objs,tests/test_scenario_loop.c): CPPFLAGS += $(RUN_CPPFLAGS) $(CMOCKA_CFLAGS)
 TESTS += $(TESTBIN)/test_scenario_loop
 
-# snake-run's wall time per scenario (make bench).
+# snake-run's wall time per scenario (make bench), against snake-run-printf: the same
+# program with log.csv formatted by snprintf (RUN_LOG_PRINTF), built by the bench.
 BENCHES += tools/run/bench_run.py
+$(BUILD)/bench/obj/loop_printf.o: tools/run/loop.c
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(RUN_CPPFLAGS) -DRUN_LOG_PRINTF $(CFLAGS) -c $< -o $@
+# (with what snake-run links: the sweep's object, which tools/nav adds to snake-run)
+$(BUILD)/bench/snake-run-printf: $(BUILD)/bench/obj/loop_printf.o $(call objs,tools/run/main.c tools/nav/sweep.c) $(RUN_LIBS)
+	$(link)
+$(BUILD)/bench/snake-run-printf: LDLIBS += $(JANSSON_LIBS) $(LDLIBS_M)
+
+# log.csv's number formatter against snprintf (cmocka).
+$(TESTBIN)/test_run_fmt: $(call objs,tests/test_run_fmt.c)
+	$(link)
+$(TESTBIN)/test_run_fmt: LDLIBS += $(CMOCKA_LIBS) $(LDLIBS_M)
+$(call objs,tests/test_run_fmt.c): CPPFLAGS += $(RUN_CPPFLAGS) $(CMOCKA_CFLAGS)
+TESTS += $(TESTBIN)/test_run_fmt
