@@ -303,6 +303,37 @@ static void test_trouble_detected(void **st)
     sk_model_free(m);
 }
 
+/* The diagnostics keep the angles' cos and sin between calls: after any change of q
+ * (here one angle by 1e-6 rad, then a reset) they agree bit for bit with a fresh data
+ * object holding the same state. */
+static void test_diag_after_change(void **st)
+{
+    (void)st;
+    sk_model *m = sk_model_new(6);
+    sk_data *d = sk_data_new(m), *f = sk_data_new(m);
+    shaped_state(m, d, 9);
+    double a[12], b[12], p[3], pf[3];
+    sk_link_centres(m, d, a, NULL);
+    d->q[2 + 3] += 1e-6;
+    sk_link_centres(m, d, a, NULL);
+    memcpy(f->q, d->q, 8 * sizeof(double));
+    memcpy(f->qd, d->qd, 8 * sizeof(double));
+    sk_link_centres(m, f, b, NULL);
+    assert_memory_equal(a, b, sizeof a);
+    sk_link_pose(m, d, 5, p, NULL);
+    sk_link_pose(m, f, 5, pf, NULL);
+    assert_memory_equal(p, pf, sizeof p);
+    sk_reset(m, d);
+    sk_reset(m, f);
+    sk_link_centres(m, d, a, NULL);
+    sk_link_centres(m, f, b, NULL);
+    assert_memory_equal(a, b, sizeof a);
+    assert_true(a[2] > 0.1); /* straight along +x: the second centre at 3 l */
+    sk_data_free(d);
+    sk_data_free(f);
+    sk_model_free(m);
+}
+
 static double gait_advance(double mu_t, double mu_n)
 {
     sk_model *m = sk_model_new(6);
@@ -354,6 +385,7 @@ int main(void)
         cmocka_unit_test(test_repeatable),
         cmocka_unit_test(test_trouble_detected),
         cmocka_unit_test(test_anisotropy_propels),
+        cmocka_unit_test(test_diag_after_change),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -20,8 +20,8 @@ sk_data *sk_data_new(const sk_model *m)
     sk_data_alloc *a = calloc(1, sizeof *a);
     if (!a)
         return NULL;
-    /* q qd qdd, tau, fext ffric, ws: wext, 7 RK4 vectors */
-    const size_t total = 3 * nq + (n - 1) + 6 * n + 3 * n + 7 * nq;
+    /* q qd qdd, tau, fext ffric, ws: wext, 7 RK4 vectors, 3 diagnostics' trig vectors */
+    const size_t total = 3 * nq + (n - 1) + 6 * n + 3 * n + 7 * nq + 3 * n;
     a->block = calloc(total, sizeof(double));
     a->links = calloc(n, sizeof(sk_link_ws));
     if (!a->block || !a->links) {
@@ -49,6 +49,10 @@ sk_data *sk_data_new(const sk_model *m)
     ws->dq = b, b += nq;
     ws->dqd = b, b += nq;
     ws->acc = b, b += nq;
+    ws->trig_q = b, b += n;
+    ws->trig_c = b, b += n;
+    ws->trig_s = b, b += n;
+    ws->trig_valid = 0;
     d->ws = ws;
     sk_reset(m, d);
     return d;

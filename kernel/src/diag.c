@@ -1,21 +1,43 @@
 /* diag.c: diagnostics (energy, momenta, centre of mass, link centre poses). */
 #include <math.h>
+#include <string.h>
 
-#include "snake/kernel.h"
+#include "kernel_internal.h"
 
 /* Walks the chain tail to head: the rear joint point of the next link and its velocity. */
 typedef struct {
     double jx, jy, jvx, jvy;
     int i;
+    const double *c, *s; /* cos, sin of every link angle (diag_trig) */
 } walker;
 
 typedef struct {
     double x, y, th, vx, vy, w; /* centre position, angle; centre velocity, rate */
 } centre;
 
-static walker walk_start(const sk_data *d)
+/* cos and sin of the link angles of d->q, kept in the workspace and recomputed only when
+ * an angle changed (bit for bit): the diagnostics are called several times per state. */
+static void diag_trig(const sk_model *m, const sk_data *d, const double **c, const double **s)
 {
-    walker k = {d->q[0], d->q[1], d->qd[0], d->qd[1], 0};
+    sk_workspace *ws = d->ws;
+    const size_t bytes = (size_t)m->n * sizeof(double);
+    if (!ws->trig_valid || memcmp(ws->trig_q, d->q + 2, bytes) != 0) {
+        for (int i = 0; i < m->n; i++) {
+            const double th = d->q[2 + i];
+            ws->trig_c[i] = cos(th);
+            ws->trig_s[i] = sin(th);
+        }
+        memcpy(ws->trig_q, d->q + 2, bytes);
+        ws->trig_valid = 1;
+    }
+    *c = ws->trig_c;
+    *s = ws->trig_s;
+}
+
+static walker walk_start(const sk_model *m, const sk_data *d)
+{
+    walker k = {d->q[0], d->q[1], d->qd[0], d->qd[1], 0, NULL, NULL};
+    diag_trig(m, d, &k.c, &k.s);
     return k;
 }
 
@@ -24,7 +46,7 @@ static centre walk_next(const sk_model *m, const sk_data *d, walker *k)
 {
     const int i = k->i;
     const double th = d->q[2 + i], w = d->qd[2 + i];
-    const double c = cos(th), s = sin(th), l = m->half_len[i];
+    const double c = k->c[i], s = k->s[i], l = m->half_len[i];
     centre r = {k->jx + l * c, k->jy + l * s, th, k->jvx - w * l * s, k->jvy + w * l * c, w};
     k->jx += 2.0 * l * c;
     k->jy += 2.0 * l * s;
@@ -37,7 +59,7 @@ static centre walk_next(const sk_model *m, const sk_data *d, walker *k)
 double sk_kinetic_energy(const sk_model *m, const sk_data *d)
 {
     double e = 0.0;
-    walker k = walk_start(d);
+    walker k = walk_start(m, d);
     for (int i = 0; i < m->n; i++) {
         const centre c = walk_next(m, d, &k);
         e += 0.5 * (m->mass[i] * (c.vx * c.vx + c.vy * c.vy) + m->inertia[i] * c.w * c.w);
@@ -48,7 +70,7 @@ double sk_kinetic_energy(const sk_model *m, const sk_data *d)
 void sk_momentum(const sk_model *m, const sk_data *d, double p[2], double *lz)
 {
     double px = 0.0, py = 0.0, l = 0.0;
-    walker k = walk_start(d);
+    walker k = walk_start(m, d);
     for (int i = 0; i < m->n; i++) {
         const centre c = walk_next(m, d, &k);
         const double mx = m->mass[i] * c.vx, my = m->mass[i] * c.vy;
@@ -67,7 +89,7 @@ void sk_momentum(const sk_model *m, const sk_data *d, double p[2], double *lz)
 void sk_com(const sk_model *m, const sk_data *d, double com[2], double comd[2])
 {
     double mt = 0.0, x = 0.0, y = 0.0, vx = 0.0, vy = 0.0;
-    walker k = walk_start(d);
+    walker k = walk_start(m, d);
     for (int i = 0; i < m->n; i++) {
         const centre c = walk_next(m, d, &k);
         const double mi = m->mass[i];
@@ -91,7 +113,7 @@ void sk_link_pose(const sk_model *m, const sk_data *d, int idx, double pose[3], 
 {
     if (idx < 0 || idx >= m->n)
         return;
-    walker k = walk_start(d);
+    walker k = walk_start(m, d);
     centre c = walk_next(m, d, &k);
     for (int i = 1; i <= idx; i++)
         c = walk_next(m, d, &k);
@@ -109,7 +131,7 @@ void sk_link_pose(const sk_model *m, const sk_data *d, int idx, double pose[3], 
 
 void sk_link_centres(const sk_model *m, const sk_data *d, double *xy, double *vxy)
 {
-    walker k = walk_start(d);
+    walker k = walk_start(m, d);
     for (int i = 0; i < m->n; i++) {
         const centre c = walk_next(m, d, &k);
         if (xy) {

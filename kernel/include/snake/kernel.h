@@ -132,7 +132,9 @@ sk_status sk_step(const sk_model *m, sk_data *d, double h, sk_integrator integ);
  * RK4 0.25 ms, semi-implicit Euler 0.0625 ms, IMPLICIT 1 ms (all divide 1 ms and 2 ms). */
 double sk_default_dt(sk_integrator integ);
 
-/* Diagnostics for the current q, qd. */
+/* Diagnostics for the current q, qd.  They keep the link angles' cos and sin in d's
+ * workspace (recomputed when an angle changes): not for one sk_data from two threads at
+ * once. */
 double sk_kinetic_energy(const sk_model *m, const sk_data *d);
 void sk_momentum(const sk_model *m, const sk_data *d, double p[2], double *lz); /* about origin */
 void sk_com(const sk_model *m, const sk_data *d, double com[2], double comd[2]);
