@@ -3,7 +3,9 @@
  * one run), and the independent cross-check of accelerations against MuJoCo, which
  * fails the bench (exit 1) when they disagree.
  *   bench_kernel           cross-check, then the timing table
- *   bench_kernel --check   cross-check only */
+ *   bench_kernel --check   cross-check only
+ *   bench_kernel --state N the bench's frictionless state for N links and sk_aba's qdd, one
+ *                          line each of q, qd, tau, qdd (for tools/bench/bench_pinocchio.py) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -57,7 +59,7 @@ static int crosscheck(void)
 }
 
 typedef struct {
-    double sk_fwd, sk_aba, mj;
+    double sk_fwd, sk_aba, mj, sk_damped;
 } timing;
 
 static char mj_note[100]; /* why MuJoCo could not be timed, for the table */
@@ -69,11 +71,11 @@ static long calibrate(double per_call_ns)
     return c < 1 ? 1 : c;
 }
 
-static timing time_links(int n)
+/* The timed state: a serpentine shape in motion, with torques. */
+static void bench_state(const sk_model *m, sk_data *d)
 {
-    sk_model *m = sk_model_new(n); /* the paper's links, Coulomb friction */
-    sk_data *d = sk_data_new(m);
-    for (int i = 0; i < n; i++) { /* a serpentine shape in motion */
+    const int n = m->n;
+    for (int i = 0; i < n; i++) {
         d->q[2 + i] = 0.3 * sin(0.9 * i);
         d->qd[2 + i] = 0.5 * cos(0.7 * i);
     }
@@ -81,6 +83,37 @@ static timing time_links(int n)
     d->qd[1] = 0.01;
     for (int i = 0; i < n - 1; i++)
         d->tau[i] = 0.01 * sin(1.3 * i);
+}
+
+static int print_state(int n)
+{
+    sk_model *m = sk_model_new(n);
+    if (!m) {
+        fprintf(stderr, "bench_kernel: --state: N must be %d..%d\n", SK_MIN_LINKS, SK_MAX_LINKS);
+        return 2;
+    }
+    m->friction = SK_FRICTION_NONE;
+    sk_model_finish(m, NULL, 0);
+    sk_data *d = sk_data_new(m);
+    bench_state(m, d);
+    sk_aba(m, d->ws, d->q, d->qd, d->tau, NULL, d->qdd);
+    const double *rows[4] = {d->q, d->qd, d->tau, d->qdd};
+    const int len[4] = {n + 2, n + 2, n - 1, n + 2};
+    printf("links %d mass %.17g half_len %.17g inertia %.17g\n", n, m->mass[0], m->half_len[0],
+           m->inertia[0]);
+    for (int r = 0; r < 4; r++)
+        for (int k = 0; k < len[r]; k++)
+            printf("%.17g%c", rows[r][k], k + 1 < len[r] ? ' ' : '\n');
+    sk_data_free(d);
+    sk_model_free(m);
+    return 0;
+}
+
+static timing time_links(int n)
+{
+    sk_model *m = sk_model_new(n); /* the paper's links, Coulomb friction */
+    sk_data *d = sk_data_new(m);
+    bench_state(m, d);
     /* MuJoCo 2.2.2's XML parser refuses elements nested deeper than 100 (one body per
      * link), so long chains have no MuJoCo column. */
     char err[1000] = "";
@@ -109,8 +142,8 @@ static timing time_links(int n)
         c_mj = calibrate((now_ns() - t0) / 5);
     }
 
-    double a[REPS], b[REPS], c[REPS];
-    for (int r = 0; r < REPS; r++) { /* interleaved, so that noise hits all three alike */
+    double a[REPS], b[REPS], c[REPS], e[REPS];
+    for (int r = 0; r < REPS; r++) { /* interleaved, so that noise hits all alike */
         t0 = now_ns();
         for (long k = 0; k < c_sk; k++)
             sk_forward(m, d);
@@ -119,6 +152,10 @@ static timing time_links(int n)
         for (long k = 0; k < c_sk; k++)
             sk_aba(mf, d->ws, d->q, d->qd, d->tau, d->fext, d->qdd);
         b[r] = (now_ns() - t0) / (double)c_sk;
+        t0 = now_ns();
+        for (long k = 0; k < c_sk; k++)
+            sk_forward_damped(m, d, 2e-3);
+        e[r] = (now_ns() - t0) / (double)c_sk;
         c[r] = NAN;
         if (md) {
             t0 = now_ns();
@@ -129,9 +166,10 @@ static timing time_links(int n)
     }
     qsort(a, REPS, sizeof a[0], cmp_double);
     qsort(b, REPS, sizeof b[0], cmp_double);
+    qsort(e, REPS, sizeof e[0], cmp_double);
     if (md)
         qsort(c, REPS, sizeof c[0], cmp_double);
-    timing t = {a[REPS / 2], b[REPS / 2], c[REPS / 2]};
+    timing t = {a[REPS / 2], b[REPS / 2], c[REPS / 2], e[REPS / 2]};
     if (md)
         mj_deleteData(md);
     if (mm)
@@ -148,13 +186,16 @@ int main(int argc, char **argv)
     for (int a = 1; a < argc; a++) {
         if (!strcmp(argv[a], "--check")) {
             check_only = 1;
+        } else if (!strcmp(argv[a], "--state") && a + 1 < argc) {
+            return print_state(atoi(argv[a + 1]));
         } else if (!strcmp(argv[a], "--help")) {
-            printf("usage: bench_kernel [--check]\n"
+            printf("usage: bench_kernel [--check | --state N]\n"
                    "  ns per forward-dynamics call, kernel vs MuJoCo mj_forward, after an\n"
-                   "  acceleration cross-check against MuJoCo (--check: only that)\n");
+                   "  acceleration cross-check against MuJoCo (--check: only that;\n"
+                   "  --state N: the timed state for N links and its frictionless qdd)\n");
             return 0;
         } else {
-            fprintf(stderr, "usage: bench_kernel [--check]\n");
+            fprintf(stderr, "usage: bench_kernel [--check | --state N]\n");
             return 2;
         }
     }
@@ -170,21 +211,23 @@ int main(int argc, char **argv)
     int notes = 0;
     char note_text[100] = "";
     printf("\nns of thread CPU time per call, median of %d interleaved batches of ~%.0f ms each "
-           "(sk_forward: the paper's links with Coulomb friction; sk_aba: ABA alone; mj_forward: "
-           "MuJoCo %s, no friction, contacts off)\n\n",
+           "(sk_forward: the paper's links with Coulomb friction; sk_aba: ABA alone; "
+           "sk_forward_damped: sk_forward with the friction implicit over h = 2 ms, one "
+           "third of an SK_IMPLICIT step; mj_forward: MuJoCo %s, no friction, contacts off)\n\n",
            REPS, BATCH_NS / 1e6, mj_versionString());
-    printf("| N | sk_forward (ns) | sk_aba (ns) | mj_forward (ns) | mj_forward / sk_forward "
-           "| sk_forward / sk_forward(N=6) | ns per link |\n|---|---|---|---|---|---|---|\n");
+    printf("| N | sk_forward (ns) | sk_aba (ns) | sk_forward_damped (ns) | mj_forward (ns) | "
+           "mj_forward / sk_forward | sk_forward / sk_forward(N=6) | ns per link |\n"
+           "|---|---|---|---|---|---|---|---|\n");
     for (int k = 0; k < 7; k++) {
         mj_note[0] = '\0';
         t[k] = time_links(ns[k]);
         if (isnan(t[k].mj))
-            printf("| %d | %.0f | %.0f | n/a | n/a | %.2f | %.1f |\n", ns[k], t[k].sk_fwd,
-                   t[k].sk_aba, t[k].sk_fwd / t[0].sk_fwd, t[k].sk_fwd / ns[k]);
+            printf("| %d | %.0f | %.0f | %.0f | n/a | n/a | %.2f | %.1f |\n", ns[k], t[k].sk_fwd,
+                   t[k].sk_aba, t[k].sk_damped, t[k].sk_fwd / t[0].sk_fwd, t[k].sk_fwd / ns[k]);
         else
-            printf("| %d | %.0f | %.0f | %.0f | %.1f | %.2f | %.1f |\n", ns[k], t[k].sk_fwd,
-                   t[k].sk_aba, t[k].mj, t[k].mj / t[k].sk_fwd, t[k].sk_fwd / t[0].sk_fwd,
-                   t[k].sk_fwd / ns[k]);
+            printf("| %d | %.0f | %.0f | %.0f | %.0f | %.1f | %.2f | %.1f |\n", ns[k],
+                   t[k].sk_fwd, t[k].sk_aba, t[k].sk_damped, t[k].mj, t[k].mj / t[k].sk_fwd,
+                   t[k].sk_fwd / t[0].sk_fwd, t[k].sk_fwd / ns[k]);
         if (mj_note[0])
             notes++, snprintf(note_text, sizeof note_text, "%s", mj_note);
         fflush(stdout);

@@ -17,3 +17,7 @@ $(BENCHBIN)/bench_ctrl: $(call objs,tools/bench/bench_ctrl.c) $$(SC_LIBS)
 	$(link)
 $(BENCHBIN)/bench_ctrl: LDLIBS += $(LDLIBS_M)
 BENCHES += $(BENCHBIN)/bench_ctrl
+
+# Pinocchio's ABA on the same chain (PyPI pin in build/venv-pin; skipped when it does not
+# install), checked against sk_aba through bench_kernel --state.
+BENCHES += tools/bench/bench_pinocchio.py
