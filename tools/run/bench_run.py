@@ -8,7 +8,8 @@ within one run).
    formatted by snprintf (build/bench/snake-run-printf, the formatter before fmt_g9) or
    by fmt_g9, and without the log.  REPEATS interleaved rounds; medians of the process's
    CPU time (user + system: one core) and of the wall time; x real = simulated / CPU.
-   The logs of the two formatters are compared byte for byte.
+   The logs of the two formatters are compared byte for byte, and bench_fmt times the two
+   formatters alone on the numbers of the log.
 2. Every shipped paper and tuned scenario as it ships, with and without its log.
 """
 import filecmp, glob, json, os, resource, statistics, subprocess, sys, tempfile, time
@@ -91,6 +92,8 @@ def nav_table(tmp):
           if lf[1] > 0 else "log cost below the noise")
     print(f"log.csv by fmt_g9 byte-identical to snprintf's: rk4 {'yes' if same_rk4 else 'NO'}, "
           f"implicit {'yes' if same_imp else 'NO'}")
+    subprocess.run([os.path.join(ROOT, "build", "bench", "bench_fmt"),
+                    os.path.join(outs[1], "log.csv")], check=True)
     print()
 
 
@@ -123,8 +126,8 @@ def scenario_table(tmp):
 
 
 def main():
-    subprocess.run(["make", "--no-print-directory", "-s", "-C", ROOT, "build/bench/snake-run-printf"],
-                   check=True)
+    subprocess.run(["make", "--no-print-directory", "-s", "-C", ROOT, "build/bench/snake-run-printf",
+                    "build/bench/bench_fmt"], check=True)
     tmp = tempfile.mkdtemp(prefix="bench_run_")
     nav_table(tmp)
     scenario_table(tmp)

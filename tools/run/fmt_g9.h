@@ -2,13 +2,14 @@
  *
  * fmt_g9(buf, x) writes what snprintf(buf, n, "%.9g", x) writes (C locale) and returns its
  * length (at most FMT_G9_MAX - 1 characters, NUL-terminated).  Byte-identical for every
- * double: |x| in [1e-14, 1e9) takes an exact fast path (x 10^s, s <= 22, as an exact
- * double-double product, rounded half to even like glibc); zero, NaN, Inf and other
+ * double: zeros and |x| in [1e-14, 1e9) take an exact fast path (x 10^s, s <= 22, as an
+ * exact double-double product, rounded half to even like glibc); NaN, Inf and other
  * magnitudes call snprintf.  tests/test_run_fmt.c checks it against snprintf.
  * fmt_g9_fast is the fast path alone: -1 where it does not apply. */
 #ifndef SNAKE_FMT_G9_H
 #define SNAKE_FMT_G9_H
 
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
@@ -39,6 +40,13 @@ static inline int fmt_g9_fast(char *buf, double x)
     if (a < 0.0) {
         a = -a;
         *o++ = '-';
+    }
+    if (a == 0.0) { /* "0", "-0" (the sign was written above, or is in signbit) */
+        if (signbit(x) && o == buf)
+            *o++ = '-';
+        *o++ = '0';
+        *o = '\0';
+        return (int)(o - buf);
     }
     if (!(a >= 1e-14 && a < 1e9)) /* also NaN */
         return -1;

@@ -31,6 +31,10 @@ $(BUILD)/bench/obj/loop_printf.o: tools/run/loop.c
 $(BUILD)/bench/snake-run-printf: $(BUILD)/bench/obj/loop_printf.o $(call objs,tools/run/main.c tools/nav/sweep.c) $(RUN_LIBS)
 	$(link)
 $(BUILD)/bench/snake-run-printf: LDLIBS += $(JANSSON_LIBS) $(LDLIBS_M)
+# ns per number, fmt_g9 against snprintf, on a log.csv (run by bench_run.py)
+$(call objs,tools/bench/bench_fmt.c): CPPFLAGS += -Itools/run
+$(BUILD)/bench/bench_fmt: $(call objs,tools/bench/bench_fmt.c)
+	$(link)
 
 # log.csv's number formatter against snprintf (cmocka).
 $(TESTBIN)/test_run_fmt: $(call objs,tests/test_run_fmt.c)
