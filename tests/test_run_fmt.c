@@ -1,4 +1,4 @@
-/* test_run_fmt.c: fmt_g9 (tools/run/fmt_g9.h, log.csv's number formatter) writes exactly
+/* test_run_fmt.c: run_fmt_g9 (tools/run/run_fmt.h, log.csv's number formatter) writes exactly
  * what snprintf "%.9g" writes: millions of random doubles (every bit pattern, and
  * log-uniform magnitudes over the fast path's range and beyond), the edges (zeros,
  * subnormals, 1e-300, 1e300, NaN, Inf, the largest and smallest doubles) and the values
@@ -15,7 +15,7 @@
 
 #include <cmocka.h>
 
-#include "fmt_g9.h"
+#include "run_fmt.h"
 
 #define RANDOM_BITS 2000000   /* random 64-bit patterns */
 #define RANDOM_LOG 2000000    /* log-uniform in [1e-16, 1e11], either sign */
@@ -36,16 +36,16 @@ static long n_checked, n_fast, n_bad;
 
 static void check(double x)
 {
-    char a[FMT_G9_MAX], b[64];
-    const int la = fmt_g9(a, x);
+    char a[RUN_FMT_G9_MAX], b[64];
+    const int la = run_fmt_g9(a, x);
     const int lb = snprintf(b, sizeof b, "%.9g", x);
-    char f[FMT_G9_MAX];
-    if (fmt_g9_fast(f, x) >= 0)
+    char f[RUN_FMT_G9_MAX];
+    if (run_fmt_g9_fast(f, x) >= 0)
         n_fast++;
     n_checked++;
     if (la != lb || strcmp(a, b) != 0) {
         if (n_bad++ < 10)
-            printf("# MISMATCH %a: fmt_g9 '%s', snprintf '%s'\n", x, a, b);
+            printf("# MISMATCH %a: run_fmt_g9 '%s', snprintf '%s'\n", x, a, b);
     }
 }
 

@@ -16,6 +16,11 @@ $(BIN)/snake-run: $(call objs,tools/app/main.c) $$(APP_LIBS)
 	$(link)
 $(BIN)/snake-run: LDLIBS += $(APP_LDLIBS)
 PROGRAMS += $(BIN)/snake-run
+# snake-run with tools/run's loop.c built with RUN_LOG_PRINTF (log.csv by snprintf): the
+# baseline of tools/run/bench_run.py, not installed.
+$(BUILD)/bench/snake-run-printf: $$(RUN_LOOP_PRINTF_OBJ) $(call objs,tools/app/main.c) $$(APP_LIBS)
+	$(link)
+$(BUILD)/bench/snake-run-printf: LDLIBS += $(APP_LDLIBS)
 
 # The paper's heading and velocity results (section V.A-B), and snake-run at the command line.
 SCRIPT_TESTS += tests/test_scenario_cli.sh tests/paper/paper_results.py

@@ -5,8 +5,8 @@ within one run).
 1. The paper's navigation run with the obstacle (scenarios/paper_nav_obstacle.json) in
    variants side by side: the plant's integrator (RK4 at its default 0.25 ms step, RK4
    and the friction-implicit step at one 2 ms step per control period), with log.csv
-   formatted by snprintf (build/bench/snake-run-printf, the formatter before fmt_g9) or
-   by fmt_g9, and without the log.  REPEATS interleaved rounds; medians of the process's
+   formatted by snprintf (build/bench/snake-run-printf, the formatter before run_fmt_g9) or
+   by run_fmt_g9, and without the log.  REPEATS interleaved rounds; medians of the process's
    CPU time (user + system: one core) and of the wall time; x real = simulated / CPU.
    The logs of the two formatters are compared byte for byte, and bench_fmt times the two
    formatters alone on the numbers of the log.
@@ -54,13 +54,13 @@ def nav_table(tmp):
     # (label, program, scenario variant); the first is the reference of the ratios
     rows = [
         ("rk4 0.25 ms, log by snprintf", RUN_PRINTF, variant(tmp, "rk4_log")),
-        ("rk4 0.25 ms, log by fmt_g9", RUN, variant(tmp, "rk4_log")),
+        ("rk4 0.25 ms, log by run_fmt_g9", RUN, variant(tmp, "rk4_log")),
         ("rk4 0.25 ms, no log", RUN, variant(tmp, "rk4_nolog", log=False)),
-        ("rk4 2 ms, log by fmt_g9", RUN, variant(tmp, "rk4_2ms_log", "rk4", 0.002)),
+        ("rk4 2 ms, log by run_fmt_g9", RUN, variant(tmp, "rk4_2ms_log", "rk4", 0.002)),
         ("rk4 2 ms, no log", RUN, variant(tmp, "rk4_2ms_nolog", "rk4", 0.002, False)),
         ("implicit 2 ms, log by snprintf", RUN_PRINTF,
          variant(tmp, "imp_2ms_log", "implicit", 0.002)),
-        ("implicit 2 ms, log by fmt_g9", RUN, variant(tmp, "imp_2ms_log", "implicit", 0.002)),
+        ("implicit 2 ms, log by run_fmt_g9", RUN, variant(tmp, "imp_2ms_log", "implicit", 0.002)),
         ("implicit 2 ms, no log", RUN, variant(tmp, "imp_2ms_nolog", "implicit", 0.002, False)),
     ]
     cpu = [[] for _ in rows]
@@ -88,9 +88,9 @@ def nav_table(tmp):
         print(f"{label:34s} {c:7.3f} {w:7.3f} {sim / c:7.0f} {ref / c:7.2f}x")
     lf = [statistics.median(cpu[i]) - statistics.median(cpu[i + 1]) for i in (0, 1)]
     print(f"log formatting and writing, CPU s (log - no log, rk4 0.25 ms): snprintf "
-          f"{lf[0] + lf[1]:.3f}, fmt_g9 {lf[1]:.3f}: {(lf[0] + lf[1]) / lf[1]:.1f}x faster"
+          f"{lf[0] + lf[1]:.3f}, run_fmt_g9 {lf[1]:.3f}: {(lf[0] + lf[1]) / lf[1]:.1f}x faster"
           if lf[1] > 0 else "log cost below the noise")
-    print(f"log.csv by fmt_g9 byte-identical to snprintf's: rk4 {'yes' if same_rk4 else 'NO'}, "
+    print(f"log.csv by run_fmt_g9 byte-identical to snprintf's: rk4 {'yes' if same_rk4 else 'NO'}, "
           f"implicit {'yes' if same_imp else 'NO'}")
     subprocess.run([os.path.join(ROOT, "build", "bench", "bench_fmt"),
                     os.path.join(outs[1], "log.csv")], check=True)
@@ -101,7 +101,7 @@ def scenario_table(tmp):
     files = sorted(glob.glob(os.path.join(ROOT, "scenarios", "paper_heading_*.json")) +
                    glob.glob(os.path.join(ROOT, "scenarios", "paper_velocity_*.json")) +
                    glob.glob(os.path.join(ROOT, "scenarios", "tuned_*.json")))
-    print(f"shipped scenarios as they ship (rk4 0.25 ms, fmt_g9), medians of {REPEATS_ALL} "
+    print(f"shipped scenarios as they ship (rk4 0.25 ms, run_fmt_g9), medians of {REPEATS_ALL} "
           f"runs, CPU time")
     print(f"{'scenario':34s} {'sim s':>6s} {'CPU s':>7s} {'x real':>7s} {'no log s':>9s} "
           f"{'log share':>9s}")

@@ -25,7 +25,7 @@
  * scenario gives the same bytes.
  */
 #include "loop.h"
-#include "fmt_g9.h"
+#include "run_fmt.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -290,15 +290,15 @@ static void row_flush(log_row *w)
 }
 
 /* ",%.9g" (without the comma when comma is 0).  RUN_LOG_PRINTF: with snprintf instead
- * of fmt_g9, the same bytes (the baseline of tools/run/bench_run.py). */
+ * of run_fmt_g9, the same bytes (the baseline of tools/run/bench_run.py). */
 static void row_num(log_row *w, double x, int comma)
 {
-    if (w->len + FMT_G9_MAX + 1 > sizeof w->buf) row_flush(w);
+    if (w->len + RUN_FMT_G9_MAX + 1 > sizeof w->buf) row_flush(w);
     if (comma) w->buf[w->len++] = ',';
 #ifdef RUN_LOG_PRINTF
-    w->len += (size_t)snprintf(w->buf + w->len, FMT_G9_MAX, "%.9g", x);
+    w->len += (size_t)snprintf(w->buf + w->len, RUN_FMT_G9_MAX, "%.9g", x);
 #else
-    w->len += (size_t)fmt_g9(w->buf + w->len, x);
+    w->len += (size_t)run_fmt_g9(w->buf + w->len, x);
 #endif
 }
 
@@ -340,7 +340,7 @@ static int record(run_loop *L)
     }
 
     if (!L->log || L->period % L->scn->analysis.log_every) return 0;
-    /* One row, formatted by fmt_g9 (snprintf's "%.9g", byte for byte) into a buffer
+    /* One row, formatted by run_fmt_g9 (snprintf's "%.9g", byte for byte) into a buffer
      * written when nearly full and at the end of the row. */
     log_row w = {L->log, 0, {0}};
     const sc_output *o = &L->out;

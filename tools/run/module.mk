@@ -21,19 +21,17 @@ $(TESTBIN)/test_scenario_loop: LDLIBS += $(RUN_LDLIBS) $(CMOCKA_LIBS)
 $(call objs,tests/test_scenario_loop.c): CPPFLAGS += $(RUN_CPPFLAGS) $(CMOCKA_CFLAGS)
 TESTS += $(TESTBIN)/test_scenario_loop
 
-# snake-run's wall time per scenario (make bench), against snake-run-printf: the same
-# program with log.csv formatted by snprintf (RUN_LOG_PRINTF), built by the bench.
+# snake-run's wall time per scenario (make bench), against build/bench/snake-run-printf
+# (tools/app/module.mk): the same program with log.csv formatted by snprintf.
 BENCHES += tools/run/bench_run.py
-$(BUILD)/bench/obj/loop_printf.o: tools/run/loop.c
+# loop.c with RUN_LOG_PRINTF: log.csv rows by snprintf (the bench's baseline)
+RUN_LOOP_PRINTF_OBJ := $(BUILD)/bench/obj/loop_printf.o
+$(RUN_LOOP_PRINTF_OBJ): tools/run/loop.c
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(RUN_CPPFLAGS) -DRUN_LOG_PRINTF $(CFLAGS) -c $< -o $@
-# (with what snake-run links: the sweep's object, which tools/nav adds to snake-run)
-$(BUILD)/bench/snake-run-printf: $(BUILD)/bench/obj/loop_printf.o $(call objs,tools/run/main.c tools/nav/sweep.c) $(RUN_LIBS)
-	$(link)
-$(BUILD)/bench/snake-run-printf: LDLIBS += $(JANSSON_LIBS) $(LDLIBS_M)
-# ns per number, fmt_g9 against snprintf, on a log.csv (run by bench_run.py)
-$(call objs,tools/bench/bench_fmt.c): CPPFLAGS += -Itools/run
-$(BUILD)/bench/bench_fmt: $(call objs,tools/bench/bench_fmt.c)
+# ns per number, run_fmt_g9 against snprintf, on a log.csv (run by bench_run.py)
+$(call objs,tools/run/bench_fmt.c): CPPFLAGS += $(RUN_CPPFLAGS)
+$(BUILD)/bench/bench_fmt: $(call objs,tools/run/bench_fmt.c)
 	$(link)
 
 # log.csv's number formatter against snprintf (cmocka).

@@ -1,24 +1,24 @@
-/* fmt_g9.h: printf's "%.9g" without printf, for log.csv.
+/* run_fmt.h: printf's "%.9g" without printf, for log.csv.
  *
- * fmt_g9(buf, x) writes what snprintf(buf, n, "%.9g", x) writes (C locale) and returns its
- * length (at most FMT_G9_MAX - 1 characters, NUL-terminated).  Byte-identical for every
+ * run_fmt_g9(buf, x) writes what snprintf(buf, n, "%.9g", x) writes (C locale) and returns its
+ * length (at most RUN_FMT_G9_MAX - 1 characters, NUL-terminated).  Byte-identical for every
  * double: zeros and |x| in [1e-14, 1e9) take an exact fast path (x 10^s, s <= 22, as an
  * exact double-double product, rounded half to even like glibc); NaN, Inf and other
  * magnitudes call snprintf.  tests/test_run_fmt.c checks it against snprintf.
- * fmt_g9_fast is the fast path alone: -1 where it does not apply. */
-#ifndef SNAKE_FMT_G9_H
-#define SNAKE_FMT_G9_H
+ * run_fmt_g9_fast is the fast path alone: -1 where it does not apply. */
+#ifndef SNAKE_RUN_FMT_H
+#define SNAKE_RUN_FMT_H
 
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
-#define FMT_G9_MAX 32
+#define RUN_FMT_G9_MAX 32
 
 /* Exact product a b = hi + lo (Dekker's TwoProduct with Veltkamp's split, round to nearest,
  * no overflow or underflow in the range used here). */
-static inline void fmt_g9_two_prod(double a, double b, double *hi, double *lo)
+static inline void run_fmt_two_prod(double a, double b, double *hi, double *lo)
 {
     const double split = 134217729.0; /* 2^27 + 1 */
     const double p = a * b;
@@ -30,7 +30,7 @@ static inline void fmt_g9_two_prod(double a, double b, double *hi, double *lo)
     *lo = ((ah * bh - p) + ah * bl + al * bh) + al * bl;
 }
 
-static inline int fmt_g9_fast(char *buf, double x)
+static inline int run_fmt_g9_fast(char *buf, double x)
 {
     static const double p10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                    1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
@@ -61,7 +61,7 @@ static inline int fmt_g9_fast(char *buf, double x)
     s = s < 0 ? 0 : s > 22 ? 22 : s;
     double hi, lo;
     for (;;) {
-        fmt_g9_two_prod(a, p10[s], &hi, &lo);
+        run_fmt_two_prod(a, p10[s], &hi, &lo);
         if (hi < 1e8 || (hi == 1e8 && lo < 0.0)) {
             if (s == 22)
                 return -1;
@@ -132,12 +132,12 @@ static inline int fmt_g9_fast(char *buf, double x)
     return (int)(o - buf);
 }
 
-static inline int fmt_g9(char *buf, double x)
+static inline int run_fmt_g9(char *buf, double x)
 {
-    const int n = fmt_g9_fast(buf, x);
+    const int n = run_fmt_g9_fast(buf, x);
     if (n >= 0)
         return n;
-    return snprintf(buf, FMT_G9_MAX, "%.9g", x);
+    return snprintf(buf, RUN_FMT_G9_MAX, "%.9g", x);
 }
 
 #endif

@@ -1,4 +1,4 @@
-/* bench_fmt.c: ns per number of log.csv's formatter fmt_g9 (tools/run/fmt_g9.h) against
+/* bench_fmt.c: ns per number of log.csv's formatter run_fmt_g9 (tools/run/run_fmt.h) against
  * snprintf "%.9g", on the numbers of a log.csv (every field, as parsed by strtod), medians
  * of interleaved batches of thread CPU time; and whether every output is the same.
  *   bench_fmt LOG.csv */
@@ -7,7 +7,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "fmt_g9.h"
+#include "run_fmt.h"
 
 #define REPS 11
 
@@ -62,10 +62,10 @@ int main(int argc, char **argv)
     char a[64], b[64];
     long same = 0, fast = 0;
     for (size_t i = 0; i < n; i++) {
-        fmt_g9(a, v[i]);
+        run_fmt_g9(a, v[i]);
         snprintf(b, sizeof b, "%.9g", v[i]);
         same += strcmp(a, b) == 0;
-        fast += fmt_g9_fast(a, v[i]) >= 0;
+        fast += run_fmt_g9_fast(a, v[i]) >= 0;
     }
     double ts[REPS], tf[REPS];
     volatile size_t sink = 0;
@@ -74,13 +74,13 @@ int main(int argc, char **argv)
         for (size_t i = 0; i < n; i++) sink += (size_t)snprintf(b, sizeof b, "%.9g", v[i]);
         ts[r] = (now_ns() - t0) / (double)n;
         t0 = now_ns();
-        for (size_t i = 0; i < n; i++) sink += (size_t)fmt_g9(a, v[i]);
+        for (size_t i = 0; i < n; i++) sink += (size_t)run_fmt_g9(a, v[i]);
         tf[r] = (now_ns() - t0) / (double)n;
     }
     qsort(ts, REPS, sizeof ts[0], cmp_double);
     qsort(tf, REPS, sizeof tf[0], cmp_double);
     printf("formatting the %zu numbers of %s (medians of %d interleaved passes, thread CPU):\n"
-           "  snprintf %%.9g %6.1f ns per number\n  fmt_g9       %6.1f ns per number  (%.1fx faster; "
+           "  snprintf %%.9g %6.1f ns per number\n  run_fmt_g9       %6.1f ns per number  (%.1fx faster; "
            "%.1f %% on its exact fast path)\n  identical output: %ld of %zu%s\n",
            n, argv[1], REPS, ts[REPS / 2], tf[REPS / 2], ts[REPS / 2] / tf[REPS / 2],
            100.0 * (double)fast / (double)n, same, n, same == (long)n ? "" : "  MISMATCH");
