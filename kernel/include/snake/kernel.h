@@ -38,9 +38,9 @@ typedef enum {
 
 /* Integrators of sk_step.  RK4: classic 4th order (the reference).  EULER: semi-implicit
  * (symplectic) Euler, qd += h qdd; q += h qd.  IMPLICIT: EULER with the friction's
- * velocity Jacobian taken implicitly (linearly implicit in the friction: qdd from
- * (M + h J^T D J) qdd = F(q, qd), D = -df/dv per link centre), first order, stable for
- * steps far above 1 / (mu g / v_eps); without friction it equals EULER. */
+ * velocity Jacobian taken implicitly (qdd from (M + h J^T D J) qdd = F(q, qd), D = -df/dv
+ * per link centre), extrapolated from two half steps and one full step: second order,
+ * 3 forward-dynamics calls, damps the friction at steps far above v_eps / (mu g). */
 typedef enum { SK_RK4 = 0, SK_EULER = 1, SK_IMPLICIT = 2 } sk_integrator;
 
 /* Constant model.  Per-link arrays have N entries.  Fill through sk_model_new (paper's
@@ -124,8 +124,8 @@ void sk_aba(const sk_model *m, sk_workspace *ws, const double *q, const double *
 
 /* One fixed step of length h; tau and fext are held over the step, friction is
  * re-evaluated at every stage.  d->ffric keeps its value at the start of the step, and
- * d->qdd too (RK4, EULER) or the step's (qd_new - qd) / h (IMPLICIT).  Returns the d->warn.code after the step (SK_OK when the state is finite
- * and bounded). */
+ * d->qdd too (RK4, EULER) or the step's (qd_new - qd) / h (IMPLICIT).  Returns the
+ * d->warn.code after the step (SK_OK when the state is finite and bounded). */
 sk_status sk_step(const sk_model *m, sk_data *d, double h, sk_integrator integ);
 
 /* Default step (s), chosen by the convergence study in docs/kernel-step.md:
