@@ -300,12 +300,12 @@ static void test_safe_stop(void **state)
         if (out.gait_scale == 0.0f) break;
     }
     assert_int_equal(k + 1, 50);
-    /* straight reference; a bent joint is pushed back: tau = -kp phi */
+    /* straight reference, and the ramp over: the drives are off (safe torque off), a
+     * bent joint is not pushed */
     base_input(&in, t);
     in.phi[1] = 0.2f;
     sc_step(&s, &in, &out);
-    for (int j = 0; j < NJ; j++) assert_true(out.phi_ref[j] == 0.0f);
-    assert_true(fabs((double)out.tau[1] + 1.25 * 0.2) <= STEP_TOL);
+    for (int j = 0; j < NJ; j++) assert_true(out.phi_ref[j] == 0.0f && out.tau[j] == 0.0f);
     /* the joints go silent: no feedback, so no torque (limp) after the timeout */
     for (int m = 0; m < 15; m++) {
         t += 2000u;
@@ -315,6 +315,55 @@ static void test_safe_stop(void **state)
     }
     assert_true(out.faults & SC_FAULT_JOINT_TIMEOUT);
     for (int j = 0; j < NJ; j++) assert_true(out.tau[j] == 0.0f);
+}
+
+/* Safe stop bounds the torque whatever the joints do: |tau| <= s tau_max / 4, s the ramp,
+ * while the same joints drive a running controller to tau_max.  Joints swinging at up to
+ * 3 rad and 25 rad/s (a limp robot shaken, or feedback late after a stall). */
+static void test_safe_stop_torque_bounded(void **state)
+{
+    (void)state;
+    sc_ctrl s;
+    sc_config c;
+    make(&s, &c);
+    sc_input in;
+    sc_output out;
+    uint32_t t = 0u;
+    float run_max = 0.0f;
+    for (int k = 0; k < 100; k++, t += 2000u) {
+        base_input(&in, t);
+        in.start = true;
+        for (int j = 0; j < NJ; j++) {
+            in.phi[j] = 3.0f * sinf(0.37f * (float)(k + 7 * j));
+            in.phi_rate[j] = 25.0f * cosf(0.37f * (float)(k + 7 * j));
+        }
+        sc_step(&s, &in, &out);
+        for (int j = 0; j < NJ; j++) run_max = fmaxf(run_max, fabsf(out.tau[j]));
+    }
+    assert_true(run_max == c.tau_max); /* running: these joints saturate the drives */
+    const float bound = SC_STOP_TAU_FRACTION * c.tau_max;
+    assert_true(bound <= 0.5f * c.tau_max);
+    float stop_max = 0.0f, prev_scale = 1.0f;
+    int k;
+    for (k = 0; k < 600; k++, t += 2000u) { /* 1.2 s: the 1 s ramp and after */
+        base_input(&in, t);
+        in.stop = true;
+        for (int j = 0; j < NJ; j++) {
+            in.phi[j] = 3.0f * sinf(0.37f * (float)(k + 7 * j));
+            in.phi_rate[j] = 25.0f * cosf(0.37f * (float)(k + 7 * j));
+        }
+        sc_step(&s, &in, &out);
+        assert_int_equal(out.mode, SC_MODE_SAFE_STOP);
+        assert_true(out.gait_scale <= prev_scale);
+        prev_scale = out.gait_scale;
+        for (int j = 0; j < NJ; j++) {
+            assert_true(fabsf(out.tau[j]) <= out.gait_scale * bound);
+            stop_max = fmaxf(stop_max, fabsf(out.tau[j]));
+        }
+    }
+    assert_true(stop_max > 0.9f * bound); /* the bound is what held them */
+    assert_true(out.gait_scale == 0.0f);
+    for (int j = 0; j < NJ; j++) assert_true(out.tau[j] == 0.0f); /* drives off */
 }
 
 static void test_cmd_timeout_stops_and_needs_new_start(void **state)
@@ -465,6 +514,7 @@ int main(void)
         cmocka_unit_test(test_nan_inputs_rejected),
         cmocka_unit_test(test_command_limits),
         cmocka_unit_test(test_safe_stop),
+        cmocka_unit_test(test_safe_stop_torque_bounded),
         cmocka_unit_test(test_cmd_timeout_stops_and_needs_new_start),
         cmocka_unit_test(test_speed_pi_through_step),
         cmocka_unit_test(test_tau_saturation_flagged),

@@ -256,6 +256,13 @@ void sc_step(sc_ctrl *c, const sc_input *in, sc_output *out)
             const uint64_t sat = sc_pd_step(&c->pd, out->phi_ref, out->phi_rate_ref,
                                             c->phi, c->phi_rate, out->tau);       /* eq. 9 */
             if (sat) faults |= SC_FAULT_TAU_SATURATED;
+            if (mode == SC_MODE_SAFE_STOP) {
+                /* Safe stop: |tau| <= s tau_max SC_STOP_TAU_FRACTION, the limit ramping
+                 * down with the reference to 0 (drives off) when the ramp ends. */
+                const float lim = c->sup.scale * SC_STOP_TAU_FRACTION * c->cfg.tau_max;
+                for (int j = 0; j < c->cfg.n_links - 1; j++)
+                    out->tau[j] = sc_clampf(out->tau[j], -lim, lim);
+            }
         }
         /* else: no joint feedback, so no PD: torques stay 0 (drives limp). */
     }

@@ -85,6 +85,11 @@ typedef struct {
     float gait_scale;               /* amplitude ramp 0..1 (1 when running)       */
 } sc_output;
 
+/* Safe stop's torque bound: in SC_MODE_SAFE_STOP every |tau_j| <= s * SC_STOP_TAU_FRACTION
+ * * tau_max, s the ramp 1 -> 0 over stop_ramp; at s = 0 the drives are off (tau = 0, as a
+ * drive's safe torque off), whatever the inputs.  docs/controller.md, "Safe stop". */
+#define SC_STOP_TAU_FRACTION 0.25f
+
 /* The paper's parameters for an n-link robot (docs/design.md, "The paper's parameters"). */
 void sc_config_default(sc_config *cfg, uint8_t n_links);
 
