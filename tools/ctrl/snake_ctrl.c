@@ -386,6 +386,7 @@ int main(int argc, char **argv)
     sa.sa_handler = on_signal;
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
+    sigaction(SIGHUP, &sa, NULL);
 
     int64_t w0 = sb_now_ns();
     int rc = lockstep ? run_lockstep(&p, L->n_periods, timeout)
@@ -409,6 +410,9 @@ int main(int argc, char **argv)
             (double)mx * 1e-3, "last_step", (json_int_t)p.cs.step, "rx", run_bus_counts_json(n),
             "tx_by_id", tx, "tx_frames", (json_int_t)st->tx_frames, "rx_frames",
             (json_int_t)st->rx_frames, "heartbeats", (json_int_t)p.heartbeats);
+        /* written whatever ended the run: "completed": false when the plant fell silent,
+         * the bus failed or a signal came (docs/faults.md) */
+        json_object_set_new(root, "completed", json_boolean(rc == 0 && !stop_requested));
         char tmp[4200];
         snprintf(tmp, sizeof tmp, "%s.tmp", summary_path);
         if (json_dump_file(root, tmp, JSON_INDENT(2) | JSON_SORT_KEYS) || rename(tmp, summary_path)) {

@@ -194,6 +194,7 @@ int main(int argc, char **argv)
     sa.sa_handler = on_signal;
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
+    sigaction(SIGHUP, &sa, NULL);
 
     int rc = 0;
     double silent = 0.0, last_heard = now_s();
@@ -230,6 +231,9 @@ int main(int argc, char **argv)
         json_t *j = nt_scn_nav_json(nav, setup->obs, setup->n_obs);
         nt_hist_finish(hist, nav);
         nt_scn_add_map_history(j, hist);
+        /* what ran is written whatever ended it; "completed": false when the plant fell
+         * silent, a signal came or the mission did not end (docs/faults.md) */
+        json_object_set_new(j, "completed", json_boolean(rc == 0 && p.done));
         json_object_set_new(j, "poses", json_integer(p.poses));
         json_object_set_new(j, "scans", json_integer(p.scans));
         json_object_set_new(j, "commands", json_integer(p.cmds));

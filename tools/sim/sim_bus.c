@@ -552,24 +552,20 @@ static int run_bus(const sim_options *o)
     sw_frame endf;
     sw_pack_sync_flags(&b.nodes.tx, &endf, (uint16_t)(L->period & 0xFFFF), SW_SYNC_FLAG_END);
     if (sb_send(b.bus, &endf) == 0) sb_flush(b.bus);
-    /* SIGINT/SIGTERM (sim_stop): as snake-run, what ran is written (the log's rows are the
-     * periods done; a period cut short by the signal left no row) and the summary says
-     * "completed": false; exit 130.  Any other failure writes nothing: exit 1. */
+    /* Whatever ends the run, what ran is written: the log's rows are the periods done (a
+     * period cut short left no row) and the summary says "completed": false with the
+     * reason.  SIGINT/SIGTERM/SIGHUP (sim_stop): exit 130; a lost peer (timeout) or a
+     * failed period (runaway, bus error): the reason on stderr, exit 1. */
     const bool interrupted = sim_stop != 0;
-    if (rc < 0 && !interrupted) {
-        fprintf(stderr, "snake-sim: %s\n", err);
-        atomic_file_abort(&log);
-        atomic_file_abort(&sum);
-        run_loop_free(L);
-        sb_close(b.bus);
-        return 1;
-    }
+    const bool failed = rc < 0 && !interrupted;
+    if (failed) fprintf(stderr, "snake-sim: %s\n", err);
     json_t *root = json_object();
     json_object_set_new(root, "scenario", json_string(o->arg));
     json_object_set_new(root, "program", json_string("snake-sim"));
     json_object_set_new(root, "link", json_string(link.name));
     json_object_set_new(root, "commands", json_string(b.commands ? "schedule" : "bus"));
-    json_object_set_new(root, "completed", json_boolean(!interrupted));
+    json_object_set_new(root, "completed", json_boolean(!interrupted && !failed));
+    if (failed) json_object_set_new(root, "error", json_string(err));
     json_object_set_new(root, "settings", scn_settings_json(&s));
     json_object_set_new(root, "metrics", run_metrics(L));
     json_object_set_new(root, "bus", bus_summary(&b, misses, &cyc));
@@ -586,7 +582,7 @@ static int run_bus(const sim_options *o)
                json_number_value(json_object_get(r, "p99")),
                json_number_value(json_object_get(r, "max")), misses, b.stale,
                (long long)json_integer_value(json_object_get(bs, "frames_lost")), out_dir, out_dir,
-               interrupted ? " (interrupted)" : "");
+               interrupted ? " (interrupted)" : failed ? " (incomplete)" : "");
     }
     json_decref(root);
     run_loop_free(L);
@@ -599,7 +595,7 @@ static int run_bus(const sim_options *o)
         atomic_file_abort(&sum);
         return 1;
     }
-    return interrupted ? 130 : 0;
+    return interrupted ? 130 : failed ? 1 : 0;
 }
 
 const sim_mode sim_mode_bus = {
@@ -616,8 +612,10 @@ const sim_mode sim_mode_bus = {
     "      the controller (10); LCM only: --pose publishes snake.pose_t (SNAKE_POSE),\n"
     "      --typed snake.sensors_t (SNAKE_SENSORS) every period; --torque-timeout S: a\n"
     "      joint node with no new torque command for S seconds drives none (default 3\n"
-    "      control periods; 0: holds the last forever); SIGINT/SIGTERM: the\n"
-    "      periods run are written, summary.json says \"completed\": false, exit 130\n"
+    "      control periods; 0: holds the last forever); SIGINT/SIGTERM/SIGHUP:\n"
+    "      the periods run are written, summary.json says \"completed\": false, exit 130;\n"
+    "      a lost controller or navigation (--timeout) or a failed period: the same with\n"
+    "      \"error\", exit 1 (docs/faults.md)\n"
     "  examples:\n"
     "      snake-sim --bus lcm --lockstep scenarios/paper_heading_45.json --out-dir out/ls\n"
     "      snake-sim --bus can:vcan0 --realtime scenarios/paper_heading_45.json --out-dir out/rt \\\n"
