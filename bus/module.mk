@@ -21,7 +21,8 @@ PC_snakebus_LIBS := -lsnakelcm -lsnakewire $(LCM_LIBS)
 
 # cmocka: the bus interface and the controller's host port on it.
 TESTS += $(TESTBIN)/test_wire_bus
-$(call objs,tests/test_wire_bus.c): CPPFLAGS += $(BUS_CPPFLAGS) $(SCHOST_CPPFLAGS) $(CMOCKA_CFLAGS)
+$(call objs,tests/test_wire_bus.c): CPPFLAGS += $(BUS_CPPFLAGS) $(SCHOST_CPPFLAGS) $(LCMTYPES_CPPFLAGS) $(CMOCKA_CFLAGS)
+$(call objs,tests/test_wire_bus.c): | $$(LCMTYPES_HDRS)
 $(TESTBIN)/test_wire_bus: $(call objs,tests/test_wire_bus.c) $$(BUS_LIBS) $$(SCHOST_LIBS)
 	$(link)
 $(TESTBIN)/test_wire_bus: LDLIBS += $(CMOCKA_LIBS) $(BUS_LDLIBS) $(LDLIBS_M)

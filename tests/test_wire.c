@@ -209,7 +209,8 @@ static void unknown_id(sw_frame *f) { f->id = 0x555; }
 static void absent_joint(sw_frame *f) { f->id = SW_ID_JOINT_BASE + 7; } /* joint 8 of 5 */
 static void flip_bit(sw_frame *f) { f->data[3] ^= 0x10; }
 static void repeat_counter(sw_frame *f) { f->data[1] = (uint8_t)((f->data[1] & 0xF0) | 0); }
-static void skip_counter(sw_frame *f) { f->data[1] = (uint8_t)((f->data[1] & 0xF0) | 3); }
+/* 9 ahead of the last (0): beyond SW_COUNTER_WINDOW */
+static void skip_counter(sw_frame *f) { f->data[1] = (uint8_t)((f->data[1] & 0xF0) | 9); }
 static void angle_out(sw_frame *f) { f->data[2] = 0x00; f->data[3] = 0x80; } /* -32768 */
 static void rate_out(sw_frame *f) { f->data[4] = 0x31; f->data[5] = 0x75; }  /* 30001 */
 static void flags_set(sw_frame *f) { f->data[1] |= 0x40; }
@@ -241,7 +242,110 @@ static void test_every_rejection_counted(void **state)
     assert_int_equal(n.ok + n.length + n.unknown_id + n.crc + n.counter + n.range, 2);
 }
 
-static void test_resync_after_skip(void **state)
+/* The receiver's sequence state, for "unchanged" checks (the counts aside). */
+static int same_state(const sw_rx *a, const sw_rx *b)
+{
+    return memcmp(a->last, b->last, sizeof a->last) == 0 &&
+           memcmp(a->seen, b->seen, sizeof a->seen) == 0;
+}
+
+/* Loss within the window: up to SW_COUNTER_WINDOW - 1 frames lost before a frame, it is
+ * accepted, and so is every frame after it. */
+static void test_counter_tolerates_loss(void **state)
+{
+    (void)state;
+    for (unsigned lost = 0; lost < SW_COUNTER_WINDOW; lost++) {
+        sw_tx tx;
+        sw_tx_init(&tx);
+        sw_rx rx;
+        sw_rx_init(&rx);
+        sw_frame f;
+        sw_msg m;
+        sw_pack_body_vel(&tx, &f, 0, 0);
+        assert_int_equal(sw_rx_accept(&rx, &f, J6, &m), SW_OK);
+        for (unsigned k = 0; k < lost; k++) sw_pack_body_vel(&tx, &f, 0, 0); /* lost */
+        for (int k = 0; k < 20; k++) {
+            sw_pack_body_vel(&tx, &f, 0.1f, 0);
+            assert_int_equal(sw_rx_accept(&rx, &f, J6, &m), SW_OK);
+        }
+        assert_int_equal(rx.n.counter, 0);
+    }
+}
+
+/* Repetition and delay: a duplicate (at once or late), and a frame overtaken by the next
+ * one, are rejected without moving the sequence; the good frames after are all
+ * accepted. */
+static void test_counter_tolerates_repetition_and_delay(void **state)
+{
+    (void)state;
+    sw_tx tx;
+    sw_tx_init(&tx);
+    sw_rx rx;
+    sw_rx_init(&rx);
+    sw_frame f[40];
+    sw_msg m;
+    for (int k = 0; k < 40; k++) sw_pack_joint(&tx, &f[k], 2, 0.01f * (float)k, 0.0f);
+    int good = 0;
+    for (int k = 0; k < 40; k++) {
+        if (k == 11) { /* 11 and 12 swap: 12 first (11 counted lost), 11 then late */
+            assert_int_equal(sw_rx_accept(&rx, &f[12], J6, &m), SW_OK);
+            sw_rx before = rx;
+            assert_int_equal(sw_rx_accept(&rx, &f[11], J6, &m), SW_REJ_COUNTER);
+            assert_true(same_state(&before, &rx));
+            k = 12;
+            good++;
+            continue;
+        }
+        assert_int_equal(sw_rx_accept(&rx, &f[k], J6, &m), SW_OK);
+        assert_true(fabsf(m.u.joint.angle - 0.01f * (float)k) < 1e-4f);
+        good++;
+        sw_rx before = rx;
+        /* a duplicate at once */
+        assert_int_equal(sw_rx_accept(&rx, &f[k], J6, &m), SW_REJ_COUNTER);
+        assert_true(same_state(&before, &rx));
+        /* a duplicate of a frame up to 15 - WINDOW frames old */
+        if (k >= 16 - (int)SW_COUNTER_WINDOW - 1) {
+            const int old = k - (15 - (int)SW_COUNTER_WINDOW);
+            assert_int_equal(sw_rx_accept(&rx, &f[old], J6, &m), SW_REJ_COUNTER);
+            assert_true(same_state(&before, &rx));
+        }
+    }
+    assert_int_equal(good, 39);
+    assert_int_equal(rx.n.ok, 39);
+}
+
+/* A frame that fails any check never changes the receiver's state: the next good frame
+ * is accepted (before, a range or counter failure moved the sequence and cost it). */
+static void test_failed_frame_changes_nothing(void **state)
+{
+    (void)state;
+    void (*bad[])(sw_frame *) = { short_frame, unknown_id, flip_bit, repeat_counter,
+                                  skip_counter, angle_out, rate_out, flags_set };
+    const int recrc[] = { 1, 1, 0, 1, 1, 1, 1, 1 };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        sw_tx tx;
+        sw_tx_init(&tx);
+        sw_rx rx;
+        sw_rx_init(&rx);
+        sw_frame f, g;
+        sw_msg m;
+        sw_pack_joint(&tx, &f, 1, 0.5f, 1.0f);
+        assert_int_equal(sw_rx_accept(&rx, &f, J6, &m), SW_OK);
+        sw_pack_joint(&tx, &g, 1, 0.5f, 1.0f);
+        f = g;
+        bad[i](&f);
+        if (recrc[i]) f.data[0] = sw_frame_crc(&f);
+        sw_rx before = rx;
+        assert_true(sw_rx_accept(&rx, &f, J6, &m) != SW_OK);
+        assert_true(same_state(&before, &rx));
+        /* the good frame with the same counter is still accepted */
+        assert_int_equal(sw_rx_accept(&rx, &g, J6, &m), SW_OK);
+    }
+}
+
+/* A sender that restarts (counter back to 0 from anywhere) or a loss longer than the
+ * window: SW_COUNTER_RESYNC in-sequence frames re-synchronise, the last accepted. */
+static void test_counter_resync(void **state)
 {
     (void)state;
     sw_tx tx;
@@ -250,18 +354,31 @@ static void test_resync_after_skip(void **state)
     sw_rx_init(&rx);
     sw_frame f;
     sw_msg m;
-    sw_pack_body_vel(&tx, &f, 0, 0);
-    assert_int_equal(sw_rx_accept(&rx, &f, J6, &m), SW_OK);
-    sw_pack_body_vel(&tx, &f, 0, 0); /* lost */
-    sw_pack_body_vel(&tx, &f, 0, 0);
-    assert_int_equal(sw_rx_accept(&rx, &f, J6, &m), SW_REJ_COUNTER);
-    sw_pack_body_vel(&tx, &f, 0, 0);
-    assert_int_equal(sw_rx_accept(&rx, &f, J6, &m), SW_OK); /* sequence picked up */
-    /* A frame that fails its CRC does not move the sequence. */
-    sw_pack_body_vel(&tx, &f, 0, 0);
-    sw_frame bad = f;
-    bad.data[2] ^= 1;
-    assert_int_equal(sw_rx_accept(&rx, &bad, J6, &m), SW_REJ_CRC);
+    for (int k = 0; k < 8; k++) { /* last accepted counter: 7 */
+        sw_pack_sync(&tx, &f, (uint16_t)k);
+        assert_int_equal(sw_rx_accept(&rx, &f, J6, &m), SW_OK);
+    }
+    for (int k = 0; k < 20; k++) sw_pack_sync(&tx, &f, 0); /* 20 lost: next counter 12 */
+    for (unsigned k = 1; k <= SW_COUNTER_RESYNC; k++) {
+        sw_pack_sync(&tx, &f, 0);
+        assert_int_equal(sw_rx_accept(&rx, &f, J6, &m),
+                         k < SW_COUNTER_RESYNC ? SW_REJ_COUNTER : SW_OK);
+    }
+    for (int k = 0; k < 20; k++) {
+        sw_pack_sync(&tx, &f, 0);
+        assert_int_equal(sw_rx_accept(&rx, &f, J6, &m), SW_OK);
+    }
+    /* scattered out-of-window frames (not in sequence) never resync */
+    sw_rx before = rx;
+    const uint8_t odd[] = { 9, 6, 12, 7, 14, 5 }; /* ahead of the last, never +1 apart */
+    for (size_t i = 0; i < sizeof odd; i++) {
+        sw_frame x = f;
+        x.data[1] = (uint8_t)((x.data[1] & 0xF0u) | (uint8_t)((odd[i] + (f.data[1] & 0x0Fu)) & 0x0Fu));
+        x.data[0] = sw_frame_crc(&x);
+        assert_int_equal(sw_rx_accept(&rx, &x, J6, &m), SW_REJ_COUNTER);
+    }
+    assert_true(same_state(&before, &rx));
+    sw_pack_sync(&tx, &f, 0);
     assert_int_equal(sw_rx_accept(&rx, &f, J6, &m), SW_OK);
 }
 
@@ -456,7 +573,10 @@ int main(void)
         cmocka_unit_test(test_saturation_and_nan),
         cmocka_unit_test(test_counter_sequence),
         cmocka_unit_test(test_every_rejection_counted),
-        cmocka_unit_test(test_resync_after_skip),
+        cmocka_unit_test(test_counter_tolerates_loss),
+        cmocka_unit_test(test_counter_tolerates_repetition_and_delay),
+        cmocka_unit_test(test_failed_frame_changes_nothing),
+        cmocka_unit_test(test_counter_resync),
         cmocka_unit_test(test_other_out_of_range),
         cmocka_unit_test(test_port_input_output),
         cmocka_unit_test(test_port_end_of_run),

@@ -11,6 +11,9 @@
 #include <unistd.h>
 #include <cmocka.h>
 
+#include <lcm/lcm.h>
+
+#include "lcmtypes/snake_can_batch_t.h"
 #include "snakebus/sb_bus.h"
 #include "snakectl/sc_host.h"
 
@@ -135,6 +138,99 @@ static void test_ctrlside_steps(void **state)
     assert_int_equal(sc_host_step_t_us(3, 0.002), 6000);
 }
 
+/* A raw LCM sender: one batch of a joint frame with the given sequence number. */
+static void raw_batch(lcm_t *l, int64_t source, int32_t seq, float angle)
+{
+    static sw_tx tx;
+    sw_frame f;
+    sw_pack_joint(&tx, &f, 0, angle, 0.0f);
+    snake_can_frame_t c = { .id = (int16_t)f.id, .dlc = (int8_t)f.dlc };
+    memcpy(c.data, f.data, 8);
+    snake_can_batch_t m = { .utime = 0, .source = source, .seq = seq, .n = 1, .frames = &c };
+    assert_int_equal(snake_can_batch_t_publish(l, SB_LCM_CHANNEL, &m), 0);
+}
+
+/* LCM batches replayed or late (a sequence number at or below the sender's last) are
+ * dropped whole and counted; a gap is counted as lost; each sender has its own sequence. */
+static void test_lcm_replayed_batches_dropped(void **state)
+{
+    (void)state;
+    char err[512], url[96];
+    snprintf(url, sizeof url, "lcm:udpm://239.255.76.67:%d?ttl=0", 40000 + (int)((getpid() + 7) % 20000));
+    sb_bus *b = sb_open(url, err, sizeof err);
+    assert_non_null(b);
+    lcm_t *l = lcm_create(url + 4);
+    assert_non_null(l);
+    const int32_t seqs[] = { 10, 11, 11, 5, 12, 14, 13 }; /* 11 again, 5 and 13 late */
+    const int want[] = { 1, 1, 0, 0, 1, 1, 0 };
+    for (size_t i = 0; i < sizeof seqs / sizeof seqs[0]; i++) {
+        raw_batch(l, 4242, seqs[i], 0.01f * (float)i);
+        sw_frame g;
+        int r = sb_recv(b, &g, want[i] ? 1000000 : 100000);
+        assert_int_equal(r, want[i]);
+        if (r == 1) assert_int_equal(g.id, SW_ID_JOINT_BASE);
+    }
+    raw_batch(l, 77, 0, 0.0f); /* another sender: its own sequence */
+    sw_frame g;
+    assert_int_equal(sb_recv(b, &g, 1000000), 1);
+    assert_int_equal(sb_get_stats(b)->rx_stale_batches, 3);
+    assert_int_equal(sb_get_stats(b)->rx_dropped, 1); /* 13 missing when 14 came */
+    lcm_destroy(l);
+    sb_close(b);
+}
+
+/* A forged or stale SYNC cannot end the run or move the step: the end flag is taken only
+ * as the next step of the sequence, and a SYNC far off the sequence is rejected unless
+ * SW_COUNTER_RESYNC in-sequence ones follow (a restarted plant). */
+static void test_ctrlside_sync_window(void **state)
+{
+    (void)state;
+    sc_host c;
+    sc_host_init(&c, 6, 0.002);
+    sw_tx tx;
+    sw_tx_init(&tx);
+    sw_frame f;
+    sw_result r;
+    for (int k = 100; k < 110; k++) {
+        sw_pack_sync(&tx, &f, (uint16_t)k);
+        assert_int_equal(sc_host_rx(&c, &f, &r), 1);
+    }
+    /* a forger with a valid CRC and the right counter, but a far step: no end, no step */
+    sw_tx forge = tx;
+    sw_pack_sync_flags(&forge, &f, 60000, SW_SYNC_FLAG_END);
+    assert_int_equal(sc_host_rx(&c, &f, &r), 0);
+    assert_int_equal(r, SW_REJ_COUNTER);
+    assert_false(c.port.ended);
+    forge = tx;
+    sw_pack_sync(&forge, &f, 40000); /* a step jump would end a lockstep controller */
+    assert_int_equal(sc_host_rx(&c, &f, &r), 0);
+    assert_int_equal(c.step, 109);
+    /* a stale SYNC (an old step, replayed) changes nothing either */
+    forge = tx;
+    sw_pack_sync(&forge, &f, 105);
+    assert_int_equal(sc_host_rx(&c, &f, &r), 0);
+    assert_int_equal(c.step, 109);
+    /* the real next step is still taken: the rejected ones moved nothing */
+    sw_pack_sync(&tx, &f, 110);
+    assert_int_equal(sc_host_rx(&c, &f, &r), 1);
+    assert_int_equal(c.step, 110);
+    /* a restarted plant: steps from 0 again, taken after SW_COUNTER_RESYNC of them */
+    sw_tx fresh;
+    sw_tx_init(&fresh);
+    int taken = 0;
+    for (int k = 0; k < 6; k++) {
+        sw_pack_sync(&fresh, &f, (uint16_t)k);
+        taken += sc_host_rx(&c, &f, &r);
+    }
+    assert_true(taken >= 1);
+    assert_int_equal(c.step, 5);
+    /* the real end: the next step, with the end flag */
+    sw_pack_sync_flags(&fresh, &f, 6, SW_SYNC_FLAG_END);
+    assert_int_equal(sc_host_rx(&c, &f, &r), 0);
+    assert_int_equal(r, SW_OK);
+    assert_true(c.port.ended);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -143,6 +239,8 @@ int main(void)
         cmocka_unit_test(test_can_errors_say_what_to_do),
         cmocka_unit_test(test_lcm_two_nodes),
         cmocka_unit_test(test_ctrlside_steps),
+        cmocka_unit_test(test_ctrlside_sync_window),
+        cmocka_unit_test(test_lcm_replayed_batches_dropped),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

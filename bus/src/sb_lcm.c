@@ -14,6 +14,7 @@
 
 #define LCM_BATCH_MAX 256  /* frames per published batch (a period needs < 100) */
 #define LCM_QUEUE 8192     /* received frames waiting to be taken               */
+#define LCM_PEERS 8        /* senders whose batch sequence is tracked            */
 
 typedef struct {
     lcm_t *lcm;
@@ -25,7 +26,8 @@ typedef struct {
     sw_frame q[LCM_QUEUE];
     size_t head, len;
     sb_bus *bus;
-    int64_t peer, peer_seq; /* last batch seen from the other node, for gap counting */
+    struct { int64_t source; int32_t seq; } peer[LCM_PEERS]; /* last batch per sender */
+    int n_peers, evict;
 } lcm_impl;
 
 static int64_t mono_us(void)
@@ -42,11 +44,26 @@ static void on_batch(const lcm_recv_buf_t *rbuf, const char *channel,
     (void)channel;
     lcm_impl *l = user;
     if (msg->source == l->source) return; /* our own batch, looped back */
-    if (msg->source == l->peer && msg->seq != l->peer_seq + 1)
-        l->bus->stats.rx_dropped += 1; /* a batch of the peer went missing */
-    l->peer = msg->source;
-    l->peer_seq = msg->seq;
-    for (int i = 0; i < msg->n; i++) {
+    /* Per sender, batch numbers only go up: a batch at or below the last one seen is a
+     * replay or a late duplicate, dropped whole (counted); a gap is a lost batch. */
+    int i = 0;
+    while (i < l->n_peers && l->peer[i].source != msg->source) i++;
+    if (i < l->n_peers) {
+        const int32_t d = (int32_t)((uint32_t)msg->seq - (uint32_t)l->peer[i].seq);
+        if (d <= 0) {
+            l->bus->stats.rx_stale_batches++;
+            return;
+        }
+        if (d != 1) l->bus->stats.rx_dropped += 1; /* a batch of the peer went missing */
+    } else if (l->n_peers < LCM_PEERS) {
+        i = l->n_peers++;
+    } else {
+        i = l->evict;
+        l->evict = (l->evict + 1) % LCM_PEERS;
+    }
+    l->peer[i].source = msg->source;
+    l->peer[i].seq = msg->seq;
+    for (i = 0; i < msg->n; i++) {
         if (l->len == LCM_QUEUE) {
             l->bus->stats.rx_dropped++;
             continue;
@@ -153,7 +170,6 @@ sb_bus *sb_lcm_open(const char *url, char *err, size_t errlen)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     l->source = ((int64_t)getpid() << 32) ^ (int64_t)ts.tv_nsec ^ ((int64_t)ts.tv_sec << 20);
-    l->peer = 0;
     char name[160];
     snprintf(name, sizeof name, "lcm:%s", url);
     sb_bus *b = sb_new(&lcm_ops, name, l);

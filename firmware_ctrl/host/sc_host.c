@@ -28,7 +28,7 @@ int sc_host_rx(sc_host *c, const sw_frame *f, sw_result *res)
     if (r != SW_OK || f->id != SW_ID_SYNC || c->port.ended != ended) return 0;
     uint16_t raw = c->port.sync_step;
     if (!c->have_step) c->step = raw;
-    else c->step += (uint16_t)(raw - c->last_raw);
+    else c->step += (int16_t)(uint16_t)(raw - c->last_raw); /* ahead, or back on a resync */
     c->last_raw = raw;
     c->have_step = true;
     c->syncs++;

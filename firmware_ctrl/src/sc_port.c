@@ -14,9 +14,46 @@ void sc_port_init(sc_port *p, uint8_t n_links, uint16_t rejects_every)
     sw_tx_init(&p->tx);
 }
 
+/* The SYNC step window (sc_port.h, SC_PORT_SYNC_WINDOW): true to take the SYNC; the
+ * sequence moves only then. */
+static bool sync_in_sequence(sc_port *p, uint16_t step, bool end)
+{
+    const uint16_t d = (uint16_t)(step - p->sync_last);
+    /* the end names the step that will not come: the next one, or the last SYNC's own
+     * when its period was cut short */
+    if (end)
+        return p->sync_have && d <= SC_PORT_SYNC_WINDOW;
+    if (p->sync_have && d >= 1u && d <= SC_PORT_SYNC_WINDOW) {
+        p->sync_last = step;
+        p->sync_cand_n = 0u;
+        return true;
+    }
+    if (!p->sync_have) {
+        p->sync_have = true;
+        p->sync_last = step;
+        return true;
+    }
+    if (d == 0u) return false;
+    if (p->sync_cand_n != 0u && step == (uint16_t)(p->sync_cand + 1u))
+        p->sync_cand_n++;
+    else
+        p->sync_cand_n = 1u;
+    p->sync_cand = step;
+    if (p->sync_cand_n >= SW_COUNTER_RESYNC) {
+        p->sync_last = step;
+        p->sync_cand_n = 0u;
+        return true;
+    }
+    return false;
+}
+
 sw_result sc_port_rx(sc_port *p, const sw_frame *f)
 {
     sw_msg m;
+    /* A SYNC the step window refuses must leave the receiver as it was: keep its
+     * counter slot to put back (sw_rx_accept has moved it by then). */
+    const int ss = sw_slot(SW_ID_SYNC);
+    const uint8_t s_last = p->rx.last[ss], s_seen = p->rx.seen[ss];
     sw_result r = sw_rx_accept(&p->rx, f, p->n_joints, &m);
     if (r != SW_OK)
         return r;
@@ -58,6 +95,22 @@ sw_result sc_port_rx(sc_port *p, const sw_frame *f)
         p->nav_seen = true;
         break;
     case SW_T_SYNC:
+        if (!sync_in_sequence(p, m.u.sync.step, (m.u.sync.flags & SW_SYNC_FLAG_END) != 0u)) {
+            /* a sequence error like a counter out of its window: counted with those */
+            p->rx.n.ok--;
+            p->rx.n.counter++;
+            /* the sequence as it was; the frame only feeds the resync candidate, as an
+             * out-of-window counter does (one that resynchronised the counter stays
+             * one short of it, so that plant restarts are still picked up) */
+            const uint8_t ctr = (uint8_t)(f->data[1] & 0x0Fu);
+            const uint8_t d = (uint8_t)((ctr - s_last) & 0x0Fu);
+            const bool by_window = s_seen && d >= 1u && d <= SW_COUNTER_WINDOW;
+            p->rx.last[ss] = s_last;
+            p->rx.seen[ss] = s_seen;
+            p->rx.cand[ss] = ctr;
+            p->rx.cand_n[ss] = (uint8_t)(by_window ? 1u : SW_COUNTER_RESYNC - 1u);
+            return SW_REJ_COUNTER;
+        }
         if (m.u.sync.flags & SW_SYNC_FLAG_END) {
             p->ended = true; /* not a period: the plant's run is over */
             break;

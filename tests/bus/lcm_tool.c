@@ -101,7 +101,7 @@ int main(int argc, char **argv)
     publish(l, (f = nav(0, 0.5f, 0.1f, SW_NAV_FLAG_START), &f)); /* ok (first)          */
     publish(l, (f = nav(1, 0.5f, 0.1f, 0), &f));                  /* ok                  */
     publish(l, (f = nav(1, 0.5f, 0.1f, 0), &f));                  /* counter repeated    */
-    publish(l, (f = nav(5, 0.5f, 0.1f, 0), &f));                  /* counter skipped     */
+    publish(l, (f = nav(9, 0.5f, 0.1f, 0), &f));                  /* counter out of window */
     f = nav(6, 0.5f, 0.1f, 0);
     f.dlc = 5;
     f.data[0] = sw_frame_crc(&f);
@@ -117,7 +117,8 @@ int main(int argc, char **argv)
     f.data[4] = 0x10; f.data[5] = 0x4E;                           /* 19984: 2.0 m/s > 1  */
     f.data[0] = sw_frame_crc(&f);
     publish(l, &f);                                               /* out of range        */
-    publish(l, (f = nav(7, 0.6f, 0.1f, 0), &f));                  /* ok: heading 0.6     */
+    /* ok: heading 0.6; no rejected frame moved the sequence, so 2 follows 1 */
+    publish(l, (f = nav(2, 0.6f, 0.1f, 0), &f));
     lcm_destroy(l);
     return 0;
 }

@@ -18,8 +18,9 @@ wait "${PIDS[0]}" || fail "snake-ctrl exited $?"
 wait "${PIDS[1]}" || fail "lcm-tool inject exited $?"
 PIDS=()
 
-# The injector sends (docs in tests/bus/lcm_tool.c): 2 valid, repeated counter, skipped
-# counter, wrong length, unknown id, bad CRC, out of range, 1 valid.
+# The injector sends (docs in tests/bus/lcm_tool.c): 2 valid, repeated counter, counter
+# out of its window, wrong length, unknown id, bad CRC, out of range, 1 valid (whose
+# counter follows the second valid one: no rejected frame moved the sequence).
 want='{"length": 1, "unknown_id": 1, "crc": 1, "counter": 2, "range": 1}'
 /usr/bin/python3 - "$WORK/ctrl.json" "$WORK/sim/summary.json" "$want" <<'PY' || fail "rejection counts"
 import json, sys

@@ -412,6 +412,7 @@ int main(int argc, char **argv)
             (json_int_t)st->rx_frames, "heartbeats", (json_int_t)p.heartbeats);
         /* written whatever ended the run: "completed": false when the plant fell silent,
          * the bus failed or a signal came (docs/faults.md) */
+        json_object_set_new(root, "stale_batches", json_integer((json_int_t)st->rx_stale_batches));
         json_object_set_new(root, "completed", json_boolean(rc == 0 && !stop_requested));
         char tmp[4200];
         snprintf(tmp, sizeof tmp, "%s.tmp", summary_path);

@@ -227,6 +227,7 @@ static json_t *bus_summary(bus_link *b, long misses, sb_lat *cyc)
         (double)sb_lat_quantile(cyc, 0.5) * 1e-3, "p99", (double)sb_lat_quantile(cyc, 0.99) * 1e-3,
         "max", (double)sb_lat_quantile(cyc, 1.0) * 1e-3);
     json_object_set_new(j, "ctrl_rejects", ctrl_rej);
+    json_object_set_new(j, "stale_batches", json_integer((json_int_t)st->rx_stale_batches));
     json_object_set_new(j, "torque_watchdog",
                         json_pack("{sf sI sI sI}", "timeout_s", b->wd_timeout_s, "timeout_periods",
                                   (json_int_t)b->nodes.wd_periods, "trips",

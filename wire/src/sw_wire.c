@@ -390,6 +390,38 @@ static sw_result count(sw_rx *rx, sw_result r)
     return r;
 }
 
+/* The alive-counter check of an accepted-so-far frame in slot s (sw_wire.h,
+ * SW_COUNTER_WINDOW): true to accept, updating the sequence only then. */
+static bool counter_accept(sw_rx *rx, int s, uint8_t ctr)
+{
+    if (!rx->seen[s]) {
+        rx->seen[s] = 1u;
+        rx->last[s] = ctr;
+        rx->cand_n[s] = 0u;
+        return true;
+    }
+    const uint8_t delta = (uint8_t)((ctr - rx->last[s]) & 0x0Fu);
+    if (delta >= 1u && delta <= SW_COUNTER_WINDOW) {
+        rx->last[s] = ctr;
+        rx->cand_n[s] = 0u;
+        return true;
+    }
+    if (delta == 0u)
+        return false; /* repeated: the state is unchanged */
+    /* out of the window: late, replayed, or a sender that jumped (restart, long loss) */
+    if (rx->cand_n[s] != 0u && ctr == (uint8_t)((rx->cand[s] + 1u) & 0x0Fu))
+        rx->cand_n[s]++;
+    else
+        rx->cand_n[s] = 1u;
+    rx->cand[s] = ctr;
+    if (rx->cand_n[s] >= SW_COUNTER_RESYNC) {
+        rx->last[s] = ctr;
+        rx->cand_n[s] = 0u;
+        return true;
+    }
+    return false;
+}
+
 sw_result sw_rx_accept(sw_rx *rx, const sw_frame *f, uint8_t n_joints, sw_msg *m)
 {
     int s = sw_slot(f->id);
@@ -400,11 +432,10 @@ sw_result sw_rx_accept(sw_rx *rx, const sw_frame *f, uint8_t n_joints, sw_msg *m
         return count(rx, SW_REJ_LENGTH);
     if (f->data[0] != sw_frame_crc(f))
         return count(rx, SW_REJ_CRC);
-    uint8_t ctr = (uint8_t)(f->data[1] & 0x0Fu);
-    bool counter_ok = !rx->seen[s] || ctr == ((rx->last[s] + 1u) & 0x0Fu);
-    rx->seen[s] = 1;
-    rx->last[s] = ctr;
-    if (!counter_ok)
+    const sw_result r = sw_unpack(f, n_joints, m);
+    if (r != SW_OK)
+        return count(rx, r);
+    if (!counter_accept(rx, s, (uint8_t)(f->data[1] & 0x0Fu)))
         return count(rx, SW_REJ_COUNTER);
-    return count(rx, sw_unpack(f, n_joints, m));
+    return count(rx, SW_OK);
 }

@@ -23,6 +23,7 @@ typedef struct {
     uint64_t tx_frames, rx_frames; /* frames sent and received                  */
     uint64_t tx_batches;           /* LCM batches published                      */
     uint64_t rx_dropped;           /* frames lost in this end (queue full, gaps)  */
+    uint64_t rx_stale_batches;     /* LCM: replayed or late batches dropped whole */
     uint64_t tx_by_id[0x800];      /* frames sent per identifier                  */
 } sb_stats;
 

@@ -27,6 +27,10 @@ typedef struct {
     bool sync_seen;       /* a SYNC arrived since the last sc_port_input            */
     bool ended;           /* a SYNC with the end flag arrived: the plant has stopped */
     uint16_t sync_step;   /* its step                                               */
+    bool sync_have;       /* a SYNC step sequence is established                    */
+    uint16_t sync_last;   /* step of the last accepted SYNC                          */
+    uint16_t sync_cand;   /* resync: step of the last out-of-window SYNC             */
+    uint8_t sync_cand_n;  /* resync: in-sequence out-of-window SYNCs so far          */
     bool nav_seen;        /* at least one NAV_CMD ever                              */
     uint16_t period_count;/* periods sent, for the rejects frame decimation          */
     uint16_t rejects_every;
@@ -35,6 +39,15 @@ typedef struct {
 /* n_links of the robot; rejects_every: periods between rejected-counter frames
  * (e.g. 50 at 500 Hz for 10 Hz; 0 = never). */
 void sc_port_init(sc_port *p, uint8_t n_links, uint16_t rejects_every);
+
+/* Steps a SYNC may advance over the last accepted one (lost SYNCs in between): a SYNC
+ * 0 or more than this ahead, like one out of its counter window, is rejected (counted
+ * with the counter rejects) and changes nothing; SW_COUNTER_RESYNC in-sequence ones
+ * re-synchronise (a restarted plant).  A SYNC with the end flag is taken only 0..window
+ * steps ahead of an established sequence (the step that will not come: the next, or
+ * the last one cut short) and never resynchronises: a forged or stale end cannot stop
+ * the controller. */
+#define SC_PORT_SYNC_WINDOW 64u
 
 /* One received frame: checked (sw_rx_accept) and applied.  Frames of other nodes'
  * outputs (torque, status, rejects, telemetry) are valid bus traffic and ignored. */

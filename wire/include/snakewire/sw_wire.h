@@ -86,7 +86,7 @@ typedef enum {
     SW_REJ_UNKNOWN_ID = 1, /* identifier not in the frame table               */
     SW_REJ_LENGTH = 2,     /* DLC differs from the table                      */
     SW_REJ_CRC = 3,        /* CRC mismatch                                    */
-    SW_REJ_COUNTER = 4,    /* alive counter repeated or skipped               */
+    SW_REJ_COUNTER = 4,    /* alive counter repeated, late or out of window   */
     SW_REJ_RANGE = 5       /* a signal (or reserved bits) out of its range    */
 } sw_result;
 #define SW_NUM_RESULTS 6
@@ -123,10 +123,22 @@ typedef struct {
     uint32_t unknown_id, length, crc, counter, range;
 } sw_counts;
 
+/* Alive-counter window (AUTOSAR E2E profile 1's MaxDeltaCounter): a frame whose counter
+ * is 1..SW_COUNTER_WINDOW ahead of the last accepted one is accepted (up to WINDOW - 1
+ * frames lost before it); 0 ahead is a repetition; further ahead (equivalently up to
+ * 15 - WINDOW behind) is a late, replayed or out-of-sequence frame.  Both are rejected
+ * without changing the state.  SW_COUNTER_RESYNC consecutive in-sequence frames out of
+ * the window (a sender that restarted, or a loss longer than the window) re-synchronise
+ * the sequence: the last of them is accepted. */
+#define SW_COUNTER_WINDOW 4u
+#define SW_COUNTER_RESYNC 3u
+
 /* Receiver: E2E check state (last alive counter per identifier) and counters. */
 typedef struct {
     uint8_t last[SW_NUM_SLOTS];   /* last accepted counter per slot            */
-    uint8_t seen[SW_NUM_SLOTS];   /* 1 once a slot has had a frame             */
+    uint8_t seen[SW_NUM_SLOTS];   /* 1 once a slot has had an accepted frame   */
+    uint8_t cand[SW_NUM_SLOTS];   /* resync: last out-of-window counter         */
+    uint8_t cand_n[SW_NUM_SLOTS]; /* resync: in-sequence out-of-window frames   */
     sw_counts n;
 } sw_rx;
 
@@ -174,10 +186,11 @@ void sw_pack_telem(sw_tx *tx, sw_frame *f, uint8_t index, float value);
 sw_result sw_unpack(const sw_frame *f, uint8_t n_joints, sw_msg *m);
 
 void sw_rx_init(sw_rx *rx);
-/* Full receive check in the order: identifier, length, CRC, alive counter, range.
- * Counts the verdict in rx->n.  The counter state advances on every frame that passes
- * the CRC (a repeated or skipped counter is rejected once, and the sequence then
- * continues from the new value).  On SW_OK, m holds the decoded frame. */
+/* Full receive check in the order: identifier, length, CRC, range, alive counter
+ * (SW_COUNTER_WINDOW).  Counts the verdict in rx->n.  Only an accepted frame moves the
+ * sequence: a frame failing any check leaves last/seen as they were (a rejected
+ * out-of-window counter only feeds the resync candidate).  On SW_OK, m holds the decoded
+ * frame; on a rejection m is unspecified. */
 sw_result sw_rx_accept(sw_rx *rx, const sw_frame *f, uint8_t n_joints, sw_msg *m);
 
 void sw_tx_init(sw_tx *tx);
