@@ -231,6 +231,62 @@ static void test_ctrlside_sync_window(void **state)
     assert_true(c.port.ended);
 }
 
+/* A peer silent past its timeout is a new peer: after a command timeout a restarted
+ * command source's first NAV_CMD (its counter from 0, START set) is accepted; after a
+ * sensor timeout a restarted plant's first SYNC is taken at once.  A SYNC repeating the
+ * last step is the plant asking for the answer again (2), not a new period. */
+static void test_ctrlside_restarted_peers(void **state)
+{
+    (void)state;
+    sc_host c;
+    sc_host_init(&c, 6, 0.002);
+    sw_tx src, plant;
+    sw_tx_init(&src);
+    sw_tx_init(&plant);
+    sw_frame f, out[SC_PORT_MAX_TX];
+    sw_result r;
+    sc_input in;
+    sc_output o;
+    memset(&o, 0, sizeof o);
+    for (int k = 0; k < 7; k++) { /* the source's counter ends at 6 */
+        sw_pack_nav_cmd(&src, &f, 0.0f, 0.1f, k == 0 ? SW_NAV_FLAG_START : 0);
+        sc_host_rx(&c, &f, &r);
+        assert_int_equal(r, SW_OK);
+    }
+    sc_host_input(&c, &in);
+    sc_host_output(&c, &o, &in, false, out); /* no fault yet */
+    /* without a timeout, a restarted source (counter 0: 10 behind) is refused */
+    sw_tx fresh;
+    sw_tx_init(&fresh);
+    sw_pack_nav_cmd(&fresh, &f, 0.0f, 0.1f, SW_NAV_FLAG_START);
+    sc_host_rx(&c, &f, &r);
+    assert_int_equal(r, SW_REJ_COUNTER);
+    /* the command times out: its sequence is forgotten, the next first frame is taken */
+    o.faults = SC_FAULT_CMD_TIMEOUT;
+    sc_host_output(&c, &o, &in, false, out);
+    sw_tx_init(&fresh);
+    sw_pack_nav_cmd(&fresh, &f, 0.0f, 0.1f, SW_NAV_FLAG_START);
+    sc_host_rx(&c, &f, &r);
+    assert_int_equal(r, SW_OK);
+    sc_host_input(&c, &in);
+    assert_true(in.start);
+    /* the plant: steps 500.., then the same step again is a repeat request */
+    for (int k = 500; k < 505; k++) {
+        sw_pack_sync(&plant, &f, (uint16_t)k);
+        assert_int_equal(sc_host_rx(&c, &f, &r), 1);
+    }
+    sw_pack_sync(&plant, &f, 504);
+    assert_int_equal(sc_host_rx(&c, &f, &r), 2);
+    assert_int_equal(c.step, 504);
+    /* a sensor timeout: a restarted plant's first SYNC (step 0, counter 0) is taken */
+    o.faults = SC_FAULT_SENSOR_TIMEOUT;
+    sc_host_output(&c, &o, &in, false, out);
+    sw_tx_init(&plant);
+    sw_pack_sync(&plant, &f, 0);
+    assert_int_equal(sc_host_rx(&c, &f, &r), 1);
+    assert_int_equal(c.step, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -240,6 +296,7 @@ int main(void)
         cmocka_unit_test(test_lcm_two_nodes),
         cmocka_unit_test(test_ctrlside_steps),
         cmocka_unit_test(test_ctrlside_sync_window),
+        cmocka_unit_test(test_ctrlside_restarted_peers),
         cmocka_unit_test(test_lcm_replayed_batches_dropped),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

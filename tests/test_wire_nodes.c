@@ -73,6 +73,9 @@ static void test_command_timing(void **state)
     sw_msg m;
     sw_rx rx;
     sw_rx_init(&rx);
+    sw_tx ctrl;
+    sw_tx_init(&ctrl);
+    sw_frame st;
     int sent = 0;
     long first = -1;
     for (long k = 0; k < 200; k++) {
@@ -88,10 +91,31 @@ static void test_command_timing(void **state)
             assert_true(k % 50 == 0 || k == 120 || k == 170);
             sent++;
         }
+        /* the controller reports running after the first command */
+        sw_pack_status(&ctrl, &st, 1, 0, (uint16_t)k);
+        assert_int_equal(sp_nodes_rx(&s, &st), SW_OK);
     }
     /* 0, 50, 100, 120 (change), 170 (50 after it) */
     assert_int_equal(first, 0);
     assert_int_equal(sent, 5);
+    /* a controller that reports idle (restarted) gets START with each command; one in
+     * safe stop does not (it resumes only on a new start request) */
+    sw_pack_status(&ctrl, &st, 0, 0, 200);
+    assert_int_equal(sp_nodes_rx(&s, &st), SW_OK);
+    assert_int_equal(sp_nodes_command(&s, 220, 0.7, 0.1, &f), 1);
+    assert_int_equal(sw_rx_accept(&rx, &f, J6, &m), SW_OK);
+    assert_int_equal(m.u.nav.flags, SW_NAV_FLAG_START);
+    sw_pack_status(&ctrl, &st, 2, 0, 221);
+    assert_int_equal(sp_nodes_rx(&s, &st), SW_OK);
+    assert_int_equal(sp_nodes_command(&s, 270, 0.7, 0.1, &f), 1);
+    assert_int_equal(sw_rx_accept(&rx, &f, J6, &m), SW_OK);
+    assert_int_equal(m.u.nav.flags, 0);
+    /* a new start request: a command at once, with START */
+    s.start_request = true;
+    assert_int_equal(sp_nodes_command(&s, 271, 0.7, 0.1, &f), 1);
+    assert_int_equal(sw_rx_accept(&rx, &f, J6, &m), SW_OK);
+    assert_int_equal(m.u.nav.flags, SW_NAV_FLAG_START);
+    assert_false(s.start_request);
 }
 
 static void test_complete_and_hold(void **state)

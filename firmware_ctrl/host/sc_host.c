@@ -26,6 +26,10 @@ int sc_host_rx(sc_host *c, const sw_frame *f, sw_result *res)
     sw_result r = sc_port_rx(&c->port, f);
     if (res) *res = r;
     if (r != SW_OK || f->id != SW_ID_SYNC || c->port.ended != ended) return 0;
+    if (c->port.repeat) {
+        c->port.repeat = false;
+        return 2;
+    }
     uint16_t raw = c->port.sync_step;
     if (!c->have_step) c->step = raw;
     else c->step += (int16_t)(uint16_t)(raw - c->last_raw); /* ahead, or back on a resync */
@@ -45,4 +49,9 @@ int sc_host_output(sc_host *c, const sc_output *o, const sc_input *in, bool tele
                        sw_frame *out)
 {
     return sc_port_output(&c->port, o, in, (uint16_t)(c->step & 0xFFFF), telemetry, out);
+}
+
+void sc_host_resend(sc_host *c, sw_frame *f, int n)
+{
+    for (int i = 0; i < n; i++) sw_protect(&c->port.tx, &f[i]);
 }

@@ -18,6 +18,10 @@ void sc_port_init(sc_port *p, uint8_t n_links, uint16_t rejects_every)
  * sequence moves only then. */
 static bool sync_in_sequence(sc_port *p, uint16_t step, bool end)
 {
+    if (!end && p->sync_have && step == p->sync_last) {
+        p->repeat = true; /* the plant asks again: not a new step */
+        return true;
+    }
     const uint16_t d = (uint16_t)(step - p->sync_last);
     /* the end names the step that will not come: the next one, or the last SYNC's own
      * when its period was cut short */
@@ -33,7 +37,6 @@ static bool sync_in_sequence(sc_port *p, uint16_t step, bool end)
         p->sync_last = step;
         return true;
     }
-    if (d == 0u) return false;
     if (p->sync_cand_n != 0u && step == (uint16_t)(p->sync_cand + 1u))
         p->sync_cand_n++;
     else
@@ -115,6 +118,8 @@ sw_result sc_port_rx(sc_port *p, const sw_frame *f)
             p->ended = true; /* not a period: the plant's run is over */
             break;
         }
+        if (p->repeat)
+            break;
         p->sync_seen = true;
         p->sync_step = m.u.sync.step;
         break;
@@ -134,10 +139,29 @@ void sc_port_input(sc_port *p, sc_input *in)
     p->sync_seen = false;
 }
 
+/* A peer silent past its timeout is a new peer (sc_port.h). */
+static void forget_silent(sc_port *p, uint32_t faults)
+{
+    const uint32_t started = faults & ~p->faults_last;
+    p->faults_last = faults;
+    if (started & SC_FAULT_CMD_TIMEOUT)
+        sw_rx_forget(&p->rx, SW_ID_NAV_CMD);
+    if (started & SC_FAULT_SENSOR_TIMEOUT) {
+        sw_rx_forget(&p->rx, SW_ID_SYNC);
+        sw_rx_forget(&p->rx, SW_ID_IMU);
+        sw_rx_forget(&p->rx, SW_ID_BODY_VEL);
+        for (uint8_t j = 0; j < p->n_joints; j++)
+            sw_rx_forget(&p->rx, (uint16_t)(SW_ID_JOINT_BASE + j));
+        p->sync_have = false;
+        p->sync_cand_n = 0u;
+    }
+}
+
 int sc_port_output(sc_port *p, const sc_output *o, const sc_input *in, uint16_t step,
                    bool telemetry, sw_frame *out)
 {
     int n = 0;
+    forget_silent(p, o->faults);
     uint8_t groups = sw_torque_groups(p->n_joints);
     for (uint8_t g = 0; g < groups; g++) {
         uint8_t first = (uint8_t)(g * SW_TORQUE_PER_FRAME);

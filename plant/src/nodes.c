@@ -40,9 +40,11 @@ int sp_nodes_command(sp_nodes *s, long k, double heading, double speed, sw_frame
 {
     float h = (float)heading, v = (float)speed;
     bool due = s->cmd_last < 0 || h != s->cmd_heading || v != s->cmd_speed ||
-               k - s->cmd_last >= s->cmd_every;
+               k - s->cmd_last >= s->cmd_every || s->start_request;
     if (!due) return 0;
-    sw_pack_nav_cmd(&s->tx, out, h, v, s->cmd_last < 0 ? SW_NAV_FLAG_START : 0);
+    const bool start = s->cmd_last < 0 || s->start_request || s->mode == 0u;
+    sw_pack_nav_cmd(&s->tx, out, h, v, start ? SW_NAV_FLAG_START : 0);
+    s->start_request = false;
     s->cmd_last = k;
     s->cmd_heading = h;
     s->cmd_speed = v;
@@ -97,6 +99,15 @@ static bool all_bits(const uint64_t *w, int n)
     return true;
 }
 
+void sp_nodes_forget_ctrl(sp_nodes *s)
+{
+    for (int g = 0; g < sw_torque_groups((uint8_t)s->n_joints); g++)
+        sw_rx_forget(&s->rx, (uint16_t)(SW_ID_TORQUE_BASE + g));
+    sw_rx_forget(&s->rx, SW_ID_STATUS);
+    sw_rx_forget(&s->rx, SW_ID_REJECTS);
+    sw_rx_forget(&s->rx, SW_ID_TELEM);
+}
+
 bool sp_nodes_complete(const sp_nodes *s, long k, bool want_telem)
 {
     if (!s->status_seen || s->status_step != (uint16_t)(k & 0xFFFF)) return false;
@@ -113,6 +124,7 @@ void sp_nodes_take(sp_nodes *s)
 
 void sp_nodes_apply(sp_nodes *s, double *tau)
 {
+    const uint64_t tripped_before = s->wd_tripped;
     for (int j = 0; j < s->n_joints; j++) {
         const uint64_t bit = (uint64_t)1 << j;
         if (s->tau_fresh & bit) {
@@ -132,5 +144,10 @@ void sp_nodes_apply(sp_nodes *s, double *tau)
             s->wd_tripped |= bit;
         }
     }
+    /* every joint stopped now: the controller is silent past the watchdog, and may come
+     * back restarted (new counters) */
+    const uint64_t all = s->n_joints >= 64 ? ~(uint64_t)0 : (((uint64_t)1 << s->n_joints) - 1u);
+    if (s->n_joints > 0 && (s->wd_tripped & all) == all && (tripped_before & all) != all)
+        sp_nodes_forget_ctrl(s);
     sp_nodes_take(s);
 }

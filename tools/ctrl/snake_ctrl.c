@@ -110,6 +110,9 @@ typedef struct {
     sc_output out;
     lcm_t *lcm;
     bool typed;           /* publish snake.torque_cmd_t on SNAKE_TORQUE each period  */
+    sw_frame last_tx[SC_PORT_MAX_TX]; /* the last period's frames, for a repeat        */
+    int n_last_tx;
+    long resent;          /* lockstep: answers sent again on the plant's repeated SYNC */
 } ctrl_proc;
 
 static void on_nav(const lcm_recv_buf_t *rbuf, const char *channel, const snake_nav_cmd_t *msg,
@@ -157,6 +160,8 @@ static int period(ctrl_proc *p, sc_input *in)
     sw_frame f[SC_PORT_MAX_TX];
     int n = sc_host_output(&p->cs, &p->out, in, p->telemetry, f);
     if (send_all(p, f, n)) return -1;
+    memcpy(p->last_tx, f, (size_t)n * sizeof f[0]);
+    p->n_last_tx = n;
     publish_status(p);
     p->periods++;
     return 0;
@@ -192,7 +197,7 @@ static int wait_first_sync(ctrl_proc *p, double timeout, bool *synced)
             fprintf(stderr, "snake-ctrl: %s\n", sb_error(p->bus));
             return -1;
         }
-        if (r == 1 && sc_host_rx(&p->cs, &f, NULL)) {
+        if (r == 1 && sc_host_rx(&p->cs, &f, NULL) == 1) {
             *synced = true;
             return 1;
         }
@@ -236,7 +241,18 @@ static int run_lockstep(ctrl_proc *p, long n_periods, double timeout)
             continue;
         }
         last = now;
-        if (sc_host_rx(&p->cs, &f, NULL)) synced = true;
+        int got = sc_host_rx(&p->cs, &f, NULL);
+        if (got == 1) synced = true;
+        if (got == 2 && p->n_last_tx > 0) {
+            /* the plant did not get our answer (lost, or it took us for a new
+             * controller): the same frames again, fresh counters */
+            sc_host_resend(&p->cs, p->last_tx, p->n_last_tx);
+            if (send_all(p, p->last_tx, p->n_last_tx)) {
+                fprintf(stderr, "snake-ctrl: %s\n", sb_error(p->bus));
+                return -1;
+            }
+            p->resent++;
+        }
         if (p->lcm) lcm_handle_timeout(p->lcm, 0);
     }
 }
@@ -412,6 +428,7 @@ int main(int argc, char **argv)
             (json_int_t)st->rx_frames, "heartbeats", (json_int_t)p.heartbeats);
         /* written whatever ended the run: "completed": false when the plant fell silent,
          * the bus failed or a signal came (docs/faults.md) */
+        json_object_set_new(root, "resent", json_integer((json_int_t)p.resent));
         json_object_set_new(root, "stale_batches", json_integer((json_int_t)st->rx_stale_batches));
         json_object_set_new(root, "completed", json_boolean(rc == 0 && !stop_requested));
         char tmp[4200];

@@ -23,7 +23,7 @@ static int drain_to_ctrl(mem_link *m, long period, char *err, size_t errlen)
     sw_frame f;
     int synced = 0;
     while (sb_recv(m->ctrl_end, &f, 0) == 1)
-        synced |= sc_host_rx(&m->cs, &f, NULL);
+        synced |= sc_host_rx(&m->cs, &f, NULL) == 1;
     if (!synced || m->cs.step != period) {
         snprintf(err, errlen, "in-memory bus: period %ld: the SYNC frame did not arrive", period);
         return -1;

@@ -58,6 +58,9 @@ extern const sim_mode *const sim_modes[];
  * --bus writes what ran (log.csv holds the periods done, summary.json says
  * "completed": false) and exits 130. */
 extern volatile sig_atomic_t sim_stop;
+/* SIGUSR1: a new start request (the plant's command source sends START once more: a
+ * controller in safe stop resumes, docs/faults.md). */
+extern volatile sig_atomic_t sim_start_request;
 
 /* Parses argv.  0 ok, 1 --help printed, 2 usage error (message printed). */
 int sim_parse(int argc, char **argv, sim_options *o);

@@ -58,6 +58,9 @@ typedef struct {
     bool pose, typed;     /* LCM: publish snake.pose_t / snake.sensors_t each period   */
     double wd_timeout_s;  /* the joint nodes' command watchdog, s (0: off)             */
     const run_loop *L;    /* the loop, for the pose (plant truth)                      */
+    sw_frame period_tx[SP_NODES_MAX_TX]; /* this period's sensor frames and SYNC       */
+    int n_period_tx;
+    long repeats;         /* lockstep: periods sent again for a silent controller      */
     char err[512];
 } bus_link;
 
@@ -127,8 +130,14 @@ static int to_ctrl(void *self, const run_sensors *s, double hc, double vc, long 
     bus_link *b = self;
     sw_frame f[SP_NODES_MAX_TX];
     int n = sp_nodes_sense(&b->nodes, s->phi, s->phi_rate, s->imu_yaw, s->imu_rate, s->vel, f);
+    if (sim_start_request) {
+        sim_start_request = 0;
+        b->nodes.start_request = true;
+    }
     if (b->commands) n += sp_nodes_command(&b->nodes, period, hc, vc, &f[n]);
     sp_nodes_sync(&b->nodes, period, &f[n++]);
+    memcpy(b->period_tx, f, (size_t)n * sizeof f[0]);
+    b->n_period_tx = n;
     for (int i = 0; i < n; i++) {
         sc_host_rx(&b->monitor, &f[i], NULL);
         if (sb_send(b->bus, &f[i])) {
@@ -147,14 +156,50 @@ static int to_ctrl(void *self, const run_sensors *s, double hc, double vc, long 
     return 0;
 }
 
+/* Lockstep: no answer for REPEAT_NS: the period's frames again (fresh counters), so that
+ * a controller that lost them, or one that (re)started since, gets what it needs: the
+ * sensor frames, the run's command with START (unless the controller was in safe
+ * stop: that one restarts only on a new start request) and the SYNC of the step.  The
+ * plant forgets the controller's sequences, so a restarted one's first answer counts. */
+#define REPEAT_NS 500000000LL
+
+static int repeat_period(bus_link *b, long period, char *err, size_t errlen)
+{
+    sw_frame f[SP_NODES_MAX_TX + 1];
+    int n = 0;
+    for (int i = 0; i + 1 < b->n_period_tx; i++) f[n++] = b->period_tx[i]; /* not SYNC */
+    for (int i = 0; i < n; i++) sw_protect(&b->nodes.tx, &f[i]);
+    if (b->commands && b->nodes.cmd_last >= 0) {
+        b->nodes.start_request = b->nodes.mode != 2u;
+        n += sp_nodes_command(&b->nodes, period, b->nodes.cmd_heading, b->nodes.cmd_speed, &f[n]);
+    }
+    sp_nodes_sync(&b->nodes, period, &f[n++]);
+    sp_nodes_forget_ctrl(&b->nodes);
+    for (int i = 0; i < n; i++)
+        if (sb_send(b->bus, &f[i])) {
+            snprintf(err, errlen, "%s", sb_error(b->bus));
+            return -1;
+        }
+    if (sb_flush(b->bus)) {
+        snprintf(err, errlen, "%s", sb_error(b->bus));
+        return -1;
+    }
+    b->repeats++;
+    return 0;
+}
+
 static int step(void *self, const sc_input *in, sc_output *out, long period, char *err,
                 size_t errlen)
 {
     (void)in;
     bus_link *b = self;
     if (b->lockstep) {
-        int64_t t0 = sb_now_ns();
+        int64_t t0 = sb_now_ns(), t_rep = t0;
         while (!sp_nodes_complete(&b->nodes, period, true)) {
+            if (sb_now_ns() - t_rep > REPEAT_NS) {
+                if (repeat_period(b, period, err, errlen)) return -1;
+                t_rep = sb_now_ns();
+            }
             if (sim_stop) {
                 snprintf(err, errlen, "interrupted");
                 return -1;
@@ -228,6 +273,7 @@ static json_t *bus_summary(bus_link *b, long misses, sb_lat *cyc)
         "max", (double)sb_lat_quantile(cyc, 1.0) * 1e-3);
     json_object_set_new(j, "ctrl_rejects", ctrl_rej);
     json_object_set_new(j, "stale_batches", json_integer((json_int_t)st->rx_stale_batches));
+    json_object_set_new(j, "repeats", json_integer((json_int_t)b->repeats));
     json_object_set_new(j, "torque_watchdog",
                         json_pack("{sf sI sI sI}", "timeout_s", b->wd_timeout_s, "timeout_periods",
                                   (json_int_t)b->nodes.wd_periods, "trips",
@@ -615,6 +661,8 @@ const sim_mode sim_mode_bus = {
     "      joint node with no new torque command for S seconds drives none (default 3\n"
     "      control periods; 0: holds the last forever); SIGINT/SIGTERM/SIGHUP:\n"
     "      the periods run are written, summary.json says \"completed\": false, exit 130;\n"
+    "      SIGUSR1: a new start request (START in the next command: a controller in safe\n"
+    "      stop resumes);\n"
     "      a lost controller or navigation (--timeout) or a failed period: the same with\n"
     "      \"error\", exit 1 (docs/faults.md)\n"
     "  examples:\n"

@@ -7,8 +7,10 @@
 
 static void on_signal(int sig)
 {
-    (void)sig;
-    sim_stop = 1;
+    if (sig == SIGUSR1)
+        sim_start_request = 1;
+    else
+        sim_stop = 1;
 }
 
 int main(int argc, char **argv)
@@ -26,5 +28,6 @@ int main(int argc, char **argv)
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
     sigaction(SIGHUP, &sa, NULL); /* a closed terminal: write what ran, as on SIGTERM */
+    sigaction(SIGUSR1, &sa, NULL); /* a new start request (--bus) */
     return o.mode->run(&o);
 }

@@ -8,6 +8,7 @@
 #include "sim.h"
 
 volatile sig_atomic_t sim_stop = 0;
+volatile sig_atomic_t sim_start_request = 0;
 
 void sim_usage(FILE *f)
 {

@@ -377,6 +377,15 @@ void sw_rx_init(sw_rx *rx)
     memset(rx, 0, sizeof *rx);
 }
 
+void sw_rx_forget(sw_rx *rx, uint16_t id)
+{
+    const int s = sw_slot(id);
+    if (s < 0)
+        return;
+    rx->seen[s] = 0u;
+    rx->cand_n[s] = 0u;
+}
+
 static sw_result count(sw_rx *rx, sw_result r)
 {
     switch (r) {

@@ -31,6 +31,9 @@ typedef struct {
     uint16_t sync_last;   /* step of the last accepted SYNC                          */
     uint16_t sync_cand;   /* resync: step of the last out-of-window SYNC             */
     uint8_t sync_cand_n;  /* resync: in-sequence out-of-window SYNCs so far          */
+    bool repeat;          /* a SYNC repeated its step (fresh counter): the plant asks
+                             for the answer again (sc_host_rx reports it)            */
+    uint32_t faults_last; /* o->faults of the last sc_port_output                    */
     bool nav_seen;        /* at least one NAV_CMD ever                              */
     uint16_t period_count;/* periods sent, for the rejects frame decimation          */
     uint16_t rejects_every;
@@ -48,6 +51,13 @@ void sc_port_init(sc_port *p, uint8_t n_links, uint16_t rejects_every);
  * the last one cut short) and never resynchronises: a forged or stale end cannot stop
  * the controller. */
 #define SC_PORT_SYNC_WINDOW 64u
+
+/* A SYNC with the step of the last one (and a fresh counter) is the plant asking again
+ * for the answer it has not had (lockstep repeat): not a new period, flagged in repeat.
+ * A peer silent past its timeout is treated as new: on the period a command timeout
+ * starts the NAV_CMD sequence is forgotten, on a sensor timeout the plant's (sensors
+ * and SYNC), so that a restarted command source or plant is accepted from its first
+ * frame (sw_rx_forget). */
 
 /* One received frame: checked (sw_rx_accept) and applied.  Frames of other nodes'
  * outputs (torque, status, rejects, telemetry) are valid bus traffic and ignored. */

@@ -45,6 +45,7 @@ typedef struct {
     long cmd_every;               /* periods between repeated commands               */
     long cmd_last;                /* period of the last command sent, -1 before      */
     float cmd_heading, cmd_speed; /* what it sent                                    */
+    bool start_request;           /* send START with the next command (and make it due) */
     /* command watchdog (sp_nodes_apply) */
     long wd_periods;              /* timeout in periods; 0: hold commands forever    */
     long tau_age[SW_MAX_JOINTS];  /* periods since the joint's last command          */
@@ -68,8 +69,11 @@ void sp_nodes_set_watchdog(sp_nodes *s, long periods);
 int sp_nodes_sense(sp_nodes *s, const double *phi, const double *phi_rate, double imu_yaw,
                    double imu_rate, const double vel[2], sw_frame *out);
 
-/* NAV_CMD for period k when one is due: at the first call (with the start flag), when
- * heading or speed changed, and every cmd_every periods.  Returns 0 or 1 frames. */
+/* NAV_CMD for period k when one is due: at the first call, when heading or speed
+ * changed, every cmd_every periods, and when start_request is set.  The start flag goes
+ * with the first command, with a requested one, and with every command while the
+ * controller's last status says idle (a controller that restarted joins the run; one in
+ * safe stop is never restarted this way).  Returns 0 or 1 frames. */
 int sp_nodes_command(sp_nodes *s, long k, double heading, double speed, sw_frame *out);
 
 /* The SYNC that closes period k's sensor frames. */
@@ -79,6 +83,12 @@ void sp_nodes_sync(sp_nodes *s, long k, sw_frame *out);
  * Frames the plant only observes (its own, navigation commands) are accepted and
  * ignored. */
 sw_result sp_nodes_rx(sp_nodes *s, const sw_frame *f);
+
+/* Forget the controller's frame sequences (torques, status, rejects, telemetry): its
+ * next frames are accepted with any counter.  For a controller silent past its
+ * timeout, which may come back restarted (sw_rx_forget).  sp_nodes_apply does it when
+ * every joint's watchdog has tripped. */
+void sp_nodes_forget_ctrl(sp_nodes *s);
 
 /* True when every joint's torque, the status with step echo (k mod 2^16) and, when
  * want_telem, every telemetry index have arrived since the last sp_nodes_take. */

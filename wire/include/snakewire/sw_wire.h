@@ -193,6 +193,11 @@ void sw_rx_init(sw_rx *rx);
  * frame; on a rejection m is unspecified. */
 sw_result sw_rx_accept(sw_rx *rx, const sw_frame *f, uint8_t n_joints, sw_msg *m);
 
+/* Forget the sequence of identifier id: its next frame is accepted with any counter, as
+ * a first frame.  For a sender silent past its timeout, which the receiver then treats as
+ * a new (restarted) sender. */
+void sw_rx_forget(sw_rx *rx, uint16_t id);
+
 void sw_tx_init(sw_tx *tx);
 
 /* Number of torque frames for n_joints joints. */

@@ -20,14 +20,18 @@ typedef struct {
 } sc_host;
 
 void sc_host_init(sc_host *c, int n_links, double tc);
-/* One received frame.  Returns 1 when it was an accepted SYNC (the period's sensor
- * frames are complete), else 0; *res is the receiver's verdict. */
+/* One received frame.  Returns 1 when it was an accepted SYNC of a new step (the
+ * period's sensor frames are complete), 2 when it repeated the last step (the plant asks
+ * for the answer again: send the last frames again, sc_host_resend), else 0; *res is
+ * the receiver's verdict. */
 int sc_host_rx(sc_host *c, const sw_frame *f, sw_result *res);
 /* The controller input of the current step (t_us from the step). */
 void sc_host_input(sc_host *c, sc_input *in);
 /* The controller's frames for the current step (step echo = c->step). */
 int sc_host_output(sc_host *c, const sc_output *o, const sc_input *in, bool telemetry,
                        sw_frame *out);
+/* The frames of the last answer again, with fresh alive counters and CRCs (in place). */
+void sc_host_resend(sc_host *c, sw_frame *f, int n);
 /* Controller clock at step k. */
 uint32_t sc_host_step_t_us(long k, double tc);
 
