@@ -6,6 +6,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
@@ -287,6 +288,78 @@ static void test_ctrlside_restarted_peers(void **state)
     assert_int_equal(c.step, 0);
 }
 
+/* The fault layer on the in-memory bus: what it injects is what the receiver's checks
+ * see (drops as counter gaps, corruption as CRC/length/id rejects, duplicates and
+ * replays as counter rejects), no corrupted frame is ever accepted with a changed
+ * meaning, and the same seed gives the same faults. */
+static void fault_run(const char *spec, sw_counts *rx_n, sb_fault_counts *fc, uint32_t *sum)
+{
+    sb_bus *a, *b;
+    assert_int_equal(sb_mem_pair(&a, &b, 1 << 16), 0);
+    char err[256];
+    a = sb_fault(a, spec, err, sizeof err);
+    assert_non_null(a);
+    sw_tx tx;
+    sw_tx_init(&tx);
+    sw_rx rx;
+    sw_rx_init(&rx);
+    *sum = 0;
+    for (int k = 0; k < 4000; k++) {
+        sw_frame f, g;
+        sw_pack_joint(&tx, &f, (uint8_t)(k % 5), 0.001f * (float)(k % 1000), 0.0f);
+        assert_int_equal(sb_send(a, &f), 0);
+        assert_int_equal(sb_flush(a), 0);
+        while (sb_recv(b, &g, 0) == 1) {
+            sw_msg m;
+            if (sw_rx_accept(&rx, &g, 5, &m) == SW_OK) {
+                /* an accepted frame is one that was sent: its angle is one of the k's */
+                const float v = m.u.joint.angle / 0.001f;
+                assert_true(fabsf(v - (float)(int)(v + 0.5f)) < 0.01f);
+                *sum = *sum * 31u + (uint32_t)(v + 0.5f);
+            }
+        }
+    }
+    *rx_n = rx.n;
+    *fc = *sb_fault_get_counts(a);
+    sb_close(a);
+    sb_close(b);
+}
+
+static void test_fault_layer(void **state)
+{
+    (void)state;
+    sw_counts n, n2;
+    sb_fault_counts fc, fc2;
+    uint32_t sum, sum2;
+    fault_run("drop=0.1,seed=7", &n, &fc, &sum);
+    /* 10 % of 4000: 400 +- 4 sigma (sigma = sqrt(4000 0.1 0.9) = 19) */
+    assert_true(fc.dropped > 400 - 76 && fc.dropped < 400 + 76);
+    assert_int_equal(n.ok + n.counter, 4000 - fc.dropped);
+    fault_run("drop=0.1,seed=7", &n2, &fc2, &sum2); /* seeded: the same again */
+    assert_true(fc2.dropped == fc.dropped && sum2 == sum && n2.ok == n.ok);
+    fault_run("drop=0.1,seed=8", &n2, &fc2, &sum2);
+    assert_true(fc2.dropped != fc.dropped || sum2 != sum);
+    fault_run("corrupt=0.1,seed=3", &n, &fc, &sum);
+    assert_true(fc.corrupted > 300);
+    /* every flipped bit inside the CRC's cover is caught; a flip beyond the DLC is harmless */
+    assert_true(n.crc + n.length + n.unknown_id > fc.corrupted / 2);
+    fault_run("dup=0.2,replay=0.2:7,seed=4", &n, &fc, &sum);
+    assert_true(fc.duplicated > 600 && fc.replayed > 600);
+    assert_int_equal(n.ok, 4000); /* every original taken, no copy */
+    assert_int_equal(n.counter, fc.duplicated + fc.replayed);
+    fault_run("burst=0.01:0.001,seed=2", &n, &fc, &sum);
+    assert_true(fc.bursts > 0);
+    char err[256];
+    sb_fault_spec fs;
+    assert_int_equal(sb_fault_parse("drop=2", &fs, err, sizeof err), -1);
+    assert_non_null(strstr(err, "drop"));
+    assert_int_equal(sb_fault_parse("lose=0.1", &fs, err, sizeof err), -1);
+    assert_non_null(strstr(err, "lose"));
+    assert_int_equal(sb_fault_parse("delay=0.1", &fs, err, sizeof err), -1);
+    assert_int_equal(sb_fault_parse("drop=0.01,burst=0.001:0.05,stall=3:1,kill=9,seed=5", &fs, err, sizeof err), 0);
+    assert_true(fs.burst_s == 0.05 && fs.stall_len_s == 1.0 && fs.kill_s == 9.0 && fs.seed == 5);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -298,6 +371,7 @@ int main(void)
         cmocka_unit_test(test_ctrlside_sync_window),
         cmocka_unit_test(test_ctrlside_restarted_peers),
         cmocka_unit_test(test_lcm_replayed_batches_dropped),
+        cmocka_unit_test(test_fault_layer),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

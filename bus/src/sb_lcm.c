@@ -148,6 +148,8 @@ static const sb_ops lcm_ops = { lcm_send_frame, lcm_flush, lcm_recv, lcm_close_b
 
 struct _lcm_t *sb_lcm(sb_bus *b)
 {
+    sb_bus *inner = sb_fault_inner(b);
+    if (inner) return sb_lcm(inner);
     return b->ops == &lcm_ops ? ((lcm_impl *)b->impl)->lcm : NULL;
 }
 

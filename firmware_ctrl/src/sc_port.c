@@ -118,6 +118,7 @@ sw_result sc_port_rx(sc_port *p, const sw_frame *f)
             p->ended = true; /* not a period: the plant's run is over */
             break;
         }
+        p->sync_gap = s_seen && ((uint8_t)((f->data[1] & 0x0Fu) - s_last) & 0x0Fu) != 1u;
         if (p->repeat)
             break;
         p->sync_seen = true;

@@ -13,6 +13,7 @@ void sp_nodes_init(sp_nodes *s, int n_links, long cmd_every)
     sw_rx_init(&s->rx);
     s->cmd_every = cmd_every > 0 ? cmd_every : 1;
     s->cmd_last = -1;
+    s->want_step = -1;
     sp_nodes_set_watchdog(s, SP_NODES_WATCHDOG_DEFAULT);
 }
 
@@ -40,7 +41,8 @@ int sp_nodes_command(sp_nodes *s, long k, double heading, double speed, sw_frame
 {
     float h = (float)heading, v = (float)speed;
     bool due = s->cmd_last < 0 || h != s->cmd_heading || v != s->cmd_speed ||
-               k - s->cmd_last >= s->cmd_every || s->start_request;
+               k - s->cmd_last >= s->cmd_every || s->start_request ||
+               (s->want_step >= 0 && s->mode == 0u); /* lockstep: until it runs */
     if (!due) return 0;
     const bool start = s->cmd_last < 0 || s->start_request || s->mode == 0u;
     sw_pack_nav_cmd(&s->tx, out, h, v, start ? SW_NAV_FLAG_START : 0);
@@ -62,20 +64,48 @@ sw_result sp_nodes_rx(sp_nodes *s, const sw_frame *f)
     sw_result r = sw_rx_accept(&s->rx, f, (uint8_t)s->n_joints, &m);
     if (r != SW_OK) return r;
     switch (m.type) {
-    case SW_T_TORQUE:
+    case SW_T_TORQUE: {
+        const bool stage = s->want_step >= 0;
+        if (stage && m.index == 0) {
+            /* an answer starts with torque group 0: what is staged belongs to another
+             * (one whose closing status was lost) */
+            s->stage_tau_fresh = 0;
+            s->stage_telem_fresh[0] = s->stage_telem_fresh[1] = 0;
+        }
         for (int i = 0; i < m.u.torque.n; i++) {
             int j = m.index * SW_TORQUE_PER_FRAME + i;
-            s->tau[j] = (double)m.u.torque.tau[i];
-            s->tau_fresh |= (uint64_t)1 << j;
+            (stage ? s->stage_tau : s->tau)[j] = (double)m.u.torque.tau[i];
+            *(stage ? &s->stage_tau_fresh : &s->tau_fresh) |= (uint64_t)1 << j;
         }
         break;
+    }
     case SW_T_STATUS:
-        s->status_seen = true;
         s->mode = m.u.status.mode;
         s->faults = m.u.status.faults;
+        if (s->want_step >= 0) {
+            const bool ours = m.u.status.step == (uint16_t)(s->want_step & 0xFFFF);
+            for (int j = 0; ours && j < s->n_joints; j++)
+                if (s->stage_tau_fresh & ((uint64_t)1 << j)) s->tau[j] = s->stage_tau[j];
+            for (int i = 0; ours && i < SW_TEL_PHI_REF + SW_MAX_JOINTS; i++)
+                if (s->stage_telem_fresh[i / 64] & ((uint64_t)1 << (i % 64))) s->telem[i] = s->stage_telem[i];
+            if (ours) {
+                s->tau_fresh |= s->stage_tau_fresh;
+                s->telem_fresh[0] |= s->stage_telem_fresh[0];
+                s->telem_fresh[1] |= s->stage_telem_fresh[1];
+            }
+            s->stage_tau_fresh = 0;
+            s->stage_telem_fresh[0] = s->stage_telem_fresh[1] = 0;
+            if (!ours && m.u.status.step != 0xFFFF) break; /* another step's answer */
+        }
+        s->status_seen = true;
         s->status_step = m.u.status.step;
         break;
     case SW_T_TELEM:
+        if (s->want_step >= 0) {
+            s->stage_telem[m.index] = m.u.telem.value;
+            s->stage_telem_fresh[m.index / 64] |= (uint64_t)1 << (m.index % 64);
+            break;
+        }
         s->telem[m.index] = m.u.telem.value;
         s->telem_fresh[m.index / 64] |= (uint64_t)1 << (m.index % 64);
         break;

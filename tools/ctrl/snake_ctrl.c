@@ -44,7 +44,7 @@ static void usage(FILE *f)
 {
     fputs("Usage: snake-ctrl --bus can:IFACE|lcm[:URL] --lockstep|--realtime SCENARIO.json\n"
           "                  [--duration S] [--timeout S] [--telemetry|--no-telemetry]\n"
-          "                  [--nav-lcm] [--typed] [--summary FILE] [--quiet]\n"
+          "                  [--nav-lcm] [--typed] [--faults SPEC] [--summary FILE] [--quiet]\n"
           "The snake robot's controller (the firmware library) behind a CAN bus or LCM.\n"
           "It takes its settings (gains, gait, control period) from the scenario and its\n"
           "commands from the bus (NAV_CMD frames; with --nav-lcm also snake.nav_cmd_t).\n"
@@ -60,6 +60,9 @@ static void usage(FILE *f)
           "      --nav-lcm      also take snake.nav_cmd_t from SNAKE_NAV_CMD (LCM bus only) when\n"
           "                     no plant relays the navigation's commands as NAV_CMD frames\n"
           "      --typed        also publish snake.torque_cmd_t on SNAKE_TORQUE (LCM) each period\n"
+          "      --faults SPEC  inject faults into the frames the controller sends: drop=P,\n"
+          "                     burst=P:S, dup=P, delay=P:S, reorder=P, corrupt=P, replay=P:N,\n"
+          "                     stall=T:S, kill=T, seed=N (docs/faults.md)\n"
           "  -s, --summary FILE write the run's figures as JSON (latency, misses, rejections)\n"
           "  -q, --quiet        no summary line on stdout\n"
           "  -h, --help         this text\n"
@@ -205,15 +208,30 @@ static int wait_first_sync(ctrl_proc *p, double timeout, bool *synced)
     return 0;
 }
 
+/* Lockstep: every sensor frame of step k is in (all joints, IMU, velocity). */
+static bool sensors_complete(const ctrl_proc *p)
+{
+    const sc_port *q = &p->cs.port;
+    const uint64_t all = q->n_joints >= 64 ? ~(uint64_t)0 : (((uint64_t)1 << q->n_joints) - 1u);
+    return (q->in.joints_fresh & all) == all &&
+           (q->in.fresh & (SC_IN_IMU | SC_IN_VEL)) == (SC_IN_IMU | SC_IN_VEL);
+}
+
+/* One period per SYNC.  A step runs when its SYNC and every sensor frame of it are in; a
+ * step whose frames were lost waits for the plant's repeats (which resend them), and is
+ * run on what is there after 8 of them; a repeat of a step already answered gets the same
+ * answer again (fresh counters).  So lost, duplicated or late frames never change what
+ * the controller computes. */
 static int run_lockstep(ctrl_proc *p, long n_periods, double timeout)
 {
-    bool synced = false;
-    int r = wait_first_sync(p, timeout, &synced);
+    bool pending = false;
+    int r = wait_first_sync(p, timeout, &pending);
     if (r <= 0) return r < 0 ? -1 : 0;
-    int64_t last = sb_now_ns();
+    int64_t last = sb_now_ns(), t_in = last;
+    bool done = false, force = false;
+    unsigned pending_repeats = 0;
     for (;;) {
-        if (synced) {
-            int64_t t_in = sb_now_ns();
+        if (pending && !done && (force || sensors_complete(p))) {
             sc_input in;
             sc_host_input(&p->cs, &in);
             if (period(p, &in)) {
@@ -221,10 +239,13 @@ static int run_lockstep(ctrl_proc *p, long n_periods, double timeout)
                 return -1;
             }
             sb_lat_add(&p->lat, sb_now_ns() - t_in);
-            synced = false;
-            if (p->cs.step + 1 >= n_periods) return 0;
+            pending = force = false;
+            if (p->cs.step + 1 >= n_periods) done = true;
         }
         if (stop_requested || p->cs.port.ended) return 0;
+        /* after the last period, stay to answer the plant's repeats (a lost last answer)
+         * until its end SYNC, or a second of silence */
+        if (done && (double)(sb_now_ns() - last) * 1e-9 > 1.0) return 0;
         sw_frame f;
         r = sb_recv(p->bus, &f, 200000);
         if (r < 0) {
@@ -242,11 +263,30 @@ static int run_lockstep(ctrl_proc *p, long n_periods, double timeout)
         }
         last = now;
         int got = sc_host_rx(&p->cs, &f, NULL);
-        if (got == 1) synced = true;
-        if (got == 2 && p->n_last_tx > 0) {
+        if (got == 1) {
+            if (p->cs.port.sync_gap) {
+                /* a SYNC was lost before this one: sensor frames of that (repeated)
+                 * period may be among the fresh ones; wait for this step's own */
+                p->cs.port.in.joints_fresh = 0;
+                p->cs.port.in.fresh &= ~(uint32_t)(SC_IN_IMU | SC_IN_VEL);
+            }
+        }
+        if (got == 1) {
+            pending = true; /* a new step (one not run before it is given up) */
+            pending_repeats = 0;
+            t_in = now;
+        } else if (got == 2 && pending) {
+            /* the plant resends all it has; a sensor whose counter fell out of its window
+             * needs SW_COUNTER_RESYNC resends to be taken again: run on what is there
+             * only after a few more (a plant that never sends it) */
+            if (++pending_repeats >= 2 * SW_COUNTER_RESYNC + 2) force = true;
+        } else if (got == 2 && p->n_last_tx > 0) {
             /* the plant did not get our answer (lost, or it took us for a new
              * controller): the same frames again, fresh counters */
             sc_host_resend(&p->cs, p->last_tx, p->n_last_tx);
+            /* the repeat's sensor frames were for that step: not fresh for the next */
+            sc_input stale;
+            sc_port_input(&p->cs.port, &stale);
             if (send_all(p, p->last_tx, p->n_last_tx)) {
                 fprintf(stderr, "snake-ctrl: %s\n", sb_error(p->bus));
                 return -1;
@@ -325,9 +365,10 @@ int main(int argc, char **argv)
         { "no-telemetry", no_argument, NULL, 'N' }, { "summary", required_argument, NULL, 's' },
         { "quiet", no_argument, NULL, 'q' },        { "help", no_argument, NULL, 'h' },
         { "nav-lcm", no_argument, NULL, 'L' },     { "typed", no_argument, NULL, 'Y' },
+        { "faults", required_argument, NULL, 'F' },
         { NULL, 0, NULL, 0 },
     };
-    const char *spec = NULL, *summary_path = NULL;
+    const char *spec = NULL, *summary_path = NULL, *faults = NULL;
     int mode = 0, telem = -1, quiet = 0, nav_lcm = 0, typed = 0, c;
     double duration = NAN, timeout = 10.0;
     opterr = 0;
@@ -344,6 +385,7 @@ int main(int argc, char **argv)
         case 'q': quiet = 1; break;
         case 'L': nav_lcm = 1; break;
         case 'Y': typed = 1; break;
+        case 'F': faults = optarg; break;
         case 'h': usage(stdout); return 0;
         case ':': return usage_error("%s needs a value", argv[optind - 1]);
         default: return usage_error("unknown option %s", argv[optind - 1]);
@@ -384,7 +426,10 @@ int main(int argc, char **argv)
         fprintf(stderr, "snake-ctrl: out of memory\n");
         return 1;
     }
+    sb_fault_spec fs;
+    if (faults && sb_fault_parse(faults, &fs, serr, sizeof serr)) return usage_error("%s", serr);
     p.bus = sb_open(spec, err, sizeof err);
+    if (p.bus && faults) p.bus = sb_fault(p.bus, faults, err, sizeof err);
     if (!p.bus) {
         fprintf(stderr, "snake-ctrl: %s\n", err);
         return 1;

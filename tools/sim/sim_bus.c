@@ -41,7 +41,8 @@
 static const sim_opt bus_opts[] = {
     { "bus", 1 },      { "lockstep", 0 }, { "realtime", 0 }, { "out-dir", 1 },
     { "timeout", 1 },  { "no-commands", 0 }, { "quiet", 0 }, { "pose", 0 },
-    { "typed", 0 },    { "torque-timeout", 1 }, { NULL, 0 },
+    { "typed", 0 },    { "torque-timeout", 1 }, { "faults", 1 }, { "repeat", 1 },
+    { NULL, 0 },
 };
 
 typedef struct {
@@ -61,6 +62,8 @@ typedef struct {
     sw_frame period_tx[SP_NODES_MAX_TX]; /* this period's sensor frames and SYNC       */
     int n_period_tx;
     long repeats;         /* lockstep: periods sent again for a silent controller      */
+    int64_t repeat_ns;    /* lockstep: no answer for this long: repeat the period      */
+    int64_t last_ctrl_ns; /* when a controller frame was last taken                    */
     char err[512];
 } bus_link;
 
@@ -118,7 +121,8 @@ static int rx_one(bus_link *b, int64_t timeout_us, char *err, size_t errlen)
     }
     if (r == 1) {
         if (f.id == SW_ID_TELEM) b->telem_seen = true;
-        sp_nodes_rx(&b->nodes, &f);
+        if (sp_nodes_rx(&b->nodes, &f) == SW_OK && f.id >= SW_ID_TORQUE_BASE && f.id < SW_ID_IMU)
+            b->last_ctrl_ns = sb_now_ns(); /* a controller frame taken */
         note_echo(b);
     }
     return r;
@@ -138,6 +142,9 @@ static int to_ctrl(void *self, const run_sensors *s, double hc, double vc, long 
     sp_nodes_sync(&b->nodes, period, &f[n++]);
     memcpy(b->period_tx, f, (size_t)n * sizeof f[0]);
     b->n_period_tx = n;
+    /* nothing that came before we asked is the answer of this step */
+    b->nodes.stage_tau_fresh = 0;
+    b->nodes.stage_telem_fresh[0] = b->nodes.stage_telem_fresh[1] = 0;
     for (int i = 0; i < n; i++) {
         sc_host_rx(&b->monitor, &f[i], NULL);
         if (sb_send(b->bus, &f[i])) {
@@ -156,30 +163,31 @@ static int to_ctrl(void *self, const run_sensors *s, double hc, double vc, long 
     return 0;
 }
 
-/* Lockstep: no answer for REPEAT_NS: the period's frames again (fresh counters), so that
- * a controller that lost them, or one that (re)started since, gets what it needs: the
- * sensor frames, the run's command with START (unless the controller was in safe
- * stop: that one restarts only on a new start request) and the SYNC of the step.  The
- * plant forgets the controller's sequences, so a restarted one's first answer counts. */
-#define REPEAT_NS 500000000LL
+/* Lockstep: no answer for --repeat (0.5 s): the period's frames again (fresh counters),
+ * so that a controller that lost some of them, or one that (re)started since, gets
+ * what it needs: the sensor frames, the period's command if it had one, and the SYNC of
+ * the step.  A controller silent that long is forgotten (its counter sequences), so a
+ * restarted one's first answer counts; that one reports idle, and the next command carries START
+ * (sp_nodes_command). */
+#define REPEAT_NS_DEFAULT 500000000LL
 
 static int repeat_period(bus_link *b, long period, char *err, size_t errlen)
 {
     sw_frame f[SP_NODES_MAX_TX + 1];
     int n = 0;
-    for (int i = 0; i + 1 < b->n_period_tx; i++) f[n++] = b->period_tx[i]; /* not SYNC */
+    for (int i = 0; i < b->n_period_tx; i++) f[n++] = b->period_tx[i]; /* SYNC last */
     for (int i = 0; i < n; i++) sw_protect(&b->nodes.tx, &f[i]);
-    if (b->commands && b->nodes.cmd_last >= 0) {
-        b->nodes.start_request = b->nodes.mode != 2u;
-        n += sp_nodes_command(&b->nodes, period, b->nodes.cmd_heading, b->nodes.cmd_speed, &f[n]);
-    }
-    sp_nodes_sync(&b->nodes, period, &f[n++]);
-    sp_nodes_forget_ctrl(&b->nodes);
-    for (int i = 0; i < n; i++)
+    (void)period;
+    /* a controller that has said nothing we could take for a repeat interval may have
+     * restarted: its next frames are taken with any counter */
+    if (sb_now_ns() - b->last_ctrl_ns >= b->repeat_ns) sp_nodes_forget_ctrl(&b->nodes);
+    for (int i = 0; i < n; i++) {
+        sc_host_rx(&b->monitor, &f[i], NULL); /* it follows our counters (same values) */
         if (sb_send(b->bus, &f[i])) {
             snprintf(err, errlen, "%s", sb_error(b->bus));
             return -1;
         }
+    }
     if (sb_flush(b->bus)) {
         snprintf(err, errlen, "%s", sb_error(b->bus));
         return -1;
@@ -195,8 +203,9 @@ static int step(void *self, const sc_input *in, sc_output *out, long period, cha
     bus_link *b = self;
     if (b->lockstep) {
         int64_t t0 = sb_now_ns(), t_rep = t0;
+        b->nodes.want_step = period;
         while (!sp_nodes_complete(&b->nodes, period, true)) {
-            if (sb_now_ns() - t_rep > REPEAT_NS) {
+            if (sb_now_ns() - t_rep > b->repeat_ns) {
                 if (repeat_period(b, period, err, errlen)) return -1;
                 t_rep = sb_now_ns();
             }
@@ -204,7 +213,8 @@ static int step(void *self, const sc_input *in, sc_output *out, long period, cha
                 snprintf(err, errlen, "interrupted");
                 return -1;
             }
-            int r = rx_one(b, 100000, err, errlen);
+            int64_t wait_us = (t_rep + b->repeat_ns - sb_now_ns()) / 1000 + 1;
+            int r = rx_one(b, wait_us < 1 ? 1 : wait_us > 100000 ? 100000 : wait_us, err, errlen);
             if (r < 0) return -1;
             if (r == 0 && (double)(sb_now_ns() - t0) * 1e-9 > b->timeout) {
                 snprintf(err, errlen, "%s: no torque commands for step %ld from the controller in "
@@ -274,6 +284,16 @@ static json_t *bus_summary(bus_link *b, long misses, sb_lat *cyc)
     json_object_set_new(j, "ctrl_rejects", ctrl_rej);
     json_object_set_new(j, "stale_batches", json_integer((json_int_t)st->rx_stale_batches));
     json_object_set_new(j, "repeats", json_integer((json_int_t)b->repeats));
+    const sb_fault_counts *fc = sb_fault_get_counts(b->bus);
+    if (fc)
+        json_object_set_new(j, "faults_injected",
+                            json_pack("{sI sI sI sI sI sI sI sI sI sI}", "frames", (json_int_t)fc->frames,
+                                      "dropped", (json_int_t)fc->dropped, "bursts", (json_int_t)fc->bursts,
+                                      "duplicated", (json_int_t)fc->duplicated, "delayed",
+                                      (json_int_t)fc->delayed, "reordered", (json_int_t)fc->reordered,
+                                      "corrupted", (json_int_t)fc->corrupted, "replayed",
+                                      (json_int_t)fc->replayed, "stalled", (json_int_t)fc->stalled,
+                                      "killed", (json_int_t)fc->killed));
     json_object_set_new(j, "torque_watchdog",
                         json_pack("{sf sI sI sI}", "timeout_s", b->wd_timeout_s, "timeout_periods",
                                   (json_int_t)b->nodes.wd_periods, "trips",
@@ -477,6 +497,16 @@ static int run_bus(const sim_options *o)
             return 2;
         }
     }
+    const char *rpo = sim_mode_opt(o, "repeat");
+    double repeat_s = (double)REPEAT_NS_DEFAULT * 1e-9;
+    if (rpo) {
+        char *end;
+        repeat_s = strtod(rpo, &end);
+        if (*end || end == rpo || !(repeat_s >= 0.001) || repeat_s > 1e6) {
+            fprintf(stderr, "snake-sim: --repeat: '%s' is not a number of seconds in [0.001, 1e6]\n", rpo);
+            return 2;
+        }
+    }
     double wd_s = -1.0; /* < 0: SP_NODES_WATCHDOG_DEFAULT control periods */
     if (wdo) {
         char *end;
@@ -501,6 +531,7 @@ static int run_bus(const sim_options *o)
     b.lockstep = lockstep;
     b.commands = sim_mode_opt(o, "no-commands") == NULL;
     b.timeout = timeout;
+    b.repeat_ns = llround(repeat_s * 1e9);
     b.last_echo = -1;
     long every = lround(0.1 / s.timing.control_period);
     sp_nodes_init(&b.nodes, s.robot.links, every < 1 ? 1 : every);
@@ -524,7 +555,15 @@ static int run_bus(const sim_options *o)
         fprintf(stderr, "snake-sim: out of memory\n");
         return 1;
     }
+    const char *faults = sim_mode_opt(o, "faults");
+    sb_fault_spec fs;
+    if (faults && sb_fault_parse(faults, &fs, err, sizeof err)) {
+        fprintf(stderr, "snake-sim: %s\n", err);
+        scn_free(&s);
+        return 2;
+    }
     b.bus = sb_open(spec, err, sizeof err);
+    if (b.bus && faults) b.bus = sb_fault(b.bus, faults, err, sizeof err);
     if (!b.bus) {
         fprintf(stderr, "snake-sim: %s\n", err);
         scn_free(&s);
@@ -650,6 +689,7 @@ const sim_mode sim_mode_bus = {
     bus_opts,
     "  snake-sim --bus can:IFACE|lcm[:URL] --lockstep|--realtime SCENARIO.json --out-dir DIR\n"
     "            [--timeout S] [--no-commands] [--pose] [--typed] [--torque-timeout S]\n"
+    "            [--faults SPEC] [--repeat S]\n"
     "            [--quiet] [--duration S]\n"
     "      the plant with its joint nodes and sensors on a bus, with snake-ctrl as the\n"
     "      controller (docs/processes.md); writes DIR/log.csv (as snake-run) and\n"
@@ -661,6 +701,10 @@ const sim_mode sim_mode_bus = {
     "      joint node with no new torque command for S seconds drives none (default 3\n"
     "      control periods; 0: holds the last forever); SIGINT/SIGTERM/SIGHUP:\n"
     "      the periods run are written, summary.json says \"completed\": false, exit 130;\n"
+    "      --faults SPEC: inject faults into the frames the plant sends (drop=P,\n"
+    "      burst=P:S, dup=P, delay=P:S, reorder=P, corrupt=P, replay=P:N, stall=T:S,\n"
+    "      kill=T, seed=N; docs/faults.md); --repeat S: lockstep, the period's frames\n"
+    "      are sent again after S s without an answer (0.5; a lost frame costs S);\n"
     "      SIGUSR1: a new start request (START in the next command: a controller in safe\n"
     "      stop resumes);\n"
     "      a lost controller or navigation (--timeout) or a failed period: the same with\n"

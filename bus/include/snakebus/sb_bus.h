@@ -12,6 +12,7 @@
 #ifndef SB_BUS_H
 #define SB_BUS_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -45,6 +46,39 @@ const char *sb_error(const sb_bus *b);
 const char *sb_name(const sb_bus *b);       /* "mem", "can:vcan0", "lcm:udpm://..." */
 const sb_stats *sb_get_stats(const sb_bus *b);
 void sb_close(sb_bus *b);
+
+/* Fault injection (bus/src/sb_fault.c): sb_fault wraps any backend (it owns inner from
+ * then on) and does to the frames this end sends what a faulty bus or peer would, seeded
+ * (the same spec and frames give the same faults).  SPEC is comma-separated key=value:
+ *   drop=P         each frame lost with probability P
+ *   burst=P:S      at each period's end, with probability P, every frame lost for S s
+ *   dup=P          a frame sent twice
+ *   delay=P:S      a frame held back S s (sent after later ones: reordered, late)
+ *   reorder=P      a frame swapped with the next one
+ *   corrupt=P      one bit flipped in the identifier, DLC or data
+ *   replay=P:N     after a frame, the frame sent N frames before it again (N <= 64)
+ *   stall=T:S      from T s after opening, frames held for S s, then sent at once (a
+ *                  process stopped and resumed)
+ *   kill=T         from T s on nothing is sent (a dead peer)
+ *   seed=N         the random sequence (default 1)
+ * Times are the monotonic clock since sb_fault. docs/faults.md. */
+typedef struct {
+    double drop, burst, burst_s, dup, delay, delay_s, reorder, corrupt, replay;
+    int replay_age;
+    double stall_s, stall_len_s, kill_s; /* < 0: none */
+    uint64_t seed;
+} sb_fault_spec;
+typedef struct {
+    uint64_t frames;     /* frames given to send                     */
+    uint64_t dropped, bursts, duplicated, delayed, reordered, corrupted, replayed;
+    uint64_t stalled, killed; /* frames held by the stall, not sent after kill */
+} sb_fault_counts;
+/* 0, or -1 with a one-line message naming the bad key or value. */
+int sb_fault_parse(const char *spec, sb_fault_spec *s, char *err, size_t errlen);
+/* NULL (inner closed) with a message on a bad spec or no memory. */
+sb_bus *sb_fault(sb_bus *inner, const char *spec, char *err, size_t errlen);
+/* The injected-fault counts of a bus made by sb_fault, else NULL. */
+const sb_fault_counts *sb_fault_get_counts(const sb_bus *b);
 
 /* The LCM handle of an lcm bus (for typed host messages), NULL for other backends. */
 struct _lcm_t;

@@ -34,6 +34,8 @@ typedef struct {
     bool repeat;          /* a SYNC repeated its step (fresh counter): the plant asks
                              for the answer again (sc_host_rx reports it)            */
     uint32_t faults_last; /* o->faults of the last sc_port_output                    */
+    bool sync_gap;        /* the last accepted SYNC's counter skipped: a SYNC was lost
+                             before it (its period's frames may be among the fresh)  */
     bool nav_seen;        /* at least one NAV_CMD ever                              */
     uint16_t period_count;/* periods sent, for the rejects frame decimation          */
     uint16_t rejects_every;

@@ -46,6 +46,16 @@ typedef struct {
     long cmd_last;                /* period of the last command sent, -1 before      */
     float cmd_heading, cmd_speed; /* what it sent                                    */
     bool start_request;           /* send START with the next command (and make it due) */
+    /* lockstep answer staging: with want_step >= 0 (the step awaited), torques and
+     * telemetry are held until the CTRL_STATUS that closes them (the controller sends
+     * it last) and taken only when its echo is want_step: a late or repeated answer of
+     * another step never changes what the plant applies or logs.  -1 (default): every
+     * frame applies as it comes (real time). */
+    long want_step;
+    double stage_tau[SW_MAX_JOINTS];
+    uint64_t stage_tau_fresh;
+    float stage_telem[SW_TEL_PHI_REF + SW_MAX_JOINTS];
+    uint64_t stage_telem_fresh[2];
     /* command watchdog (sp_nodes_apply) */
     long wd_periods;              /* timeout in periods; 0: hold commands forever    */
     long tau_age[SW_MAX_JOINTS];  /* periods since the joint's last command          */
@@ -70,7 +80,9 @@ int sp_nodes_sense(sp_nodes *s, const double *phi, const double *phi_rate, doubl
                    double imu_rate, const double vel[2], sw_frame *out);
 
 /* NAV_CMD for period k when one is due: at the first call, when heading or speed
- * changed, every cmd_every periods, and when start_request is set.  The start flag goes
+ * changed, every cmd_every periods, when start_request is set, and in lockstep
+ * (want_step >= 0) every period while the controller reports idle (a lost START is
+ * sent again at once).  The start flag goes
  * with the first command, with a requested one, and with every command while the
  * controller's last status says idle (a controller that restarted joins the run; one in
  * safe stop is never restarted this way).  Returns 0 or 1 frames. */

@@ -1,0 +1,91 @@
+#!/usr/bin/env bash
+# The missions under injected faults (bus/src/sb_fault.c, --faults), over LCM.  Each case
+# states what must hold:
+#  lockstep, faults on one side of the link (drop 1 % / 5 %, corrupt 2 %, duplicates +
+#  replays 5 % each, reorders 5 % on the plant's side): the run completes and its log
+#  equals the fault-free
+#  in-process log byte for byte: no frame that failed a check was ever acted on (a
+#  duplicate, a replay, a late or a corrupted frame changed nothing) and every lost one
+#  was made good by the plant's repeat;
+#  real time, random loss on both sides (1 %, 5 %, 20 %), 50 ms bursts, duplicates and
+#  replays: the plant completes and writes every period, |tau| <= tau_max always and
+#  <= tau_max/4 (+ one count) in safe stop; at 1 % loss and with duplicates/replays the
+#  robot runs to the end (mode 1) and crawls forward (0.03 m/s: a fifth of the command,
+#  the start included; a robot that only shivers moves a few mm).
+# DURATION (3 s lockstep, 5 s real time) and the cases grow under `make soak`
+# (SOAK=1: 10 s and 20 s, and the navigation mission at 1 % loss).
+. "$(dirname "$0")/lib.sh"
+SCN=${SCN:-scenarios/paper_heading_45.json}
+LS=${LS_DURATION:-3}; RT=${RT_DURATION:-5}
+[ -n "${SOAK:-}" ] && { LS=10; RT=20; }
+need "$SCN" $BIN/snake-run $BIN/snake-sim $BIN/snake-ctrl
+$BIN/snake-run "$SCN" --duration "$LS" --out "$WORK/ref" --quiet || fail "snake-run"
+
+# run NAME MODE DURATION SIM_FAULTS CTRL_FAULTS [SCENARIO]
+run() {
+  local name=$1 mode=$2 dur=$3 sf=$4 cf=$5 scn=${6:-$SCN}
+  $BIN/snake-ctrl --bus "$BUS" --$mode "$scn" --duration "$dur" ${cf:+--faults "$cf"} \
+    --summary "$WORK/$name.ctrl.json" --quiet 2> "$WORK/$name.ctrl.err" &
+  local cp=$!; PIDS+=($cp)
+  $BIN/snake-sim --bus "$BUS" --$mode "$scn" --duration "$dur" ${sf:+--faults "$sf"} --repeat 0.005 \
+    --out-dir "$WORK/$name" --quiet 2> "$WORK/$name.sim.err" || fail "$name: snake-sim exited $?: $(cat "$WORK/$name.sim.err")"
+  wait $cp || fail "$name: snake-ctrl exited $?: $(cat "$WORK/$name.ctrl.err")"
+  PIDS=()
+}
+injected() { json "$WORK/$1/summary.json" 'd["bus"].get("faults_injected", {})'; }
+ctrl_injected() { /usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(d['rx'])" "$WORK/$1.ctrl.json"; }
+
+# lockstep: exact
+for c in "s_drop1|drop=0.01,seed=11|" "s_drop5|drop=0.05,seed=12|" "c_drop5||drop=0.05,seed=13" \
+         "s_corrupt|corrupt=0.02,seed=14|" "c_corrupt||corrupt=0.02,seed=15" \
+         "s_dup|dup=0.05,replay=0.05:20,reorder=0.05,seed=16|" "c_dup||dup=0.05,replay=0.05:5,seed=17"; do
+  IFS='|' read -r name sf cf <<< "$c"
+  run "$name" lockstep "$LS" "$sf" "$cf"
+  cmp -s "$WORK/ref/log.csv" "$WORK/$name/log.csv" || fail "$name: lockstep log differs from the fault-free one"
+  echo "ok: lockstep $name (${sf:+plant $sf}${cf:+controller $cf}): log identical to the fault-free run; repeats $(json "$WORK/$name/summary.json" 'd["bus"]["repeats"]'), $( [ -n "$sf" ] && echo "injected $(injected "$name"), controller rx $(ctrl_injected "$name")" || echo "plant rx $(json "$WORK/$name/summary.json" 'd["bus"]["plant_rx"]')")"
+done
+
+# real time: bounded
+/usr/bin/python3 - "$SCN" "$WORK/rt.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+s.setdefault("supervision", {})["sensor_timeout"] = 0.25  # as test_lcm_realtime.sh: host hiccups
+json.dump(s, open(sys.argv[2], "w"), indent=1)
+PY
+for c in "r_drop1|drop=0.01,seed=21|drop=0.01,seed=22|run" "r_drop5|drop=0.05,seed=23|drop=0.05,seed=24|" \
+         "r_drop20|drop=0.2,seed=25|drop=0.2,seed=26|" "r_burst|burst=0.004:0.05,seed=27|burst=0.004:0.05,seed=28|" \
+         "r_dup|dup=0.05,replay=0.05:20,seed=29|dup=0.05,replay=0.05:5,seed=30|run"; do
+  IFS='|' read -r name sf cf must <<< "$c"
+  run "$name" realtime "$RT" "$sf" "$cf" "$WORK/rt.json"
+  /usr/bin/python3 - "$WORK/$name/log.csv" "$RT" "$must" <<'PY' || fail "$name: real time under faults"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+dur, must = float(sys.argv[2]), sys.argv[3]
+TAU_MAX, STOP = 2.0, 0.25 * 2.0 + 1e-4   # tau_max; SC_STOP_TAU_FRACTION tau_max + one count
+tau = lambda r: max(abs(float(r[k])) for k in r if k.startswith("tau"))
+bad = []
+if len(rows) != round(dur / 0.002): bad.append(f"{len(rows)} periods logged")
+if max(tau(r) for r in rows) > TAU_MAX + 1e-4: bad.append("|tau| above tau_max")
+ss = [tau(r) for r in rows if r["mode"] == "2"]
+if ss and max(ss) > STOP: bad.append(f"safe stop |tau| {max(ss):.4f} > {STOP}")
+dx = float(rows[-1]["com_x"]) - float(rows[0]["com_x"])
+if must == "run" and (rows[-1]["mode"] != "1" or dx < 0.03 * dur): bad.append(f"mission: mode {rows[-1]['mode']}, dx {dx:.3f} m")
+print(("BAD: " + "; ".join(bad)) if bad else f"all {len(rows)} periods, max |tau| {max(tau(r) for r in rows):.3f}, "
+      f"safe-stop periods {len(ss)}, final mode {rows[-1]['mode']}, moved {dx:.3f} m")
+sys.exit(1 if bad else 0)
+PY
+  echo "ok: real time $name: plant $sf, controller $cf"
+done
+
+if [ -n "${SOAK:-}" ]; then
+  NAV=scenarios/paper_nav.json
+  $BIN/snake-ctrl --bus "$BUS" --lockstep "$NAV" --faults drop=0.01,seed=41 --quiet &
+  cp=$!; PIDS+=($cp)
+  $BIN/snake-nav --bus "$BUS" "$NAV" --quiet &
+  np=$!; PIDS+=($np)
+  $BIN/snake-sim --bus "$BUS" --lockstep "$NAV" --repeat 0.005 --out-dir "$WORK/nav" --quiet || fail "nav at 1 % loss: snake-sim exited $?"
+  wait $cp; wait $np; PIDS=()
+  [ "$(json "$WORK/nav/summary.json" 'd["completed"]')" = True ] || fail "nav at 1 % loss: incomplete"
+  echo "ok: soak: the navigation mission at 1 % loss (controller side) completes"
+fi
+echo "ok: faults: lockstep exact, real time bounded"
