@@ -26,6 +26,10 @@ int sc_host_rx(sc_host *c, const sw_frame *f, sw_result *res)
     sw_result r = sc_port_rx(&c->port, f);
     if (res) *res = r;
     if (r != SW_OK || f->id != SW_ID_SYNC || c->port.ended != ended) return 0;
+    const uint8_t ctr = (uint8_t)(f->data[1] & 0x0Fu);
+    c->sync_gap = c->have_ctr && (uint8_t)((ctr - c->sync_ctr) & 0x0Fu) != 1u;
+    c->have_ctr = true;
+    c->sync_ctr = ctr;
     if (c->port.repeat) {
         c->port.repeat = false;
         return 2;

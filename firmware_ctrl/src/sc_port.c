@@ -27,27 +27,19 @@ static bool sync_in_sequence(sc_port *p, uint16_t step, bool end)
      * when its period was cut short */
     if (end)
         return p->sync_have && d <= SC_PORT_SYNC_WINDOW;
-    if (p->sync_have && d >= 1u && d <= SC_PORT_SYNC_WINDOW) {
-        p->sync_last = step;
-        p->sync_cand_n = 0u;
-        return true;
+    bool take = !p->sync_have || (unsigned)(d - 1u) < SC_PORT_SYNC_WINDOW;
+    if (!take) {
+        const bool next = p->sync_cand_n != 0u && step == (uint16_t)(p->sync_cand + 1u);
+        p->sync_cand_n = (uint8_t)(next ? p->sync_cand_n + 1u : 1u);
+        p->sync_cand = step;
+        take = p->sync_cand_n >= SW_COUNTER_RESYNC;
     }
-    if (!p->sync_have) {
+    if (take) {
         p->sync_have = true;
         p->sync_last = step;
-        return true;
-    }
-    if (p->sync_cand_n != 0u && step == (uint16_t)(p->sync_cand + 1u))
-        p->sync_cand_n++;
-    else
-        p->sync_cand_n = 1u;
-    p->sync_cand = step;
-    if (p->sync_cand_n >= SW_COUNTER_RESYNC) {
-        p->sync_last = step;
         p->sync_cand_n = 0u;
-        return true;
     }
-    return false;
+    return take;
 }
 
 sw_result sc_port_rx(sc_port *p, const sw_frame *f)
@@ -118,7 +110,6 @@ sw_result sc_port_rx(sc_port *p, const sw_frame *f)
             p->ended = true; /* not a period: the plant's run is over */
             break;
         }
-        p->sync_gap = s_seen && ((uint8_t)((f->data[1] & 0x0Fu) - s_last) & 0x0Fu) != 1u;
         if (p->repeat)
             break;
         p->sync_seen = true;
@@ -145,16 +136,14 @@ static void forget_silent(sc_port *p, uint32_t faults)
 {
     const uint32_t started = faults & ~p->faults_last;
     p->faults_last = faults;
-    if (started & SC_FAULT_CMD_TIMEOUT)
-        sw_rx_forget(&p->rx, SW_ID_NAV_CMD);
     if (started & SC_FAULT_SENSOR_TIMEOUT) {
-        sw_rx_forget(&p->rx, SW_ID_SYNC);
-        sw_rx_forget(&p->rx, SW_ID_IMU);
-        sw_rx_forget(&p->rx, SW_ID_BODY_VEL);
-        for (uint8_t j = 0; j < p->n_joints; j++)
-            sw_rx_forget(&p->rx, (uint16_t)(SW_ID_JOINT_BASE + j));
+        /* the plant (and what it relays) is gone: every sequence starts afresh */
+        memset(p->rx.seen, 0, sizeof p->rx.seen);
+        memset(p->rx.cand_n, 0, sizeof p->rx.cand_n);
         p->sync_have = false;
         p->sync_cand_n = 0u;
+    } else if (started & SC_FAULT_CMD_TIMEOUT) {
+        sw_rx_forget(&p->rx, SW_ID_NAV_CMD);
     }
 }
 

@@ -264,7 +264,7 @@ static int run_lockstep(ctrl_proc *p, long n_periods, double timeout)
         last = now;
         int got = sc_host_rx(&p->cs, &f, NULL);
         if (got == 1) {
-            if (p->cs.port.sync_gap) {
+            if (p->cs.sync_gap) {
                 /* a SYNC was lost before this one: sensor frames of that (repeated)
                  * period may be among the fresh ones; wait for this step's own */
                 p->cs.port.in.joints_fresh = 0;

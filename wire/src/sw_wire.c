@@ -403,32 +403,23 @@ static sw_result count(sw_rx *rx, sw_result r)
  * SW_COUNTER_WINDOW): true to accept, updating the sequence only then. */
 static bool counter_accept(sw_rx *rx, int s, uint8_t ctr)
 {
-    if (!rx->seen[s]) {
+    const uint8_t delta = (uint8_t)((ctr - rx->last[s]) & 0x0Fu);
+    /* first frame, or 1..WINDOW ahead (delta 0 wraps to a large unsigned) */
+    bool take = !rx->seen[s] || (unsigned)(delta - 1u) < SW_COUNTER_WINDOW;
+    if (!take && delta != 0u) {
+        /* out of the window: late, replayed, or a sender that jumped (restart, long
+         * loss); SW_COUNTER_RESYNC in sequence take the sequence over */
+        const bool next = rx->cand_n[s] != 0u && ctr == (uint8_t)((rx->cand[s] + 1u) & 0x0Fu);
+        rx->cand_n[s] = (uint8_t)(next ? rx->cand_n[s] + 1u : 1u);
+        rx->cand[s] = ctr;
+        take = rx->cand_n[s] >= SW_COUNTER_RESYNC;
+    }
+    if (take) { /* only an accepted frame moves the sequence */
         rx->seen[s] = 1u;
         rx->last[s] = ctr;
         rx->cand_n[s] = 0u;
-        return true;
     }
-    const uint8_t delta = (uint8_t)((ctr - rx->last[s]) & 0x0Fu);
-    if (delta >= 1u && delta <= SW_COUNTER_WINDOW) {
-        rx->last[s] = ctr;
-        rx->cand_n[s] = 0u;
-        return true;
-    }
-    if (delta == 0u)
-        return false; /* repeated: the state is unchanged */
-    /* out of the window: late, replayed, or a sender that jumped (restart, long loss) */
-    if (rx->cand_n[s] != 0u && ctr == (uint8_t)((rx->cand[s] + 1u) & 0x0Fu))
-        rx->cand_n[s]++;
-    else
-        rx->cand_n[s] = 1u;
-    rx->cand[s] = ctr;
-    if (rx->cand_n[s] >= SW_COUNTER_RESYNC) {
-        rx->last[s] = ctr;
-        rx->cand_n[s] = 0u;
-        return true;
-    }
-    return false;
+    return take;
 }
 
 sw_result sw_rx_accept(sw_rx *rx, const sw_frame *f, uint8_t n_joints, sw_msg *m)

@@ -34,8 +34,6 @@ typedef struct {
     bool repeat;          /* a SYNC repeated its step (fresh counter): the plant asks
                              for the answer again (sc_host_rx reports it)            */
     uint32_t faults_last; /* o->faults of the last sc_port_output                    */
-    bool sync_gap;        /* the last accepted SYNC's counter skipped: a SYNC was lost
-                             before it (its period's frames may be among the fresh)  */
     bool nav_seen;        /* at least one NAV_CMD ever                              */
     uint16_t period_count;/* periods sent, for the rejects frame decimation          */
     uint16_t rejects_every;
@@ -57,8 +55,8 @@ void sc_port_init(sc_port *p, uint8_t n_links, uint16_t rejects_every);
 /* A SYNC with the step of the last one (and a fresh counter) is the plant asking again
  * for the answer it has not had (lockstep repeat): not a new period, flagged in repeat.
  * A peer silent past its timeout is treated as new: on the period a command timeout
- * starts the NAV_CMD sequence is forgotten, on a sensor timeout the plant's (sensors
- * and SYNC), so that a restarted command source or plant is accepted from its first
+ * starts the NAV_CMD sequence is forgotten, on a sensor timeout every sequence (the
+ * plant's sensors and SYNC, and what it relays), so that a restarted command source or plant is accepted from its first
  * frame (sw_rx_forget). */
 
 /* One received frame: checked (sw_rx_accept) and applied.  Frames of other nodes'

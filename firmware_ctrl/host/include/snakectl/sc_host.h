@@ -17,6 +17,10 @@ typedef struct {
     bool have_step;
     uint16_t last_raw;
     long syncs;       /* SYNC frames accepted                       */
+    bool sync_gap;    /* the last accepted SYNC's counter skipped: a SYNC was lost
+                         before it (its period's frames may be among the fresh) */
+    bool have_ctr;
+    uint8_t sync_ctr; /* alive counter of the last accepted SYNC    */
 } sc_host;
 
 void sc_host_init(sc_host *c, int n_links, double tc);
