@@ -1,8 +1,49 @@
 /* nav_proc.c: snake-nav's message handling (nav_proc.h). */
 #include "nav_proc.h"
 
+#include <errno.h>
 #include <math.h>
 #include <string.h>
+
+#include <jansson.h>
+
+int nt_proc_load_state(const char *path, const char *scenario, char *err, size_t errlen)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        if (errno == ENOENT) return 0;
+        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    json_error_t je;
+    json_t *j = json_loadf(f, 0, &je);
+    fclose(f);
+    json_t *sc = j ? json_object_get(j, "scenario") : NULL, *wp = j ? json_object_get(j, "waypoint") : NULL;
+    int k = -1;
+    if (!j || !json_is_string(sc) || !json_is_integer(wp) || json_integer_value(wp) < 0 ||
+        json_integer_value(wp) > 10000)
+        snprintf(err, errlen, "%s: not a mission state (want {\"scenario\": PATH, \"waypoint\": K})", path);
+    else if (strcmp(json_string_value(sc), scenario) != 0)
+        snprintf(err, errlen, "%s: the state of %s, not of %s", path, json_string_value(sc), scenario);
+    else
+        k = (int)json_integer_value(wp);
+    json_decref(j);
+    return k;
+}
+
+/* The mission's progress to the state file, whole, when the waypoint changed. */
+static void save_state(nt_proc_state *p, int waypoint)
+{
+    if (!p->state_path || waypoint == p->wp_saved) return;
+    char tmp[4300];
+    snprintf(tmp, sizeof tmp, "%s.tmp", p->state_path);
+    json_t *j = json_pack("{ss si}", "scenario", p->scenario ? p->scenario : "", "waypoint", waypoint);
+    if (j && json_dump_file(j, tmp, 0) == 0 && rename(tmp, p->state_path) == 0)
+        p->wp_saved = waypoint;
+    else
+        remove(tmp);
+    json_decref(j);
+}
 
 /* Answers the waiting pose: a navigation step at navigation periods, then the command. */
 static void answer(nt_proc_state *p)
@@ -26,7 +67,7 @@ static void answer(nt_proc_state *p)
         /* for the plant's log (snake-sim writes the navigation columns from these) */
         .target = {p->cmd.target[0], p->cmd.target[1]},
         .state = (int16_t)p->cmd.state,
-        .waypoint = (int16_t)p->cmd.waypoint,
+        .waypoint = (int16_t)(p->cmd.waypoint + p->wp_offset),
     };
     int over = sn_nav_done(p->nav);
     if (over)
@@ -38,7 +79,8 @@ static void answer(nt_proc_state *p)
     if (p->log)
         fprintf(p->log, "%ld,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d\n", p->pose_step, p->pose.t,
                 p->cmd.heading, p->cmd.speed, p->cmd.target[0], p->cmd.target[1], p->cmd.state,
-                p->cmd.waypoint);
+                p->cmd.waypoint + p->wp_offset);
+    save_state(p, p->cmd.waypoint + p->wp_offset);
     if (over)
         p->done = 1;
 }
@@ -130,6 +172,7 @@ int nt_proc_open(nt_proc_state *p, lcm_t *lcm, sn_nav *nav, long nav_every, long
     p->scan_every = scan_every < 1 ? 1 : scan_every;
     p->last_scan_step = -1;
     p->pose_step = -1;
+    p->wp_saved = -1;
     p->answered_step = -1;
     p->log = log;
     if (log)

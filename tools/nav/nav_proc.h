@@ -18,6 +18,9 @@
 
 #include <stdio.h>
 
+#include <stddef.h>
+#include <stdio.h>
+
 #include <lcm/lcm.h>
 
 #include "lcmtypes/snake_nav_cmd_t.h"
@@ -49,9 +52,20 @@ typedef struct {
     FILE *log;                   /* nav.csv rows (may be NULL)                   */
     nt_hist_history *hist;           /* the map as it grew, after every scan merged
                                     (NULL: not kept; the caller's, set after nt_proc_open) */
+    int wp_offset;               /* waypoints reached before this process (resumed) */
+    const char *state_path;      /* mission progress saved here (NULL: not)      */
+    const char *scenario;        /* its scenario, written with it                */
+    int wp_saved;                /* the waypoint last saved                      */
     snake_pose_t_subscription_t *sub_pose;
     snake_range_scan_t_subscription_t *sub_scan;
 } nt_proc_state;
+
+/* Mission progress across a restart (snake-nav --state FILE): FILE is JSON
+ * {"scenario": PATH, "waypoint": K}, K the waypoint being tracked (0-based, over the
+ * whole mission), written whole (temporary file, rename) whenever it changes.
+ * nt_proc_load_state reads it: K for the same scenario, 0 when the file is absent,
+ * -1 with a message when it is unreadable or for another scenario. */
+int nt_proc_load_state(const char *path, const char *scenario, char *err, size_t errlen);
 
 /* Subscribes on lcm; nav is the caller's.  log, when not NULL, gets one row per command:
  * step,t,heading_cmd,speed_cmd,target_x,target_y,nav_state,waypoint. */

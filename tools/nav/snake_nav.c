@@ -30,7 +30,8 @@ static void on_signal(int sig) { (void)sig; stop_requested = 1; }
 
 static void usage(FILE *f)
 {
-    fputs("Usage: snake-nav --bus lcm[:URL] SCENARIO.json [--out DIR] [--timeout S] [--quiet]\n"
+    fputs("Usage: snake-nav --bus lcm[:URL] SCENARIO.json [--out DIR] [--timeout S] [--state FILE]\n"
+          "                 [--quiet]\n"
           "Navigation (PTEM from range scans, virtual-target guidance, decision rules) as a\n"
           "host process: subscribes to snake.pose_t (SNAKE_POSE) and snake.range_scan_t\n"
           "(SNAKE_SCAN), publishes one snake.nav_cmd_t (SNAKE_NAV_CMD) per pose, stamped with\n"
@@ -43,6 +44,9 @@ static void usage(FILE *f)
           "  -o, --out DIR      write DIR/nav.csv (one row per command) and DIR/nav.json\n"
           "                     (the summary's nav section)\n"
           "  -t, --timeout S    give up when no pose arrives for S seconds (default 10)\n"
+          "      --state FILE   keep the mission's progress in FILE (JSON, the waypoint being\n"
+          "                     tracked) and, when it is there for this scenario, resume from\n"
+          "                     it: a restarted snake-nav goes on where the last one was\n"
           "  -q, --quiet        no summary line on stdout\n"
           "  -h, --help         this text\n"
           "\n"
@@ -93,13 +97,14 @@ static int write_json(const char *path, json_t *j)
 
 int main(int argc, char **argv)
 {
-    const char *bus = NULL, *out = NULL;
+    const char *bus = NULL, *out = NULL, *state = NULL;
     double timeout = 10.0;
     int quiet = 0, c;
     static const struct option opts[] = {
         {"bus", required_argument, NULL, 'b'}, {"out", required_argument, NULL, 'o'},
         {"timeout", required_argument, NULL, 't'}, {"quiet", no_argument, NULL, 'q'},
-        {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
+        {"help", no_argument, NULL, 'h'}, {"state", required_argument, NULL, 'S'},
+        {NULL, 0, NULL, 0}};
     while ((c = getopt_long(argc, argv, ":b:o:t:qh", opts, NULL)) != -1) {
         switch (c) {
         case 'b': bus = optarg; break;
@@ -112,6 +117,7 @@ int main(int argc, char **argv)
             break;
         }
         case 'q': quiet = 1; break;
+        case 'S': state = optarg; break;
         case 'h': usage(stdout); return 0;
         case ':': return usage_error("%s needs a value", argv[optind - 1]);
         default: return usage_error("unknown option %s", argv[optind - 1]);
@@ -148,6 +154,23 @@ int main(int argc, char **argv)
         free(setup);
         return 2;
     }
+    /* a restarted navigation resumes the mission: the waypoints already reached go */
+    int wp_offset = 0;
+    if (state) {
+        wp_offset = nt_proc_load_state(state, argv[optind], err, sizeof err);
+        if (wp_offset < 0) {
+            fprintf(stderr, "snake-nav: --state %s\n", err);
+            return 2;
+        }
+        if (wp_offset >= setup->nav.n_waypoints) wp_offset = setup->nav.n_waypoints - 1;
+        if (wp_offset > 0) {
+            setup->nav.n_waypoints -= wp_offset;
+            memmove(setup->nav.waypoints, setup->nav.waypoints + wp_offset,
+                    (size_t)setup->nav.n_waypoints * sizeof setup->nav.waypoints[0]);
+            if (!quiet)
+                printf("snake-nav: resuming %s at waypoint %d (%s)\n", argv[optind], wp_offset, state);
+        }
+    }
     double tc = s.timing.control_period;
     long nav_every = lround(1.0 / (setup->nav_rate * tc));
     long scan_every = lround(1.0 / (setup->sensor_rate * tc));
@@ -182,6 +205,9 @@ int main(int argc, char **argv)
         fprintf(stderr, "snake-nav: LCM subscription failed\n");
         return 1;
     }
+    p.wp_offset = wp_offset;
+    p.state_path = state;
+    p.scenario = argv[optind];
     nt_hist_history *hist = calloc(1, sizeof *hist);
     if (!hist) {
         fprintf(stderr, "snake-nav: out of memory\n");
