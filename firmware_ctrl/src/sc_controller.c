@@ -260,8 +260,9 @@ void sc_step(sc_ctrl *c, const sc_input *in, sc_output *out)
                 /* Safe stop: |tau| <= s tau_max SC_STOP_TAU_FRACTION, the limit ramping
                  * down with the reference to 0 (drives off) when the ramp ends. */
                 const float lim = c->sup.scale * SC_STOP_TAU_FRACTION * c->cfg.tau_max;
-                for (int j = 0; j < c->cfg.n_links - 1; j++)
+                for (int j = 0; j < (int)c->cfg.n_links - 1; j++) {
                     out->tau[j] = sc_clampf(out->tau[j], -lim, lim);
+                }
             }
         }
         /* else: no joint feedback, so no PD: torques stay 0 (drives limp). */

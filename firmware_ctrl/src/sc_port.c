@@ -18,26 +18,29 @@ void sc_port_init(sc_port *p, uint8_t n_links, uint16_t rejects_every)
  * sequence moves only then. */
 static bool sync_in_sequence(sc_port *p, uint16_t step, bool end)
 {
-    if (!end && p->sync_have && step == p->sync_last) {
-        p->repeat = true; /* the plant asks again: not a new step */
-        return true;
-    }
     const uint16_t d = (uint16_t)(step - p->sync_last);
-    /* the end names the step that will not come: the next one, or the last SYNC's own
-     * when its period was cut short */
-    if (end)
-        return p->sync_have && d <= SC_PORT_SYNC_WINDOW;
-    bool take = !p->sync_have || (unsigned)(d - 1u) < SC_PORT_SYNC_WINDOW;
-    if (!take) {
-        const bool next = p->sync_cand_n != 0u && step == (uint16_t)(p->sync_cand + 1u);
-        p->sync_cand_n = (uint8_t)(next ? p->sync_cand_n + 1u : 1u);
-        p->sync_cand = step;
-        take = p->sync_cand_n >= SW_COUNTER_RESYNC;
-    }
-    if (take) {
-        p->sync_have = true;
-        p->sync_last = step;
-        p->sync_cand_n = 0u;
+    bool take;
+    if (!end && p->sync_have && (step == p->sync_last)) {
+        p->repeat = true; /* the plant asks again: not a new step */
+        take = true;
+    } else if (end) {
+        /* the end names the step that will not come: the next one, or the last SYNC's
+         * own when its period was cut short */
+        take = p->sync_have && (d <= SC_PORT_SYNC_WINDOW);
+    } else {
+        const unsigned ahead = (unsigned)d - 1u; /* 0 wraps to a large value */
+        take = !p->sync_have || (ahead < SC_PORT_SYNC_WINDOW);
+        if (!take) {
+            const bool next = (p->sync_cand_n != 0u) && (step == (uint16_t)(p->sync_cand + 1u));
+            p->sync_cand_n = next ? (uint8_t)(p->sync_cand_n + 1u) : 1u;
+            p->sync_cand = step;
+            take = p->sync_cand_n >= SW_COUNTER_RESYNC;
+        }
+        if (take) {
+            p->sync_have = true;
+            p->sync_last = step;
+            p->sync_cand_n = 0u;
+        }
     }
     return take;
 }
@@ -48,7 +51,8 @@ sw_result sc_port_rx(sc_port *p, const sw_frame *f)
     /* A SYNC the step window refuses must leave the receiver as it was: keep its
      * counter slot to put back (sw_rx_accept has moved it by then). */
     const int ss = sw_slot(SW_ID_SYNC);
-    const uint8_t s_last = p->rx.last[ss], s_seen = p->rx.seen[ss];
+    const uint8_t s_last = p->rx.last[ss];
+    const uint8_t s_seen = p->rx.seen[ss];
     sw_result r = sw_rx_accept(&p->rx, f, p->n_joints, &m);
     if (r != SW_OK)
         return r;
@@ -99,19 +103,20 @@ sw_result sc_port_rx(sc_port *p, const sw_frame *f)
              * one short of it, so that plant restarts are still picked up) */
             const uint8_t ctr = (uint8_t)(f->data[1] & 0x0Fu);
             const uint8_t d = (uint8_t)((ctr - s_last) & 0x0Fu);
-            const bool by_window = s_seen && d >= 1u && d <= SW_COUNTER_WINDOW;
+            const bool by_window = (s_seen != 0u) && (d >= 1u) && (d <= SW_COUNTER_WINDOW);
             p->rx.last[ss] = s_last;
             p->rx.seen[ss] = s_seen;
             p->rx.cand[ss] = ctr;
-            p->rx.cand_n[ss] = (uint8_t)(by_window ? 1u : SW_COUNTER_RESYNC - 1u);
+            p->rx.cand_n[ss] = by_window ? 1u : (uint8_t)(SW_COUNTER_RESYNC - 1u);
             return SW_REJ_COUNTER;
         }
         if (m.u.sync.flags & SW_SYNC_FLAG_END) {
             p->ended = true; /* not a period: the plant's run is over */
             break;
         }
-        if (p->repeat)
+        if (p->repeat) {
             break;
+        }
         p->sync_seen = true;
         p->sync_step = m.u.sync.step;
         break;
@@ -136,14 +141,16 @@ static void forget_silent(sc_port *p, uint32_t faults)
 {
     const uint32_t started = faults & ~p->faults_last;
     p->faults_last = faults;
-    if (started & SC_FAULT_SENSOR_TIMEOUT) {
+    if ((started & SC_FAULT_SENSOR_TIMEOUT) != 0u) {
         /* the plant (and what it relays) is gone: every sequence starts afresh */
-        memset(p->rx.seen, 0, sizeof p->rx.seen);
-        memset(p->rx.cand_n, 0, sizeof p->rx.cand_n);
+        (void)memset(p->rx.seen, 0, sizeof p->rx.seen);
+        (void)memset(p->rx.cand_n, 0, sizeof p->rx.cand_n);
         p->sync_have = false;
         p->sync_cand_n = 0u;
-    } else if (started & SC_FAULT_CMD_TIMEOUT) {
+    } else if ((started & SC_FAULT_CMD_TIMEOUT) != 0u) {
         sw_rx_forget(&p->rx, SW_ID_NAV_CMD);
+    } else {
+        /* no timeout started in this period */
     }
 }
 

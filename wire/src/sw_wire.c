@@ -380,10 +380,10 @@ void sw_rx_init(sw_rx *rx)
 void sw_rx_forget(sw_rx *rx, uint16_t id)
 {
     const int s = sw_slot(id);
-    if (s < 0)
-        return;
-    rx->seen[s] = 0u;
-    rx->cand_n[s] = 0u;
+    if (s >= 0) {
+        rx->seen[s] = 0u;
+        rx->cand_n[s] = 0u;
+    }
 }
 
 static sw_result count(sw_rx *rx, sw_result r)
@@ -405,12 +405,13 @@ static bool counter_accept(sw_rx *rx, int s, uint8_t ctr)
 {
     const uint8_t delta = (uint8_t)((ctr - rx->last[s]) & 0x0Fu);
     /* first frame, or 1..WINDOW ahead (delta 0 wraps to a large unsigned) */
-    bool take = !rx->seen[s] || (unsigned)(delta - 1u) < SW_COUNTER_WINDOW;
-    if (!take && delta != 0u) {
+    const unsigned ahead = (unsigned)delta - 1u; /* 0 wraps to a large value */
+    bool take = (rx->seen[s] == 0u) || (ahead < SW_COUNTER_WINDOW);
+    if (!take && (delta != 0u)) {
         /* out of the window: late, replayed, or a sender that jumped (restart, long
          * loss); SW_COUNTER_RESYNC in sequence take the sequence over */
-        const bool next = rx->cand_n[s] != 0u && ctr == (uint8_t)((rx->cand[s] + 1u) & 0x0Fu);
-        rx->cand_n[s] = (uint8_t)(next ? rx->cand_n[s] + 1u : 1u);
+        const bool next = (rx->cand_n[s] != 0u) && (ctr == (uint8_t)((rx->cand[s] + 1u) & 0x0Fu));
+        rx->cand_n[s] = next ? (uint8_t)(rx->cand_n[s] + 1u) : 1u;
         rx->cand[s] = ctr;
         take = rx->cand_n[s] >= SW_COUNTER_RESYNC;
     }
@@ -432,10 +433,9 @@ sw_result sw_rx_accept(sw_rx *rx, const sw_frame *f, uint8_t n_joints, sw_msg *m
         return count(rx, SW_REJ_LENGTH);
     if (f->data[0] != sw_frame_crc(f))
         return count(rx, SW_REJ_CRC);
-    const sw_result r = sw_unpack(f, n_joints, m);
-    if (r != SW_OK)
-        return count(rx, r);
-    if (!counter_accept(rx, s, (uint8_t)(f->data[1] & 0x0Fu)))
-        return count(rx, SW_REJ_COUNTER);
-    return count(rx, SW_OK);
+    sw_result r = sw_unpack(f, n_joints, m);
+    if ((r == SW_OK) && !counter_accept(rx, s, (uint8_t)(f->data[1] & 0x0Fu))) {
+        r = SW_REJ_COUNTER;
+    }
+    return count(rx, r);
 }
