@@ -6,8 +6,10 @@
 #  - `cansend` sends NAV_CMD A (heading 0.3 rad, 0.1 m/s, start, counter 0) before the plant
 #    starts and B (-0.5 rad, counter 1) once 100 plant periods have passed;
 #  - once 200 have passed, `canplayer` sends, back to back: C, a bad CRC; D, 5 bytes instead
-#    of 6; E, an identifier nobody uses (0x555); F, counter 1 again (repeated); G, counter 3
-#    (2 skipped); H, counter 4 with 2 m/s (out of range); I, a good one (0.7 rad, counter 5).
+#    of 6; E, an identifier nobody uses (0x555); F, counter 1 again (repeated); G, counter 7
+#    (6 ahead: beyond the alive-counter window of 4); H, counter 8 with 2 m/s (out of range);
+#    I, a good one (0.7 rad, counter 2: no rejected frame moved the sequence, so 2 follows
+#    B's 1).
 #  Checked: the log's heading_cmd is A from row 0, B after row 100, I after row 200, and never
 #  any other value; the controller runs (mode 1); it counted exactly 1 CRC, 1 length,
 #  1 unknown-identifier, 2 counter and 1 range rejection; the bus carried exactly these nine
@@ -38,9 +40,9 @@ inner() {
   D=$(e2e_frame 010 $(( 0x12 )) $(( 1100 & 255 )) $(( 1100 >> 8 )) $(( 1000 & 255 )))
   E=$(e2e_frame 555 $(( 0x12 )) 0 0 0 0)
   F=$(nav_cmd_frame 1300 1000 1 1)
-  G=$(nav_cmd_frame 1400 1000 1 3)
-  H=$(nav_cmd_frame 1500 20000 1 4)
-  I=$(nav_cmd_frame 700 1000 1 5)
+  G=$(nav_cmd_frame 1400 1000 1 7)
+  H=$(nav_cmd_frame 1500 20000 1 8)
+  I=$(nav_cmd_frame 700 1000 1 2)
   for x in A B C D E F G H I; do eval "say \"frame $x: \$$x\""; done
   printf '%s\n' "$A" "$B" "$C" "$D" "$E" "$F" "$G" "$H" "$I" > "$OUT/sent.txt"
   for x in "$C" "$D" "$E" "$F" "$G" "$H" "$I"; do echo "(0.000000) $CAN_IF $x"; done > "$OUT/defects.log"
