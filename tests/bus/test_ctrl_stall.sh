@@ -3,7 +3,8 @@
 # over LCM: it safe-stops on the sensor timeout and the robot is left safe.  What must hold:
 #  - every period the controller spent in safe stop commanded |tau| <= tau_max / 4
 #    (SC_STOP_TAU_FRACTION, controller.h) plus one wire count (1e-4 N m, the torque
-#    frame's resolution), and the drives are off (tau = 0) once the 1 s ramp is over;
+#    frame's resolution), and the drives are off (tau = 0) once the 1 s ramp is over
+#    (checked over the run's last second);
 #  - the plant never runs away: snake-sim ends normally (exit 0) and writes its log;
 #  - nothing is lost: log.csv has every period of the run.
 . "$(dirname "$0")/lib.sh"
@@ -41,11 +42,11 @@ check(len(ss) > 0, f"the stall put the controller in safe stop ({len(ss)} period
 mx = max((max(taus(rows[i])) for i in ss), default=0.0)
 run_mx = max(max(taus(r)) for r in rows if r["mode"] == "1")
 check(mx <= BOUND, f"max |tau| in safe stop {mx:.4f} N m <= {BOUND:.4f} (running: {run_mx:.4f})")
-# drives off after the ramp: 1 s (stop_ramp) after entering safe stop, plus the 3-period
-# watchdog and a round trip of slack (0.05 s)
-t0 = float(rows[ss[0]]["t"]) if ss else 0.0
-late = [r for r in rows if r["mode"] == "2" and float(r["t"]) > t0 + 1.05]
-check(all(max(taus(r)) == 0.0 for r in late), f"drives off after the ramp ({len(late)} periods)")
+# drives off after the ramp: the ramp (stop_ramp, 500 controller periods) advances per
+# period the controller runs, so it also waits out the stall and any periods a loaded host
+# skips; the last second of the run (4 s or more after the stall) must be all drives off
+late = [r for r in rows if r["mode"] == "2" and float(r["t"]) > dur - 1.0]
+check(len(late) > 0 and all(max(taus(r)) == 0.0 for r in late), f"drives off after the ramp ({len(late)} periods in safe stop in the last second)")
 sys.exit(1 if bad else 0)
 PY
 echo "ok: a ${STALL} s controller stall: safe stop bounded, plant safe, log written"
