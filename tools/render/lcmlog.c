@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <stdint.h>
 #include <sys/stat.h>
 
 #include "lcmtypes/snake_pose_t.h"
@@ -30,6 +31,48 @@ static int grow(rl_run *r, size_t *cap, int nlinks)
     r->theta = th;
     *cap = nc;
     return 0;
+}
+
+/* lcm-logger's event header (LCM's eventlog format): sync word, event number, time stamp,
+ * channel length, data length, big-endian; then the channel and the data. */
+#define RL_STR_(x) #x
+#define RL_STR(x) RL_STR_(x)
+#define EV_SYNC 0xEDA1DA01u
+#define EV_HEADER 28
+/* snake.pose_t's encoding: fingerprint 8, step 8, t 8, com 16, com_vel 16, heading 8, then
+ * n_links (int16) and n_links x 3 doubles. */
+#define POSE_NLINKS_AT 64
+#define POSE_SIZE(n) (66 + 24 * (long)(n))
+
+static uint32_t be32(const unsigned char *b)
+{
+    return (uint32_t)b[0] << 24 | (uint32_t)b[1] << 16 | (uint32_t)b[2] << 8 | b[3];
+}
+
+/* Checks the event header at the reader's position before LCM reads it (LCM's reader skips
+ * bytes to the next sync word and allocates the lengths the header claims): the sync word
+ * must be right there and the lengths must fit in the file.  Returns 1 for an event, 0 at
+ * the end, -1 for damage (offset in *at). */
+static int event_ahead(FILE *f, long fsize, long *at)
+{
+    long pos = ftell(f);
+    *at = pos;
+    if (pos < 0)
+        return -1;
+    if (pos == fsize)
+        return 0;
+    unsigned char h[EV_HEADER];
+    size_t got = fread(h, 1, sizeof h, f);
+    if (fseek(f, pos, SEEK_SET) != 0)
+        return -1;
+    if (got < sizeof h || be32(h) != EV_SYNC)
+        return -1;
+    uint32_t chlen = be32(h + 20), dlen = be32(h + 24);
+    if (chlen == 0 || chlen >= 1000 || dlen > 0x7fffffffu)
+        return -1;
+    if ((long)chlen + (long)dlen > fsize - pos - EV_HEADER)
+        return -1;
+    return 1;
 }
 
 static int file_exists(const char *p)
@@ -60,24 +103,47 @@ int lcmlog_load(rl_run *r, const char *path, const char *summary_path, const cha
         goto fail;
     int summary_links = r->nlinks;
 
+    struct stat st;
+    if (stat(path, &st) != 0) {
+        snprintf(err, RL_ERR_LEN, "%s: %s", path, strerror(errno));
+        goto fail;
+    }
+    long fsize = (long)st.st_size;
+    if (fsize > RL_MAX_FILE_BYTES) {
+        snprintf(err, RL_ERR_LEN, "%s: larger than %ld bytes, the limit of a log", path, RL_MAX_FILE_BYTES);
+        goto fail;
+    }
     lcm_eventlog_t *log = lcm_eventlog_create(path, "r");
     if (!log) {
         snprintf(err, RL_ERR_LEN, "%s: cannot open as an LCM log: %s", path, strerror(errno));
         goto fail;
     }
-    struct stat st;
-    long fsize = stat(path, &st) == 0 ? (long)st.st_size : -1;
     size_t cap = 0;
     long nev = 0, npose = 0;
     double est_len = 0;
-    long good_end = 0; /* file offset just after the last complete event */
-    for (lcm_eventlog_event_t *ev; (ev = lcm_eventlog_read_next_event(log)); lcm_eventlog_free_event(ev)) {
+    for (;;) {
+        long at;
+        int ahead = event_ahead(log->f, fsize, &at);
+        if (ahead == 0)
+            break;
+        lcm_eventlog_event_t *ev = ahead > 0 ? lcm_eventlog_read_next_event(log) : NULL;
+        if (!ev) {
+            snprintf(err, RL_ERR_LEN, "%s: event %ld: truncated or damaged after byte %ld of %ld", path, nev + 1,
+                     at, fsize);
+            lcm_eventlog_destroy(log);
+            goto fail;
+        }
         nev++;
-        good_end = ftell(log->f);
-        if (strcmp(ev->channel, channel) != 0)
+        if (strcmp(ev->channel, channel) != 0) {
+            lcm_eventlog_free_event(ev);
             continue;
+        }
+        /* The length the message's link count implies, checked before the generated decoder
+         * allocates that count. */
+        const unsigned char *db = ev->data;
+        long nl = ev->datalen >= POSE_NLINKS_AT + 2 ? (int16_t)(db[POSE_NLINKS_AT] << 8 | db[POSE_NLINKS_AT + 1]) : -1;
         snake_pose_t m;
-        if (snake_pose_t_decode(ev->data, 0, (int)ev->datalen, &m) < 0) {
+        if (nl < 0 || ev->datalen != POSE_SIZE(nl) || snake_pose_t_decode(ev->data, 0, (int)ev->datalen, &m) < 0) {
             snprintf(err, RL_ERR_LEN, "%s: event %ld (%s): not a snake.pose_t (cannot decode %d bytes)", path, nev,
                      ev->channel, (int)ev->datalen);
             lcm_eventlog_free_event(ev);
@@ -87,18 +153,26 @@ int lcmlog_load(rl_run *r, const char *path, const char *summary_path, const cha
         const char *why = NULL;
         if (m.n_links < 1)
             why = "no links";
+        else if (m.n_links > RL_MAX_LINKS)
+            why = "more links than the limit of " RL_STR(RL_MAX_LINKS);
         else if (npose == 0 && summary_links && m.n_links != summary_links)
             why = "link count differs from the summary's settings.robot.links";
         else if (npose > 0 && m.n_links != r->nlinks)
             why = "link count changes";
         else if (!isfinite(m.t) || (npose > 0 && m.t < r->t[r->n - 1]))
             why = "time missing or going backwards";
+        else if (fabs(m.t) > RL_MAX_TIME)
+            why = "time beyond the limit of +-1e9 s";
         for (int i = 0; !why && i < m.n_links; i++)
             for (int j = 0; j < 3; j++)
                 if (!isfinite(m.links[i][j]))
                     why = "link pose not finite";
+                else if (fabs(m.links[i][j]) > (j < 2 ? RL_MAX_COORD : RL_MAX_ANGLE))
+                    why = "link pose beyond the limits (+-1e6 m, +-1e6 rad)";
         if (!why && (!isfinite(m.com[0]) || !isfinite(m.com[1])))
             why = "centre of mass not finite";
+        if (!why && (fabs(m.com[0]) > RL_MAX_COORD || fabs(m.com[1]) > RL_MAX_COORD))
+            why = "centre of mass beyond +-1e6 m";
         if (!why && grow(r, &cap, m.n_links))
             why = "out of memory";
         if (why) {
@@ -125,6 +199,15 @@ int lcmlog_load(rl_run *r, const char *path, const char *summary_path, const cha
             est_len = cnt ? sum / cnt : RL_DEFAULT_LINK_LENGTH;
             if (r->link_length <= 0)
                 r->link_length = est_len;
+            if (!(r->link_length >= RL_MIN_LINK && r->link_length <= RL_MAX_LINK)) {
+                snprintf(err, RL_ERR_LEN,
+                         "%s: event %ld: link length %g m from the poses is outside %g..%g m (give --summary)", path,
+                         nev, r->link_length, RL_MIN_LINK, RL_MAX_LINK);
+                snake_pose_t_decode_cleanup(&m);
+                lcm_eventlog_free_event(ev);
+                lcm_eventlog_destroy(log);
+                goto fail;
+            }
         }
         size_t k = r->n++;
         r->t[k] = m.t;
@@ -137,21 +220,13 @@ int lcmlog_load(rl_run *r, const char *path, const char *summary_path, const cha
             r->theta[k * (size_t)m.n_links + (size_t)i] = m.links[i][2];
         npose++;
         snake_pose_t_decode_cleanup(&m);
+        lcm_eventlog_free_event(ev);
     }
     lcm_eventlog_destroy(log);
-    /* The reader stops quietly at a partial event: bytes after the last whole one mean the
-     * recording was cut (or damaged). */
-    if (fsize >= 0 && good_end < fsize) {
-        snprintf(err, RL_ERR_LEN, "%s: event %ld: truncated or damaged after byte %ld of %ld", path, nev + 1,
-                 good_end, fsize);
-        goto fail;
-    }
     if (npose == 0) {
         snprintf(err, RL_ERR_LEN, "%s: %ld events, none on %s (record snake-sim --pose)", path, nev, channel);
         goto fail;
     }
-    if (!r->link_length)
-        r->link_length = est_len;
     return 0;
 fail:
     rl_run_free(r);

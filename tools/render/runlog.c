@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 static void seterr(char err[RL_ERR_LEN], const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 static void seterr(char err[RL_ERR_LEN], const char *fmt, ...)
@@ -18,6 +19,7 @@ static void seterr(char err[RL_ERR_LEN], const char *fmt, ...)
     va_end(ap);
 }
 
+/* Reads a whole file (at most RL_MAX_FILE_BYTES) into a NUL-terminated buffer. */
 static char *slurp(const char *path, size_t *len, char err[RL_ERR_LEN])
 {
     FILE *f = fopen(path, "rb");
@@ -37,6 +39,12 @@ static char *slurp(const char *path, size_t *len, char err[RL_ERR_LEN])
         n += got;
         if (n < cap)
             break;
+        if (cap >= (size_t)RL_MAX_FILE_BYTES) {
+            seterr(err, "%s: larger than %ld bytes, the limit of a log", path, RL_MAX_FILE_BYTES);
+            fclose(f);
+            free(buf);
+            return NULL;
+        }
         cap *= 2;
         char *nb = realloc(buf, cap + 1);
         if (!nb)
@@ -74,16 +82,17 @@ int rl_col(const rl_table *t, const char *name)
     return -1;
 }
 
-int rl_table_read(rl_table *t, const char *path, char err[RL_ERR_LEN])
+/* Parses buf[len] (NUL at buf[len], modified in place, freed here). */
+static int table_parse_owned(rl_table *t, const char *path, char *buf, size_t len, char err[RL_ERR_LEN])
 {
     memset(t, 0, sizeof *t);
-    size_t len;
-    char *buf = slurp(path, &len, err);
-    if (!buf)
-        return -1;
     t->path = strdup(path);
     if (len == 0) {
         seterr(err, "%s:1: empty file, expected a header line", path);
+        goto fail;
+    }
+    if (len > (size_t)RL_MAX_FILE_BYTES) {
+        seterr(err, "%s: larger than %ld bytes, the limit of a log", path, RL_MAX_FILE_BYTES);
         goto fail;
     }
     if (memchr(buf, 0, len)) {
@@ -100,14 +109,24 @@ int rl_table_read(rl_table *t, const char *path, char err[RL_ERR_LEN])
         seterr(err, "%s:%zu: last line has no newline (truncated file?)", path, line);
         goto fail;
     }
-    /* Header. */
+    /* Header: its columns are counted first, so a huge header costs one pass. */
     char *p = buf;
     char *eol = strchr(p, '\n');
     *eol = 0;
     if (eol > p && eol[-1] == '\r')
         eol[-1] = 0;
-    int cap = 16;
-    t->names = calloc((size_t)cap, sizeof *t->names);
+    long ncomma = 0;
+    for (const char *q = p; *q; q++)
+        ncomma += *q == ',';
+    if (ncomma + 1 > RL_MAX_COLS) {
+        seterr(err, "%s:1: %ld columns, more than the limit of %d", path, ncomma + 1, RL_MAX_COLS);
+        goto fail;
+    }
+    t->names = calloc((size_t)ncomma + 1, sizeof *t->names);
+    if (!t->names) {
+        seterr(err, "%s: out of memory", path);
+        goto fail;
+    }
     for (char *s = p;;) {
         char *c = strchr(s, ',');
         if (c)
@@ -118,24 +137,25 @@ int rl_table_read(rl_table *t, const char *path, char err[RL_ERR_LEN])
         }
         for (int i = 0; i < t->ncols; i++)
             if (strcmp(t->names[i], s) == 0) {
-                seterr(err, "%s:1: column '%s' appears twice", path, s);
+                seterr(err, "%s:1: column '%.100s' appears twice", path, s);
                 goto fail;
             }
-        if (t->ncols == cap) {
-            cap *= 2;
-            t->names = realloc(t->names, (size_t)cap * sizeof *t->names);
-        }
         t->names[t->ncols++] = strdup(s);
         if (!c)
             break;
         s = c + 1;
     }
     p = eol + 1;
-    /* Rows: count lines first so the table is allocated once. */
-    size_t nlines = 0;
+    /* Rows: a row has at least 2 bytes a column (a digit and a comma or the newline), which
+     * bounds the table by the file's size; lines are counted so it is allocated once. */
+    size_t nlines = 0, rest = len - (size_t)(p - buf);
     for (char *q = p; *q; q++)
         nlines += *q == '\n';
-    t->v = malloc((nlines ? nlines : 1) * (size_t)t->ncols * sizeof *t->v);
+    size_t maxrows = rest / (2 * (size_t)t->ncols);
+    if (nlines > maxrows)
+        nlines = maxrows;
+    nlines++; /* room for one more: a row beyond the bound is short, and fails below */
+    t->v = malloc(nlines * (size_t)t->ncols * sizeof *t->v);
     if (!t->v) {
         seterr(err, "%s: out of memory for %zu rows", path, nlines);
         goto fail;
@@ -151,6 +171,10 @@ int rl_table_read(rl_table *t, const char *path, char err[RL_ERR_LEN])
             seterr(err, "%s:%zu: empty line", path, line);
             goto fail;
         }
+        if (t->nrows == nlines) { /* unreachable: see the bound above */
+            seterr(err, "%s:%zu: line too short for %d fields", path, line, t->ncols);
+            goto fail;
+        }
         double *row = t->v + t->nrows * (size_t)t->ncols;
         char *s = p;
         for (int c = 0; c < t->ncols; c++) {
@@ -158,7 +182,7 @@ int rl_table_read(rl_table *t, const char *path, char err[RL_ERR_LEN])
             errno = 0;
             row[c] = strtod(s, &end);
             if (end == s || (*end != ',' && *end != 0)) {
-                seterr(err, "%s:%zu: column '%s': not a number", path, line, t->names[c]);
+                seterr(err, "%s:%zu: column '%.100s': not a number", path, line, t->names[c]);
                 goto fail;
             }
             if (*end == 0 && c + 1 < t->ncols) {
@@ -181,6 +205,29 @@ fail:
     free(buf);
     rl_table_free(t);
     return -1;
+}
+
+int rl_table_read(rl_table *t, const char *path, char err[RL_ERR_LEN])
+{
+    memset(t, 0, sizeof *t);
+    size_t len;
+    char *buf = slurp(path, &len, err);
+    if (!buf)
+        return -1;
+    return table_parse_owned(t, path, buf, len, err);
+}
+
+int rl_table_parse(rl_table *t, const char *path, const char *buf, size_t len, char err[RL_ERR_LEN])
+{
+    memset(t, 0, sizeof *t);
+    char *copy = malloc(len + 1);
+    if (!copy) {
+        seterr(err, "%s: out of memory", path);
+        return -1;
+    }
+    memcpy(copy, buf, len);
+    copy[len] = 0;
+    return table_parse_owned(t, path, copy, len, err);
 }
 
 /* ---- summary.json ---- */
@@ -206,7 +253,15 @@ static int json_tuples(json_t *arr, int width, double **out, int *count, const c
         return -1;
     }
     size_t n = json_array_size(arr);
+    if (n > RL_MAX_ENTRIES) {
+        seterr(err, "%s: %s: %zu entries, more than the limit of %d", file, key, n, RL_MAX_ENTRIES);
+        return -1;
+    }
     double *v = calloc(n ? n * (size_t)width : 1, sizeof *v);
+    if (!v) {
+        seterr(err, "%s: %s: out of memory", file, key);
+        return -1;
+    }
     for (size_t i = 0; i < n; i++) {
         json_t *e = json_array_get(arr, i);
         if (!json_is_array(e) || (int)json_array_size(e) < width) {
@@ -217,6 +272,11 @@ static int json_tuples(json_t *arr, int width, double **out, int *count, const c
         for (int j = 0; j < width; j++)
             if (json_num(json_array_get(e, (size_t)j), &v[i * (size_t)width + (size_t)j])) {
                 seterr(err, "%s: %s[%zu][%d]: not a finite number", file, key, i, j);
+                free(v);
+                return -1;
+            } else if (fabs(v[i * (size_t)width + (size_t)j]) > RL_MAX_COORD) {
+                seterr(err, "%s: %s[%zu][%d]: %g is beyond +-%g m", file, key, i, j, v[i * (size_t)width + (size_t)j],
+                       RL_MAX_COORD);
                 free(v);
                 return -1;
             }
@@ -250,7 +310,15 @@ static int load_history(rl_run *r, json_t *a, const char *path, char err[RL_ERR_
     size_t n = json_array_size(a);
     if (n == 0)
         return 0;
+    if (n > RL_MAX_HISTORY) {
+        seterr(err, "%s: nav.map_history: %zu entries, more than the limit of %d", path, n, RL_MAX_HISTORY);
+        return -1;
+    }
     r->maps = calloc(n, sizeof *r->maps);
+    if (!r->maps) {
+        seterr(err, "%s: nav.map_history: out of memory", path);
+        return -1;
+    }
     for (size_t i = 0; i < n; i++) {
         json_t *e = json_array_get(a, i);
         char key[64];
@@ -259,6 +327,10 @@ static int load_history(rl_run *r, json_t *a, const char *path, char err[RL_ERR_
         r->nmaps = (int)i + 1;
         if (!json_is_array(e) || json_array_size(e) != 2 || json_num(json_array_get(e, 0), &m->t)) {
             seterr(err, "%s: %s: expected [t, [[x, y, r, sigma], ...]]", path, key);
+            goto bad;
+        }
+        if (fabs(m->t) > RL_MAX_TIME) {
+            seterr(err, "%s: %s[0]: time %g is beyond +-%g s", path, key, m->t, RL_MAX_TIME);
             goto bad;
         }
         if (i > 0 && m->t < r->maps[i - 1].t) {
@@ -276,8 +348,8 @@ static int load_history(rl_run *r, json_t *a, const char *path, char err[RL_ERR_
         m->gauss = malloc((nc ? (size_t)nc : 1) * sizeof *m->gauss);
         for (int j = 0; j < nc; j++) {
             const double *c = v + 4 * j;
-            if (c[2] < 0 || c[3] <= 0) {
-                seterr(err, "%s: %s[%d]: radius must be >= 0 and sigma positive", path, key2, j);
+            if (c[2] < 0 || c[3] < RL_MIN_SIGMA) {
+                seterr(err, "%s: %s[%d]: radius must be >= 0 and sigma at least %g m", path, key2, j, RL_MIN_SIGMA);
                 free(v);
                 goto bad;
             }
@@ -294,16 +366,22 @@ bad:
 
 int rl_run_load_summary(rl_run *r, const char *path, int required, char err[RL_ERR_LEN])
 {
-    json_error_t je;
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        if (!required && errno == ENOENT)
-            return 0;
-        seterr(err, "%s: %s", path, strerror(errno));
+    struct stat st;
+    if (!required && stat(path, &st) != 0 && errno == ENOENT)
+        return 0;
+    size_t len;
+    char *buf = slurp(path, &len, err);
+    if (!buf)
         return -1;
-    }
-    json_t *root = json_loadf(f, 0, &je);
-    fclose(f);
+    int rc = rl_run_parse_summary(r, path, buf, len, err);
+    free(buf);
+    return rc;
+}
+
+int rl_run_parse_summary(rl_run *r, const char *path, const char *buf, size_t len, char err[RL_ERR_LEN])
+{
+    json_error_t je;
+    json_t *root = json_loadb(buf, len, 0, &je);
     if (!root) {
         seterr(err, "%s:%d: %s", path, je.line, je.text);
         return -1;
@@ -320,18 +398,22 @@ int rl_run_load_summary(rl_run *r, const char *path, int required, char err[RL_E
     if (robot) {
         json_t *v;
         if ((v = json_object_get(robot, "links"))) {
-            if (!json_is_integer(v) || json_integer_value(v) < 1) {
-                seterr(err, "%s: settings.robot.links: expected a positive integer", path);
+            if (!json_is_integer(v) || json_integer_value(v) < 1 || json_integer_value(v) > RL_MAX_LINKS) {
+                seterr(err, "%s: settings.robot.links: expected an integer 1..%d", path, RL_MAX_LINKS);
                 goto out;
             }
             r->nlinks = (int)json_integer_value(v);
         }
-        if ((v = json_object_get(robot, "link_length")) && (json_num(v, &r->link_length) || r->link_length <= 0)) {
-            seterr(err, "%s: settings.robot.link_length: expected a positive number (m)", path);
+        if ((v = json_object_get(robot, "link_length")) &&
+            (json_num(v, &r->link_length) || !(r->link_length >= RL_MIN_LINK && r->link_length <= RL_MAX_LINK))) {
+            seterr(err, "%s: settings.robot.link_length: expected a positive number (m), %g..%g", path, RL_MIN_LINK,
+                   RL_MAX_LINK);
             goto out;
         }
-        if ((v = json_object_get(robot, "link_width")) && (json_num(v, &r->link_width) || r->link_width <= 0)) {
-            seterr(err, "%s: settings.robot.link_width: expected a positive number (m)", path);
+        if ((v = json_object_get(robot, "link_width")) &&
+            (json_num(v, &r->link_width) || !(r->link_width >= RL_MIN_LINK && r->link_width <= RL_MAX_LINK))) {
+            seterr(err, "%s: settings.robot.link_width: expected a positive number (m), %g..%g", path, RL_MIN_LINK,
+                   RL_MAX_LINK);
             goto out;
         }
     }
@@ -348,18 +430,28 @@ int rl_run_load_summary(rl_run *r, const char *path, int required, char err[RL_E
             goto out;
         r->waypoints = (double(*)[2])tmp;
         json_t *v = json_object_get(nav, "proximity");
-        if (v && (json_num(v, &r->proximity) || r->proximity < 0)) {
-            seterr(err, "%s: nav.proximity: expected a non-negative number (m)", path);
+        if (v && (json_num(v, &r->proximity) || r->proximity < 0 || r->proximity > RL_MAX_COORD)) {
+            seterr(err, "%s: nav.proximity: expected a number (m), 0..%g", path, RL_MAX_COORD);
             goto out;
         }
         if (json_tuples(json_object_get(nav, "obstacles_true"), 3, &tmp, &r->nobs_true, path,
                         "nav.obstacles_true", err))
             goto out;
         r->obs_true = (rl_circle *)(void *)tmp;
+        for (int i = 0; i < r->nobs_true; i++)
+            if (r->obs_true[i].r < 0) {
+                seterr(err, "%s: nav.obstacles_true[%d][2]: radius must be >= 0", path, i);
+                goto out;
+            }
         if (json_tuples(json_object_get(nav, "obstacles_est"), 3, &tmp, &r->nobs_est, path, "nav.obstacles_est",
                         err))
             goto out;
         r->obs_est = (rl_circle *)(void *)tmp;
+        for (int i = 0; i < r->nobs_est; i++)
+            if (r->obs_est[i].r < 0) {
+                seterr(err, "%s: nav.obstacles_est[%d][2]: radius must be >= 0", path, i);
+                goto out;
+            }
         json_t *ptem = json_object_get(nav, "ptem");
         if (ptem && !json_is_null(ptem)) {
             if (!json_is_object(ptem)) {
@@ -371,8 +463,8 @@ int rl_run_load_summary(rl_run *r, const char *path, int required, char err[RL_E
                 goto out;
             r->gauss = (double(*)[3])tmp;
             for (int i = 0; i < r->ngauss; i++)
-                if (r->gauss[i][2] <= 0) {
-                    seterr(err, "%s: nav.ptem.gaussians[%d][2]: sigma must be positive", path, i);
+                if (r->gauss[i][2] < RL_MIN_SIGMA) {
+                    seterr(err, "%s: nav.ptem.gaussians[%d][2]: sigma must be at least %g m", path, i, RL_MIN_SIGMA);
                     goto out;
                 }
             v = json_object_get(ptem, "threshold");
@@ -440,16 +532,127 @@ void rl_run_free(rl_run *r)
 static double *column_copy(const rl_table *t, int c)
 {
     double *v = malloc((t->nrows ? t->nrows : 1) * sizeof *v);
+    if (!v)
+        return NULL;
     for (size_t k = 0; k < t->nrows; k++)
         v[k] = t->v[k * (size_t)t->ncols + (size_t)c];
     return v;
 }
 
-int rl_run_load_csv(rl_run *r, const char *log_path, const char *summary_path, char err[RL_ERR_LEN])
+static int column_copies(rl_run *r, const rl_table *tb, const int col[5], int tx, int ty)
+{
+    r->t = column_copy(tb, col[0]);
+    r->x = column_copy(tb, col[1]);
+    r->y = column_copy(tb, col[2]);
+    r->com_x = column_copy(tb, col[3]);
+    r->com_y = column_copy(tb, col[4]);
+    if (tx >= 0 && ty >= 0) {
+        r->target_x = column_copy(tb, tx);
+        r->target_y = column_copy(tb, ty);
+        if (!r->target_x || !r->target_y)
+            return -1;
+    }
+    r->theta = malloc(r->n * (size_t)r->nlinks * sizeof *r->theta);
+    return r->t && r->x && r->y && r->com_x && r->com_y && r->theta ? 0 : -1;
+}
+
+/* The run's part of a log table (the summary already in r); frees tb. */
+static int run_from_table(rl_run *r, rl_table *tb, const char *log_path, char err[RL_ERR_LEN])
+{
+    static const char *const needed[] = {"t", "x", "y", "com_x", "com_y"};
+    int col[5];
+    for (int i = 0; i < 5; i++)
+        if ((col[i] = rl_col(tb, needed[i])) < 0) {
+            seterr(err, "%s:1: no column '%s'", log_path, needed[i]);
+            goto fail;
+        }
+    int nth = 0;
+    char name[32];
+    for (;; nth++) {
+        snprintf(name, sizeof name, "theta%d", nth + 1);
+        if (rl_col(tb, name) < 0)
+            break;
+        if (nth == RL_MAX_LINKS) {
+            seterr(err, "%s:1: more than %d theta columns (links), the limit", log_path, RL_MAX_LINKS);
+            goto fail;
+        }
+    }
+    if (nth == 0) {
+        seterr(err, "%s:1: no column 'theta1'", log_path);
+        goto fail;
+    }
+    if (r->nlinks && r->nlinks != nth) {
+        seterr(err, "%s:1: %d theta columns but summary.json settings.robot.links is %d", log_path, nth, r->nlinks);
+        goto fail;
+    }
+    r->nlinks = nth;
+    if (tb->nrows == 0) {
+        seterr(err, "%s:2: no data rows", log_path);
+        goto fail;
+    }
+    r->n = tb->nrows;
+    int tx = rl_col(tb, "target_x"), ty = rl_col(tb, "target_y");
+    if (column_copies(r, tb, col, tx, ty)) {
+        seterr(err, "%s: out of memory for %zu rows", log_path, r->n);
+        goto fail;
+    }
+    int *thc = malloc((size_t)nth * sizeof *thc);
+    if (!thc) {
+        seterr(err, "%s: out of memory", log_path);
+        goto fail;
+    }
+    for (int i = 0; i < nth; i++) {
+        snprintf(name, sizeof name, "theta%d", i + 1);
+        thc[i] = rl_col(tb, name);
+        for (size_t k = 0; k < r->n; k++)
+            r->theta[k * (size_t)nth + (size_t)i] = tb->v[k * (size_t)tb->ncols + (size_t)thc[i]];
+    }
+    /* The figures need finite poses within the limits and a time that does not run back.
+     * Columns the figures do not use may hold anything (NaN for a quantity not logged). */
+    const int pos[6] = {col[1], col[2], col[3], col[4], tx, ty};
+    for (size_t k = 0; k < r->n; k++) {
+        const double *row = tb->v + k * (size_t)tb->ncols;
+        for (int c = -1; c < 6 + nth; c++) {
+            int ci = c < 0 ? col[0] : c < 6 ? pos[c] : thc[c - 6];
+            if (ci < 0)
+                continue;
+            double v = row[ci], lim = c < 0 ? RL_MAX_TIME : c < 6 ? RL_MAX_COORD : RL_MAX_ANGLE;
+            const char *unit = c < 0 ? "s" : c < 6 ? "m" : "rad";
+            if (!isfinite(v)) {
+                seterr(err, "%s:%zu: column '%s': not finite", log_path, k + 2, tb->names[ci]);
+                free(thc);
+                goto fail;
+            }
+            if (fabs(v) > lim) {
+                seterr(err, "%s:%zu: column '%s': %g is beyond +-%g %s", log_path, k + 2, tb->names[ci], v, lim, unit);
+                free(thc);
+                goto fail;
+            }
+        }
+        if (k > 0 && r->t[k] < r->t[k - 1]) {
+            seterr(err, "%s:%zu: column 't': time goes backwards", log_path, k + 2);
+            free(thc);
+            goto fail;
+        }
+    }
+    free(thc);
+    rl_table_free(tb);
+    return 0;
+fail:
+    rl_table_free(tb);
+    return -1;
+}
+
+static void run_defaults(rl_run *r)
 {
     memset(r, 0, sizeof *r);
     r->link_length = RL_DEFAULT_LINK_LENGTH;
     r->link_width = RL_DEFAULT_LINK_WIDTH;
+}
+
+int rl_run_load_csv(rl_run *r, const char *log_path, const char *summary_path, char err[RL_ERR_LEN])
+{
+    run_defaults(r);
     char sumbuf[4096];
     int required = summary_path != NULL;
     if (!summary_path) {
@@ -460,78 +663,24 @@ int rl_run_load_csv(rl_run *r, const char *log_path, const char *summary_path, c
     }
     if (rl_run_load_summary(r, summary_path, required, err))
         goto fail;
-
     rl_table tb;
-    if (rl_table_read(&tb, log_path, err))
+    if (rl_table_read(&tb, log_path, err) || run_from_table(r, &tb, log_path, err))
         goto fail;
-    static const char *const needed[] = {"t", "x", "y", "com_x", "com_y"};
-    int col[5];
-    for (int i = 0; i < 5; i++)
-        if ((col[i] = rl_col(&tb, needed[i])) < 0) {
-            seterr(err, "%s:1: no column '%s'", log_path, needed[i]);
-            rl_table_free(&tb);
-            goto fail;
-        }
-    int nth = 0;
-    char name[32];
-    for (;; nth++) {
-        snprintf(name, sizeof name, "theta%d", nth + 1);
-        if (rl_col(&tb, name) < 0)
-            break;
-    }
-    if (nth == 0) {
-        seterr(err, "%s:1: no column 'theta1'", log_path);
-        rl_table_free(&tb);
+    return 0;
+fail:
+    rl_run_free(r);
+    return -1;
+}
+
+int rl_run_parse_csv(rl_run *r, const char *log_path, const char *buf, size_t len, const char *summary_path,
+                     char err[RL_ERR_LEN])
+{
+    run_defaults(r);
+    if (summary_path && rl_run_load_summary(r, summary_path, 1, err))
         goto fail;
-    }
-    if (r->nlinks && r->nlinks != nth) {
-        seterr(err, "%s:1: %d theta columns but summary.json settings.robot.links is %d", log_path, nth, r->nlinks);
-        rl_table_free(&tb);
+    rl_table tb;
+    if (rl_table_parse(&tb, log_path, buf, len, err) || run_from_table(r, &tb, log_path, err))
         goto fail;
-    }
-    r->nlinks = nth;
-    if (tb.nrows == 0) {
-        seterr(err, "%s:2: no data rows", log_path);
-        rl_table_free(&tb);
-        goto fail;
-    }
-    r->n = tb.nrows;
-    r->t = column_copy(&tb, col[0]);
-    r->x = column_copy(&tb, col[1]);
-    r->y = column_copy(&tb, col[2]);
-    r->com_x = column_copy(&tb, col[3]);
-    r->com_y = column_copy(&tb, col[4]);
-    int tx = rl_col(&tb, "target_x"), ty = rl_col(&tb, "target_y");
-    if (tx >= 0 && ty >= 0) {
-        r->target_x = column_copy(&tb, tx);
-        r->target_y = column_copy(&tb, ty);
-    }
-    r->theta = malloc(r->n * (size_t)nth * sizeof *r->theta);
-    for (int i = 0; i < nth; i++) {
-        snprintf(name, sizeof name, "theta%d", i + 1);
-        int c = rl_col(&tb, name);
-        for (size_t k = 0; k < r->n; k++)
-            r->theta[k * (size_t)nth + (size_t)i] = tb.v[k * (size_t)tb.ncols + (size_t)c];
-    }
-    /* The figures need finite poses and a time that does not run backwards. */
-    for (size_t k = 0; k < r->n; k++) {
-        const double *row = tb.v + k * (size_t)tb.ncols;
-        for (int c = 0; c < tb.ncols; c++) {
-            int used = c == col[0] || c == col[1] || c == col[2] || c == col[3] || c == col[4] || c == tx ||
-                       c == ty || strncmp(tb.names[c], "theta", 5) == 0;
-            if (used && !isfinite(row[c])) {
-                seterr(err, "%s:%zu: column '%s': not finite", log_path, k + 2, tb.names[c]);
-                rl_table_free(&tb);
-                goto fail;
-            }
-        }
-        if (k > 0 && r->t[k] < r->t[k - 1]) {
-            seterr(err, "%s:%zu: column 't': time goes backwards", log_path, k + 2);
-            rl_table_free(&tb);
-            goto fail;
-        }
-    }
-    rl_table_free(&tb);
     return 0;
 fail:
     rl_run_free(r);

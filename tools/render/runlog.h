@@ -8,6 +8,21 @@
 
 #define RL_ERR_LEN 512
 
+/* Input limits (docs/render.md, "Limits"): a file or value beyond them is refused with a
+ * one-line message naming the file and line (or key, or event), so that no input makes the
+ * figures exhaust memory or time. */
+#define RL_MAX_FILE_BYTES (1L << 30) /* log.csv, LCM log: 1 GiB */
+#define RL_MAX_COLS 4096             /* log.csv columns */
+#define RL_MAX_LINKS 1000            /* links of the robot */
+#define RL_MAX_ENTRIES 10000         /* waypoints, obstacles, Gaussians, each */
+#define RL_MAX_HISTORY 100000        /* nav.map_history entries */
+#define RL_MAX_COORD 1e6             /* |position|, radius, sigma, m */
+#define RL_MIN_SIGMA 1e-6            /* smallest PTEM sigma, m */
+#define RL_MAX_TIME 1e9              /* |t|, s */
+#define RL_MAX_ANGLE 1e6             /* |theta|, rad */
+#define RL_MIN_LINK 1e-4             /* link length and width, m: at least ... */
+#define RL_MAX_LINK 100.0              /* ... and at most */
+
 /* A CSV file read whole: a header of names, then nrows rows of ncols numbers. */
 typedef struct {
     char *path;     /* the file's path, for messages */
@@ -17,9 +32,12 @@ typedef struct {
     double *v;      /* values, row-major (nrows x ncols) */
 } rl_table;
 
-/* Reads a CSV log.  Returns 0, or -1 with a one-line "file:line: why" in err. */
+/* Reads a CSV log (at most RL_MAX_FILE_BYTES, RL_MAX_COLS columns).  Returns 0, or -1 with
+ * a one-line "file:line: why" in err. */
 int rl_table_read(rl_table *t, const char *path, char err[RL_ERR_LEN]);
 void rl_table_free(rl_table *t);
+/* Reads a CSV log held in memory (buf[len], need not end in NUL); path names it in messages. */
+int rl_table_parse(rl_table *t, const char *path, const char *buf, size_t len, char err[RL_ERR_LEN]);
 /* Index of the column with this name, or -1. */
 int rl_col(const rl_table *t, const char *name);
 
@@ -70,8 +88,14 @@ typedef struct {
 #define RL_DEFAULT_LINK_WIDTH 0.05
 
 /* Loads a run from log.csv and, when present, summary.json beside it (or at summary_path
- * when not NULL).  Returns 0, or -1 with a one-line message in err. */
+ * when not NULL).  Positions must lie within +-RL_MAX_COORD m, times within +-RL_MAX_TIME s,
+ * angles within +-RL_MAX_ANGLE rad.  Returns 0, or -1 with a one-line message in err. */
 int rl_run_load_csv(rl_run *r, const char *log_path, const char *summary_path, char err[RL_ERR_LEN]);
+/* The same from a log.csv held in memory, with the summary (if any) from summary_path. */
+int rl_run_parse_csv(rl_run *r, const char *log_path, const char *buf, size_t len, const char *summary_path,
+                     char err[RL_ERR_LEN]);
+/* The summary part alone, from a JSON text in memory (path names it in messages). */
+int rl_run_parse_summary(rl_run *r, const char *path, const char *buf, size_t len, char err[RL_ERR_LEN]);
 void rl_run_free(rl_run *r);
 /* Reads robot geometry and navigation data from a summary.json (or snake-nav's nav.json)
  * into r; a missing file is no error unless required.  0, or -1 with a message. */

@@ -8,6 +8,7 @@
 #include <GL/gl.h>
 #include <GL/glext.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -57,7 +58,26 @@ struct sr_scene {
     int legend_corner;       /* chosen on first use, -1 before */
     dash_path com;
     strip_path target;
+    double clip[4];          /* geometry is clipped to this pixel box, the image and a margin */
 };
+
+/* The margin of the clip box around the image, px: wider than any line drawn. */
+#define CLIP_MARGIN 128.0
+/* The most dashes a path is drawn with (about 100 MB); a path beyond is cut there. */
+#define MAX_DASHES 4000000
+
+static const volatile sig_atomic_t *stop_flag;
+
+void sr_set_interrupt(const volatile sig_atomic_t *flag)
+{
+    stop_flag = flag;
+}
+
+/* Whether the program was asked to stop: long loops end early, the caller discards. */
+static int stopped(void)
+{
+    return stop_flag && *stop_flag;
+}
 
 /* ---- small helpers ---- */
 
@@ -103,13 +123,66 @@ static double ptem_map_value(const rl_map *m, double x, double y)
 
 static int circle_segments(double r_px)
 {
-    int n = (int)(r_px * 0.8);
-    return n < 24 ? 24 : n > 256 ? 256 : n;
+    double n = r_px * 0.8;
+    return n < 24 ? 24 : n > 256 ? 256 : (int)n;
 }
 
-static void circle_fill(float cx, float cy, double r)
+/* Whether the box [x0, x1] x [y0, y1] lies inside / misses the clip box. */
+static int box_inside(const sr_scene *s, double x0, double y0, double x1, double y1)
 {
+    return x0 >= s->clip[0] && y0 >= s->clip[1] && x1 <= s->clip[2] && y1 <= s->clip[3];
+}
+
+static int box_misses(const sr_scene *s, double x0, double y0, double x1, double y1)
+{
+    return !(x1 >= s->clip[0] && y1 >= s->clip[1] && x0 <= s->clip[2] && y0 <= s->clip[3]);
+}
+
+/* A convex polygon (n <= 260 vertices, x y pairs) clipped to the clip box (Sutherland-Hodgman)
+ * and filled as a triangle fan, or outlined when outline. */
+static void poly_clipped(const sr_scene *s, const double *in, int n, int outline)
+{
+    double a[2 * 272], b[2 * 272];
+    memcpy(a, in, 2 * (size_t)n * sizeof *a);
+    for (int e = 0; e < 4 && n > 0; e++) {
+        int axis = e & 1, upper = e >= 2, m = 0;
+        double lim = s->clip[e];
+        for (int i = 0; i < n; i++) {
+            const double *p = a + 2 * i, *q = a + 2 * ((i + 1) % n);
+            int pin = upper ? p[axis] <= lim : p[axis] >= lim, qin = upper ? q[axis] <= lim : q[axis] >= lim;
+            if (pin)
+                b[2 * m] = p[0], b[2 * m + 1] = p[1], m++;
+            if (pin != qin) {
+                double t = (lim - p[axis]) / (q[axis] - p[axis]);
+                b[2 * m] = p[0] + t * (q[0] - p[0]), b[2 * m + 1] = p[1] + t * (q[1] - p[1]);
+                m++;
+            }
+        }
+        memcpy(a, b, 2 * (size_t)m * sizeof *a);
+        n = m;
+    }
+    if (n < 3)
+        return;
+    glBegin(outline ? GL_LINE_LOOP : GL_TRIANGLE_FAN);
+    for (int i = 0; i < n; i++)
+        glVertex2f((float)a[2 * i], (float)a[2 * i + 1]);
+    glEnd();
+}
+
+static void circle_fill(const sr_scene *s, float cx, float cy, double r)
+{
+    if (box_misses(s, cx - r, cy - r, cx + r, cy + r))
+        return;
     int n = circle_segments(r);
+    if (!box_inside(s, cx - r, cy - r, cx + r, cy + r)) {
+        double v[2 * 257];
+        for (int i = 0; i < n; i++) {
+            double a = 2 * M_PI * i / n;
+            v[2 * i] = cx + r * cos(a), v[2 * i + 1] = cy + r * sin(a);
+        }
+        poly_clipped(s, v, n, 0);
+        return;
+    }
     glBegin(GL_TRIANGLE_FAN);
     glVertex2f(cx, cy);
     for (int i = 0; i <= n; i++) {
@@ -120,12 +193,29 @@ static void circle_fill(float cx, float cy, double r)
 }
 
 /* A ring of the given line width (a triangle strip, so wide circles have no gaps). */
-static void circle_line(float cx, float cy, double r, double width)
+static void circle_line(const sr_scene *s, float cx, float cy, double r, double width)
 {
     int n = circle_segments(r);
     double ri = r - width / 2, ro = r + width / 2;
     if (ri < 0)
         ri = 0;
+    if (box_misses(s, cx - ro, cy - ro, cx + ro, cy + ro))
+        return;
+    if (!box_inside(s, cx - ro, cy - ro, cx + ro, cy + ro)) {
+        /* a huge ring through the image: each of its quads clipped on its own */
+        for (int i = 0; i < n; i++) {
+            double a0 = 2 * M_PI * i / n, a1 = 2 * M_PI * (i + 1) / n, q[8];
+            q[0] = cx + ro * cos(a0), q[1] = cy + ro * sin(a0);
+            q[2] = cx + ro * cos(a1), q[3] = cy + ro * sin(a1);
+            q[4] = cx + ri * cos(a1), q[5] = cy + ri * sin(a1);
+            q[6] = cx + ri * cos(a0), q[7] = cy + ri * sin(a0);
+            double x0 = fmin(fmin(q[0], q[2]), fmin(q[4], q[6])), x1 = fmax(fmax(q[0], q[2]), fmax(q[4], q[6]));
+            double y0 = fmin(fmin(q[1], q[3]), fmin(q[5], q[7])), y1 = fmax(fmax(q[1], q[3]), fmax(q[5], q[7]));
+            if (!box_misses(s, x0, y0, x1, y1))
+                poly_clipped(s, q, 4, 0);
+        }
+        return;
+    }
     glBegin(GL_TRIANGLE_STRIP);
     for (int i = 0; i <= n; i++) {
         double a = 2 * M_PI * i / n, c = cos(a), sn = sin(a);
@@ -239,7 +329,9 @@ static void fit_view(const rl_run *run, const sr_opts *o, double v[4])
     size_t k0 = rl_run_index_at(run, o->t0), k1 = rl_run_index_at(run, o->t1);
     double w = 0.5 * run->link_width;
     double *cx = malloc(2 * (size_t)run->nlinks * sizeof *cx), *cy = cx + run->nlinks;
-    for (size_t k = k0; k <= k1; k++) {
+    for (size_t k = k0; k <= k1 && cx; k++) {
+        if ((k & 1023) == 0 && stopped())
+            break;
         rl_run_link_centres(run, k, cx, cy);
         for (int i = 0; i < run->nlinks; i++)
             grow(v, cx[i], cy[i], 0.5 * run->link_length + w);
@@ -260,6 +352,12 @@ static void fit_view(const rl_run *run, const sr_opts *o, double v[4])
     double ex = v[2] - v[0], ey = v[3] - v[1], ext = ex > ey ? ex : ey;
     double pad = fmax(0.1 * ext, run->link_length);
     v[0] -= pad, v[1] -= pad, v[2] += pad, v[3] += pad;
+    /* at least SR_MIN_VIEW across, as a --view must be */
+    for (int a = 0; a < 2; a++)
+        if (!(v[a + 2] - v[a] >= SR_MIN_VIEW)) {
+            double c = isfinite(v[a] + v[a + 2]) ? 0.5 * (v[a] + v[a + 2]) : 0;
+            v[a] = c - SR_MIN_VIEW / 2, v[a + 2] = c + SR_MIN_VIEW / 2;
+        }
 }
 
 /* The smallest of 1, 2, 5 x 10^k that is >= x. */
@@ -378,7 +476,8 @@ int sr_fit_height(const rl_run *run, const sr_opts *o, int min_h, int max_h)
         memcpy(tmp.view, v, sizeof v);
         layout(&tmp);
         double pw = tmp.px1 - tmp.px0;
-        int hn = (int)ceil(pw * (v[3] - v[1]) / (v[2] - v[0])) + tmp.py0 + (h - tmp.py1);
+        double hd = ceil(pw * (v[3] - v[1]) / (v[2] - v[0])) + tmp.py0 + (h - tmp.py1);
+        int hn = hd < min_h ? min_h : hd > max_h ? max_h : (int)hd;
         h = hn < min_h ? min_h : hn > max_h ? max_h : hn;
     }
     return h;
@@ -386,7 +485,82 @@ int sr_fit_height(const rl_run *run, const sr_opts *o, int min_h, int max_h)
 
 /* ---- precomputed paths ---- */
 
-/* Dashes along a polyline in pixel space: `on` pixels drawn, `off` skipped. */
+/* A world point in pixels: through float (as the GL vertices) when it is inside the clip
+ * box, in double outside it, where only the clipping uses it. */
+static void pt(const sr_scene *s, double wx, double wy, double *px, double *py)
+{
+    *px = s->ox + s->scale * wx;
+    *py = s->oy + s->scale * wy;
+    if (box_inside(s, *px, *py, *px, *py)) {
+        *px = (float)*px;
+        *py = (float)*py;
+    }
+}
+
+/* The part [*a, *b] of the segment p + t (q - p), t in [0, 1], inside the clip box
+ * (Liang-Barsky); 0 when none is. */
+static int clip_segment(const sr_scene *s, double px, double py, double qx, double qy, double *a, double *b)
+{
+    double dx = qx - px, dy = qy - py, lo = 0, hi = 1;
+    const double pp[4] = {-dx, dx, -dy, dy};
+    const double qq[4] = {px - s->clip[0], s->clip[2] - px, py - s->clip[1], s->clip[3] - py};
+    for (int i = 0; i < 4; i++) {
+        if (pp[i] == 0) {
+            if (qq[i] < 0)
+                return 0;
+            continue;
+        }
+        double r = qq[i] / pp[i];
+        if (pp[i] < 0) {
+            if (r > hi)
+                return 0;
+            if (r > lo)
+                lo = r;
+        } else {
+            if (r < lo)
+                return 0;
+            if (r < hi)
+                hi = r;
+        }
+    }
+    *a = lo, *b = hi;
+    return 1;
+}
+
+/* Appends a dash; 0, or -1 when the path has MAX_DASHES or memory ran out. */
+static int add_dash(dash_path *d, size_t *cap, double sx, double sy, double ex, double ey, double t)
+{
+    if (d->n == *cap) {
+        if (*cap >= MAX_DASHES)
+            return -1;
+        size_t nc = 2 * *cap;
+        float *v = realloc(d->v, nc * 4 * sizeof *v);
+        if (!v)
+            return -1;
+        d->v = v;
+        double *tt = realloc(d->t, nc * sizeof *tt);
+        if (!tt)
+            return -1;
+        d->t = tt;
+        *cap = nc;
+    }
+    float *vv = d->v + 4 * d->n;
+    vv[0] = (float)sx, vv[1] = (float)sy, vv[2] = (float)ex, vv[3] = (float)ey;
+    d->t[d->n++] = t;
+    return 0;
+}
+
+/* Moves the dash pattern on by dist pixels without drawing. */
+static void dash_skip(double dist, double on, double off, int *drawing, double *phase)
+{
+    double p = fmod((*drawing ? 0 : on) + *phase + dist, on + off);
+    *drawing = p < on;
+    *phase = *drawing ? p : p - on;
+}
+
+/* Dashes along a polyline in pixel space: `on` pixels drawn, `off` skipped.  Only the parts
+ * inside the clip box make dashes (the pattern runs on outside it), so a point far out of
+ * view costs nothing. */
 static void make_dashes(sr_scene *s, dash_path *d, const double *xs, const double *ys, const double *ts, size_t n,
                         double on, double off)
 {
@@ -394,58 +568,80 @@ static void make_dashes(sr_scene *s, dash_path *d, const double *xs, const doubl
     d->v = malloc(cap * 4 * sizeof *d->v);
     d->t = malloc(cap * sizeof *d->t);
     d->n = 0;
-    if (n == 0)
+    if (n == 0 || !d->v || !d->t)
         return;
-    float px, py;
-    w2p(s, xs[0], ys[0], &px, &py);
+    double px, py;
+    pt(s, xs[0], ys[0], &px, &py);
     double phase = 0; /* distance into the current on/off period */
     double sx = px, sy = py;
     int drawing = 1;
     for (size_t k = 1; k < n; k++) {
-        float qx, qy;
-        w2p(s, xs[k], ys[k], &qx, &qy);
-        double dx = qx - px, dy = qy - py, len = sqrt(dx * dx + dy * dy), pos = 0;
-        while (len > 0 && pos < len) {
-            double left = (drawing ? on : off) - phase, step = fmin(left, len - pos);
+        if ((k & 1023) == 0 && stopped())
+            return;
+        double qx, qy;
+        pt(s, xs[k], ys[k], &qx, &qy);
+        double dx = qx - px, dy = qy - py, len = sqrt(dx * dx + dy * dy), a = 0, b = 1;
+        if (len > 0 && !(box_inside(s, px, py, px, py) && box_inside(s, qx, qy, qx, qy)) &&
+            !clip_segment(s, px, py, qx, qy, &a, &b))
+            a = b = 1;
+        if (len > 0 && a > 0) {
+            dash_skip(a * len, on, off, &drawing, &phase);
+            sx = px + dx * a, sy = py + dy * a;
+        }
+        double pos = a * len, end = b * len;
+        while (len > 0 && pos < end) {
+            double left = (drawing ? on : off) - phase, step = fmin(left, end - pos);
             pos += step;
             phase += step;
             double ex = px + dx * pos / len, ey = py + dy * pos / len;
             if (phase >= (drawing ? on : off)) {
-                if (drawing) {
-                    if (d->n == cap) {
-                        cap *= 2;
-                        d->v = realloc(d->v, cap * 4 * sizeof *d->v);
-                        d->t = realloc(d->t, cap * sizeof *d->t);
-                    }
-                    float *vv = d->v + 4 * d->n;
-                    vv[0] = (float)sx, vv[1] = (float)sy, vv[2] = (float)ex, vv[3] = (float)ey;
-                    d->t[d->n++] = ts[k];
-                }
+                if (drawing && add_dash(d, &cap, sx, sy, ex, ey, ts[k]))
+                    return;
                 drawing = !drawing;
                 phase = 0;
                 sx = ex, sy = ey;
             }
         }
+        if (len > 0 && b < 1) { /* leaving the clip box: end the dash there */
+            if (drawing && phase > 0 && add_dash(d, &cap, sx, sy, px + dx * b, py + dy * b, ts[k]))
+                return;
+            dash_skip((1 - b) * len, on, off, &drawing, &phase);
+        }
         px = qx, py = qy;
     }
 }
 
-/* A line strip thinned to points at least half a pixel apart. */
+/* A path as line segments between points at least half a pixel apart, clipped to the clip
+ * box; each segment carries the time of its end point. */
 static void make_strip(sr_scene *s, strip_path *p, const double *xs, const double *ys, const double *ts, size_t n)
 {
-    p->v = malloc((n ? n : 1) * 2 * sizeof *p->v);
+    p->v = malloc((n ? n : 1) * 4 * sizeof *p->v);
     p->t = malloc((n ? n : 1) * sizeof *p->t);
     p->n = 0;
+    if (!p->v || !p->t)
+        return;
+    double lx = 0, ly = 0; /* the last point kept */
     for (size_t k = 0; k < n; k++) {
-        float x, y;
-        w2p(s, xs[k], ys[k], &x, &y);
-        if (p->n > 0 && k + 1 < n) {
-            float dx = x - p->v[2 * p->n - 2], dy = y - p->v[2 * p->n - 1];
-            if (dx * dx + dy * dy < 0.25f)
+        if ((k & 1023) == 0 && stopped())
+            return;
+        double x, y;
+        pt(s, xs[k], ys[k], &x, &y);
+        if (k > 0 && k + 1 < n) {
+            double dx = x - lx, dy = y - ly;
+            if (dx * dx + dy * dy < 0.25)
                 continue;
         }
-        p->v[2 * p->n] = x, p->v[2 * p->n + 1] = y;
-        p->t[p->n++] = ts[k];
+        if (k > 0) {
+            double a = 0, b = 1, dx = x - lx, dy = y - ly;
+            int in = box_inside(s, lx, ly, lx, ly) && box_inside(s, x, y, x, y);
+            if (in || clip_segment(s, lx, ly, x, y, &a, &b)) {
+                float *v = p->v + 4 * p->n;
+                v[0] = (float)(lx + a * dx), v[1] = (float)(ly + a * dy);
+                v[2] = (float)(lx + b * dx), v[3] = (float)(ly + b * dy);
+                p->t[p->n++] = ts[k];
+            }
+        }
+        lx = x, ly = y;
     }
 }
 
@@ -490,7 +686,9 @@ static void make_heat(sr_scene *s, const rl_map *r)
     if (tw < 2) tw = 2;
     if (th < 2) th = 2;
     double *f = malloc((size_t)tw * (size_t)th * sizeof *f), fmaxv = 0;
-    for (int j = 0; j < th; j++)
+    if (!f)
+        return;
+    for (int j = 0; j < th && !stopped(); j++)
         for (int i = 0; i < tw; i++) {
             double wx = b[0] + (i + 0.5) / tw * (b[2] - b[0]);
             double wy = b[1] + (j + 0.5) / th * (b[3] - b[1]);
@@ -502,8 +700,13 @@ static void make_heat(sr_scene *s, const rl_map *r)
     /* Colour ramps from transparent through yellow to red at the map's peak in view, so
      * the shape shows whatever the normalisation; the threshold is shown by the outlines. */
     uint8_t *img = malloc((size_t)tw * (size_t)th * 4);
+    if (!img) {
+        free(f);
+        return;
+    }
     for (int k = 0; k < tw * th; k++) {
-        double v = fmaxv > 0 ? f[k] / fmaxv : 0;
+        double v = fmaxv > 0 && isfinite(fmaxv) ? f[k] / fmaxv : 0;
+        v = v >= 0 && v <= 1 ? v : 0; /* NaN from an overflowing peak: nothing */
         img[4 * k + 0] = (uint8_t)lround(255 - 25 * v);
         img[4 * k + 1] = (uint8_t)lround(230 - 190 * v);
         img[4 * k + 2] = (uint8_t)lround(80 - 60 * v);
@@ -533,6 +736,20 @@ static void select_map(sr_scene *s, double t)
         s->heat_idx = k;
         s->heat_built = 1;
     }
+}
+
+int sr_check_view(const double v[4], char err[RL_ERR_LEN])
+{
+    for (int i = 0; i < 4; i++)
+        if (!(fabs(v[i]) <= RL_MAX_COORD)) {
+            snprintf(err, RL_ERR_LEN, "--view: %g is beyond +-%g m", v[i], RL_MAX_COORD);
+            return -1;
+        }
+    if (!(v[2] - v[0] >= SR_MIN_VIEW && v[3] - v[1] >= SR_MIN_VIEW)) {
+        snprintf(err, RL_ERR_LEN, "--view: X1 - X0 and Y1 - Y0 must be at least %g m", SR_MIN_VIEW);
+        return -1;
+    }
+    return 0;
 }
 
 sr_scene *sr_create(const rl_run *run, const sr_opts *o, char err[RL_ERR_LEN])
@@ -583,8 +800,7 @@ sr_scene *sr_create(const rl_run *run, const sr_opts *o, char err[RL_ERR_LEN])
     }
     if (o->have_view) {
         memcpy(s->view, o->view, sizeof s->view);
-        if (!(s->view[2] > s->view[0] && s->view[3] > s->view[1])) {
-            snprintf(err, RL_ERR_LEN, "--view: x1 must exceed x0 and y1 must exceed y0");
+        if (sr_check_view(s->view, err)) {
             sr_destroy(s);
             return NULL;
         }
@@ -592,6 +808,8 @@ sr_scene *sr_create(const rl_run *run, const sr_opts *o, char err[RL_ERR_LEN])
         fit_view(run, &s->o, s->view);
     }
     layout(s);
+    s->clip[0] = -CLIP_MARGIN, s->clip[1] = -CLIP_MARGIN;
+    s->clip[2] = o->width + CLIP_MARGIN, s->clip[3] = o->height + CLIP_MARGIN;
     make_font_texture(s);
     /* the final map first: whether its heat shows decides the legend, the same in every
      * frame (the legend lists what the run draws, not what is known yet) */
@@ -753,9 +971,9 @@ static void draw_obstacles(const sr_scene *s)
     for (int i = 0; i < r->nobs_true; i++) {
         w2p(s, r->obs_true[i].x, r->obs_true[i].y, &x, &y);
         color(SR_RGB_OBSTACLE);
-        circle_fill(x, y, r->obs_true[i].r * s->scale);
+        circle_fill(s, x, y, r->obs_true[i].r * s->scale);
         color(SR_RGB_OBSTACLE_EDGE);
-        circle_line(x, y, r->obs_true[i].r * s->scale, 1.5 * s->u);
+        circle_line(s, x, y, r->obs_true[i].r * s->scale, 1.5 * s->u);
     }
 }
 
@@ -766,9 +984,11 @@ static void draw_estimates(const sr_scene *s)
     color(SR_RGB_ESTIMATE);
     for (int i = 0; i < r->nest; i++) {
         w2p(s, r->est[i].x, r->est[i].y, &x, &y);
-        circle_line(x, y, r->est[i].r * s->scale, 2.5 * s->u);
+        circle_line(s, x, y, r->est[i].r * s->scale, 2.5 * s->u);
         /* A small cross at the identified centre. */
         float c = 4 * s->u;
+        if (box_misses(s, x, y, x, y))
+            continue;
         glLineWidth(1.5f * s->u);
         glBegin(GL_LINES);
         glVertex2f(x - c, y - c);
@@ -782,6 +1002,8 @@ static void draw_estimates(const sr_scene *s)
 static void waypoint_marker(const sr_scene *s, float x, float y)
 {
     float m = 5 * s->u;
+    if (box_misses(s, x, y, x, y))
+        return;
     color(SR_RGB_WAYPOINT);
     glBegin(GL_QUADS);
     glVertex2f(x, y - m);
@@ -799,7 +1021,7 @@ static void draw_waypoints(const sr_scene *s)
         w2p(s, r->waypoints[i][0], r->waypoints[i][1], &x, &y);
         if (r->proximity > 0) {
             color(SR_RGB_PROXIMITY);
-            circle_line(x, y, r->proximity * s->scale, 2 * s->u);
+            circle_line(s, x, y, r->proximity * s->scale, 2 * s->u);
         }
         waypoint_marker(s, x, y);
     }
@@ -820,22 +1042,23 @@ static void draw_com(const sr_scene *s, double t)
 
 static void draw_target(const sr_scene *s, double t, int dot)
 {
+    /* the segments that end after t0 (the first starts at the last point at or before t0)
+     * and by t */
     size_t k0 = count_upto(s->target.t, s->target.n, s->o.t0), n = count_upto(s->target.t, s->target.n, t);
-    if (k0 > 0)
-        k0--; /* start at the last point at or before t0 */
-    if (n <= k0)
-        return;
-    color(SR_RGB_TARGET);
-    glLineWidth(2 * s->u);
-    glEnableClientState(GL_VERTEX_ARRAY);
-    glVertexPointer(2, GL_FLOAT, 0, s->target.v);
-    glDrawArrays(GL_LINE_STRIP, (GLint)k0, (GLsizei)(n - k0));
-    glDisableClientState(GL_VERTEX_ARRAY);
-    if (dot) {
+    if (n > k0) {
+        color(SR_RGB_TARGET);
+        glLineWidth(2 * s->u);
+        glEnableClientState(GL_VERTEX_ARRAY);
+        glVertexPointer(2, GL_FLOAT, 0, s->target.v);
+        glDrawArrays(GL_LINES, (GLint)(2 * k0), (GLsizei)(2 * (n - k0)));
+        glDisableClientState(GL_VERTEX_ARRAY);
+    }
+    if (dot && t >= s->run->t[0]) {
         size_t k = rl_run_index_at(s->run, t);
         float x, y;
+        color(SR_RGB_TARGET);
         w2p(s, s->run->target_x[k], s->run->target_y[k], &x, &y);
-        circle_fill(x, y, 4.5 * s->u);
+        circle_fill(s, x, y, 4.5 * s->u);
     }
 }
 
@@ -853,11 +1076,24 @@ static void draw_robot(const sr_scene *s, size_t k)
         w2p(s, cx[i], cy[i], &x, &y);
         double c = cos(a), sn = sin(a);
         const int sx[4] = {-1, 1, 1, -1}, sy[4] = {-1, -1, 1, 1};
+        double qd[8], x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
         for (int j = 0; j < 4; j++) {
-            q[j][0] = (float)(x + sx[j] * l * c - sy[j] * w * sn);
-            q[j][1] = (float)(y + sx[j] * l * sn + sy[j] * w * c);
+            qd[2 * j] = x + sx[j] * l * c - sy[j] * w * sn;
+            qd[2 * j + 1] = y + sx[j] * l * sn + sy[j] * w * c;
+            x0 = fmin(x0, qd[2 * j]), x1 = fmax(x1, qd[2 * j]);
+            y0 = fmin(y0, qd[2 * j + 1]), y1 = fmax(y1, qd[2 * j + 1]);
+            q[j][0] = (float)qd[2 * j];
+            q[j][1] = (float)qd[2 * j + 1];
         }
         color(i == r->nlinks - 1 ? SR_RGB_HEAD : SR_RGB_LINK);
+        if (box_misses(s, x0, y0, x1, y1))
+            continue;
+        if (!box_inside(s, x0, y0, x1, y1)) { /* a link reaching far out of the image */
+            poly_clipped(s, qd, 4, 0);
+            color(SR_RGB_LINK_EDGE);
+            poly_clipped(s, qd, 4, 1);
+            continue;
+        }
         glBegin(GL_QUADS);
         for (int j = 0; j < 4; j++)
             glVertex2fv(q[j]);
@@ -921,16 +1157,16 @@ static void swatch(const sr_scene *s, int kind, unsigned rgb, float x, float y, 
         break;
     case SW_DIAMOND_RING:
         color(SR_RGB_PROXIMITY);
-        circle_line(x + w / 2, cy, h * 0.45, 1.5 * s->u);
+        circle_line(s, x + w / 2, cy, h * 0.45, 1.5 * s->u);
         waypoint_marker(s, x + w / 2, cy);
         break;
     case SW_DISC:
         color(rgb);
-        circle_fill(x + w / 2, cy, h * 0.45);
+        circle_fill(s, x + w / 2, cy, h * 0.45);
         break;
     case SW_RING:
         color(rgb);
-        circle_line(x + w / 2, cy, h * 0.4, 2 * s->u);
+        circle_line(s, x + w / 2, cy, h * 0.4, 2 * s->u);
         break;
     }
 }
@@ -964,12 +1200,12 @@ static int legend_corner(const sr_scene *s, int bw, int bh)
         for (size_t k = 0; k < s->com.n; k++)
             cnt += IN(s->com.v[4 * k], s->com.v[4 * k + 1]);
         for (size_t k = 0; k < s->target.n; k++)
-            cnt += IN(s->target.v[2 * k], s->target.v[2 * k + 1]);
+            cnt += IN(s->target.v[4 * k + 2], s->target.v[4 * k + 3]);
         /* A link whose centre is within half a link length of the box may reach into it. */
         float ml = (float)(0.5 * (r->link_length + r->link_width) * s->scale);
         size_t step = r->n / 2000 + 1;
         double *cx = malloc(2 * (size_t)r->nlinks * sizeof *cx), *cy = cx + r->nlinks;
-        for (size_t k = 0;;) {
+        for (size_t k = 0; cx && !stopped();) {
             rl_run_link_centres(r, k, cx, cy);
             for (int i = 0; i < r->nlinks; i++) {
                 float px, py;

@@ -4,6 +4,7 @@
 #ifndef SNAKE_RENDER_SCENE_H
 #define SNAKE_RENDER_SCENE_H
 
+#include <signal.h>
 #include <stdint.h>
 
 #include "runlog.h"
@@ -50,6 +51,16 @@ typedef struct {
 } sr_opts;
 
 typedef struct sr_scene sr_scene;
+
+/* The smallest world box shown, m, across and up (a --view, or the fitted one). */
+#define SR_MIN_VIEW 1e-3
+/* Whether a world box x0, y0, x1, y1 is one the figures can draw: every value within
+ * +-RL_MAX_COORD m, at least SR_MIN_VIEW across and up.  0, or -1 with a message. */
+int sr_check_view(const double v[4], char err[RL_ERR_LEN]);
+
+/* A flag (set by a signal handler) that makes the long loops of sr_create and the drawing
+ * end early; the caller then discards what was drawn.  NULL: none. */
+void sr_set_interrupt(const volatile sig_atomic_t *flag);
 
 /* Creates the context and everything that does not change from frame to frame.
  * Returns NULL with a one-line message in err. */

@@ -23,6 +23,9 @@
 #include "scene.h"
 
 #define EXIT_USAGE 2
+/* Limits (docs/render.md): the snapshot's robot drawings and the frames of one render. */
+#define MAX_DRAWINGS 1000
+#define MAX_FRAMES 100000
 
 static volatile sig_atomic_t interrupted;
 
@@ -367,15 +370,15 @@ int main(int argc, char **argv)
                 return bad_usage("--speed: expected a factor in (0, 1000], got '%s'", optarg);
             break;
         case O_FROM:
-            if (parse_double(optarg, &from))
-                return bad_usage("--from: expected a time in s, got '%s'", optarg);
+            if (parse_double(optarg, &from) || fabs(from) > RL_MAX_TIME)
+                return bad_usage("--from: expected a time in s within +-%g, got '%s'", RL_MAX_TIME, optarg);
             break;
         case O_TO:
-            if (parse_double(optarg, &to))
-                return bad_usage("--to: expected a time in s, got '%s'", optarg);
+            if (parse_double(optarg, &to) || fabs(to) > RL_MAX_TIME)
+                return bad_usage("--to: expected a time in s within +-%g, got '%s'", RL_MAX_TIME, optarg);
             break;
         case O_EVERY:
-            if (parse_double(optarg, &every) || every <= 0)
+            if (parse_double(optarg, &every) || every <= 0 || every > 2 * RL_MAX_TIME)
                 return bad_usage("--every: expected a positive time in s, got '%s'", optarg);
             break;
         case 'l':
@@ -388,6 +391,9 @@ int main(int argc, char **argv)
             if (sscanf(optarg, "%lf,%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &v[3], &tail) != 4 || !(v[2] > v[0]) ||
                 !(v[3] > v[1]))
                 return bad_usage("--view: expected X0,Y0,X1,Y1 with X1 > X0 and Y1 > Y0, got '%s'", optarg);
+            char verr[RL_ERR_LEN];
+            if (sr_check_view(v, verr))
+                return bad_usage("%s, got '%s'", verr, optarg);
             fo.have_view = 1;
             break;
         }
@@ -450,6 +456,22 @@ int main(int argc, char **argv)
         return EXIT_USAGE;
     }
     fo.t0 = t0, fo.t1 = t1;
+    /* Bounds that depend on the time range: checked before anything is made. */
+    if (do_snap && every > 0 && (t1 - t0) / every + 1 > MAX_DRAWINGS) {
+        fprintf(stderr, "snake-render: --every: %g s gives more than %d robot drawings over the %g s drawn (at least %g s)\n",
+                every, MAX_DRAWINGS, t1 - t0, (t1 - t0) / (MAX_DRAWINGS - 1));
+        rl_run_free(&run);
+        return EXIT_USAGE;
+    }
+    double nframes_d = floor((t1 - t0) * fps / speed + 1e-9) + 1;
+    if (do_frames && !(nframes_d <= MAX_FRAMES)) {
+        fprintf(stderr,
+                "snake-render: %.3g frames (%g s at %g frames/s, --speed %g) exceed the limit of %d: "
+                "narrow --from/--to, raise --speed or use --no-frames\n",
+                nframes_d, t1 - t0, fps, speed, MAX_FRAMES);
+        rl_run_free(&run);
+        return EXIT_USAGE;
+    }
     if (dirs_make(out)) {
         fprintf(stderr, "snake-render: cannot create folder %s: %s\n", out, strerror(errno));
         rl_run_free(&run);
@@ -461,6 +483,7 @@ int main(int argc, char **argv)
     sa.sa_handler = on_signal;
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
+    sr_set_interrupt(&interrupted);
 
     pending pend = {0};
     int rc = 0;
@@ -488,14 +511,22 @@ int main(int argc, char **argv)
             return 1;
         }
         uint8_t *img = malloc((size_t)snap_w * (size_t)snap_h * 4);
-        sr_draw_snapshot(sc, times, n, every, img);
+        if (!img) {
+            fprintf(stderr, "snake-render: out of memory for a %dx%d snapshot\n", snap_w, snap_h);
+            sr_destroy(sc);
+            free(times);
+            rl_run_free(&run);
+            return 1;
+        }
+        if (!interrupted)
+            sr_draw_snapshot(sc, times, n, every, img);
         sr_destroy(sc);
         snprintf(tmp, sizeof tmp, "%s/.snapshot.png.tmp", out);
         snprintf(fin, sizeof fin, "%s/snapshot.png", out);
         /* The figure is kept small for documents: best compression, adaptive filters. */
         png_params pp = {9, PNG_ALL_FILTERS, 0, 1};
         pending_add(&pend, tmp, fin);
-        if (png_write_rgba(tmp, img, snap_w, snap_h, &pp, err)) {
+        if (!interrupted && png_write_rgba(tmp, img, snap_w, snap_h, &pp, err)) {
             fprintf(stderr, "snake-render: %s\n", err);
             rc = 1;
         }
@@ -505,8 +536,8 @@ int main(int argc, char **argv)
     char framedir[1100];
     snprintf(framedir, sizeof framedir, "%.1000s/frames", out);
     long nframes = 0;
-    if (rc == 0 && do_frames) {
-        nframes = (long)floor((t1 - t0) * fps / speed + 1e-9) + 1;
+    if (rc == 0 && do_frames && !interrupted) {
+        nframes = (long)nframes_d;
         if (dirs_make(framedir)) {
             fprintf(stderr, "snake-render: cannot create folder %s: %s\n", framedir, strerror(errno));
             rc = 1;
