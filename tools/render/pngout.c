@@ -62,6 +62,13 @@ static int palettise(const uint8_t *rgba, size_t npix, uint8_t *idx, png_color p
     return n;
 }
 
+static const volatile sig_atomic_t *stop_flag;
+
+void png_set_interrupt(const volatile sig_atomic_t *flag)
+{
+    stop_flag = flag;
+}
+
 /* The libpng part, apart so that nothing it uses changes between setjmp and longjmp. */
 static int encode(FILE *f, const char *path, const uint8_t *rgba, const uint8_t *idx, const png_color *pal,
                   int ncolours, int width, int height, const png_params *p, char *err)
@@ -101,7 +108,16 @@ static int encode(FILE *f, const char *path, const uint8_t *rgba, const uint8_t 
         for (int r = 0; r < height; r++)
             rows[r] = (png_bytep)(uintptr_t)(rgba + (size_t)(height - 1 - r) * (size_t)width * 4);
     }
-    png_write_image(png, rows);
+    /* In bands, so that a stop request ends a large image promptly. */
+    for (int r = 0; r < height; r += 32) {
+        if (stop_flag && *stop_flag) {
+            snprintf(err, RL_ERR_LEN, "%s: interrupted", path);
+            png_destroy_write_struct(&png, &info);
+            free(rows);
+            return -1;
+        }
+        png_write_rows(png, rows + r, (png_uint_32)(height - r < 32 ? height - r : 32));
+    }
     png_write_end(png, NULL);
     png_destroy_write_struct(&png, &info);
     free(rows);

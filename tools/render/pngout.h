@@ -3,6 +3,7 @@
 #ifndef SNAKE_RENDER_PNGOUT_H
 #define SNAKE_RENDER_PNGOUT_H
 
+#include <signal.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -19,6 +20,10 @@ typedef struct {
  * with no time stamp or text.  Returns 0, or -1 with a message in err. */
 int png_write_rgba(const char *path, const uint8_t *rgba, int width, int height, const png_params *p,
                    char err[RL_ERR_LEN]);
+
+/* A flag (set by a signal handler) that makes a write stop between bands of rows and fail
+ * with "interrupted"; NULL: none. */
+void png_set_interrupt(const volatile sig_atomic_t *flag);
 
 typedef struct encpool encpool;
 

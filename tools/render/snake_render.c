@@ -28,11 +28,21 @@
 #define MAX_FRAMES 100000
 
 static volatile sig_atomic_t interrupted;
+/* 1 from the moment the first temporary image may exist: until then a signal ends the
+ * program at once (the drawing inside OSMesa cannot be stopped midway); after it, every
+ * loop stops at the flag and the temporaries are removed. */
+static volatile sig_atomic_t have_temporaries;
 
 static void on_signal(int sig)
 {
     (void)sig;
     interrupted = 1;
+    if (!have_temporaries) {
+        static const char msg[] = "snake-render: interrupted; no images written\n";
+        ssize_t w = write(2, msg, sizeof msg - 1);
+        (void)w;
+        _exit(1);
+    }
 }
 
 static const struct {
@@ -194,6 +204,7 @@ typedef struct {
 
 static void pending_add(pending *p, const char *tmp, const char *final)
 {
+    have_temporaries = 1; /* before the file is made: see on_signal */
     if (p->n == p->cap) {
         p->cap = p->cap ? 2 * p->cap : 64;
         p->tmp = realloc(p->tmp, p->cap * sizeof *p->tmp);
@@ -284,9 +295,14 @@ static int make_mp4(const char *framedir, const char *tmp, double fps, int quiet
         _exit(127);
     }
     int st;
-    while (waitpid(pid, &st, 0) < 0)
+    while (waitpid(pid, &st, 0) < 0) {
         if (errno != EINTR)
             return -1;
+        if (interrupted)
+            kill(pid, SIGTERM); /* and wait for it */
+    }
+    if (interrupted)
+        return -1;
     return WIFEXITED(st) && WEXITSTATUS(st) == 0 ? 0 : -1;
 }
 
@@ -329,6 +345,14 @@ int main(int argc, char **argv)
     double fps = 30, speed = 1, from = NAN, to = NAN, every = 0;
     int do_snap = 1, do_frames = 1, do_mp4 = 1, threads = 1, level = 1, quiet = 0;
     int progress = isatty(2);
+    /* From the start: reading a large log is interrupted at once (on_signal). */
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    sr_set_interrupt(&interrupted);
+    png_set_interrupt(&interrupted);
 
     enum { O_SNAPSIZE = 256, O_FROM, O_TO, O_EVERY, O_VIEW, O_AA, O_FRAMEAA, O_SUMMARY, O_NOSNAP, O_NOFRAMES, O_NOMP4,
            O_THREADS, O_LEVEL, O_PROGRESS, O_NOPROGRESS, O_SPEED, O_CHANNEL };
@@ -478,12 +502,6 @@ int main(int argc, char **argv)
         return 1;
     }
 
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-    sr_set_interrupt(&interrupted);
 
     pending pend = {0};
     int rc = 0;
@@ -614,7 +632,7 @@ int main(int argc, char **argv)
             snprintf(fin, sizeof fin, "%s/video.mp4", out);
             if (make_mp4(framedir, tmp, fps, quiet) != 0 || rename(tmp, fin) != 0) {
                 unlink(tmp);
-                fprintf(stderr, "snake-render: ffmpeg failed; no MP4 written\n");
+                fprintf(stderr, "snake-render: %s; no MP4 written\n", interrupted ? "interrupted" : "ffmpeg failed");
                 rc = 1;
             } else if (!quiet) {
                 printf("%s\n", fin);
