@@ -52,7 +52,7 @@ static uint32_t be32(const unsigned char *b)
 /* Checks the event header at the reader's position before LCM reads it (LCM's reader skips
  * bytes to the next sync word and allocates the lengths the header claims): the sync word
  * must be right there and the lengths must fit in the file.  Returns 1 for an event, 0 at
- * the end, -1 for damage (offset in *at). */
+ * the end, -1 for damage at *at, -2 for damage right after this event (at *at). */
 static int event_ahead(FILE *f, long fsize, long *at)
 {
     long pos = ftell(f);
@@ -72,6 +72,16 @@ static int event_ahead(FILE *f, long fsize, long *at)
         return -1;
     if ((long)chlen + (long)dlen > fsize - pos - EV_HEADER)
         return -1;
+    /* what follows is the end of the file or the next event's sync word */
+    long next = pos + EV_HEADER + (long)chlen + (long)dlen;
+    if (next < fsize) {
+        unsigned char w[4];
+        int ok = fseek(f, next, SEEK_SET) == 0 && fread(w, 1, 4, f) == 4 && be32(w) == EV_SYNC;
+        if (fseek(f, pos, SEEK_SET) != 0 || !ok) {
+            *at = next;
+            return -2;
+        }
+    }
     return 1;
 }
 
@@ -127,9 +137,9 @@ int lcmlog_load(rl_run *r, const char *path, const char *summary_path, const cha
         if (ahead == 0)
             break;
         lcm_eventlog_event_t *ev = ahead > 0 ? lcm_eventlog_read_next_event(log) : NULL;
-        if (!ev) {
-            snprintf(err, RL_ERR_LEN, "%s: event %ld: truncated or damaged after byte %ld of %ld", path, nev + 1,
-                     at, fsize);
+        if (!ev) { /* -2: this event is whole, the bytes after it are not an event */
+            snprintf(err, RL_ERR_LEN, "%s: event %ld: truncated or damaged after byte %ld of %ld", path,
+                     nev + (ahead == -2 ? 2 : 1), at, fsize);
             lcm_eventlog_destroy(log);
             goto fail;
         }

@@ -53,6 +53,14 @@ $(BUILD)/bench/bench_render: $(call objs,tools/render/bench_render.c) $$(RENDER_
 $(BUILD)/bench/bench_render: LDLIBS += $(RENDER_LDLIBS)
 BENCHES += $(BUILD)/bench/bench_render
 
+# Limits (tests/test_render_limits.c): options and log values that are refused, extremes that
+# render, SIGTERM at every stage; it runs $(BIN)/snake-render.
+$(call objs,tests/test_render_limits.c): CPPFLAGS += $(RENDER_CPPFLAGS) $(CMOCKA_CFLAGS)
+$(call objs,tests/test_render_limits.c): | $(LCMTYPES_HDRS)
+$(TESTBIN)/test_render_limits: $(call objs,tests/test_render_limits.c) $(RENDER_LIB) $(RENDER_LCM_LIB) $(LIB)/libsnakenav.a ; $(link)
+$(TESTBIN)/test_render_limits: LDLIBS += $(RENDER_LDLIBS) $(CMOCKA_LIBS)
+TESTS += $(TESTBIN)/test_render_limits
+
 # LCM log input (tests/test_render_lcm.c): eventlog-written and lcm-logger-recorded poses.
 $(call objs,tests/test_render_lcm.c): CPPFLAGS += $(RENDER_CPPFLAGS) $(CMOCKA_CFLAGS)
 $(call objs,tests/test_render_lcm.c): | $$(LCMTYPES_HDRS)
