@@ -74,7 +74,97 @@ static void gp_quote(FILE *f, const char *s)
 typedef struct {
     const char *name;
     char tmp[1200], fin[1200];
+    int drawn; /* 1: in the script; 0: nothing to draw (the reason was printed) */
 } output;
+
+/* One curve: a log column, its legend title, gnuplot style, and whether it is in radians
+ * (drawn in degrees). */
+typedef struct {
+    const char *col, *title, *style;
+    int deg;
+} series;
+
+typedef struct {
+    const rl_table *tb;
+    FILE *g;
+    size_t every;   /* gnuplot's "every": the rows plotted */
+    double t0, t1;  /* time range, s */
+    int ct;         /* gnuplot column of t (1-based) */
+    int quiet;
+} plotctx;
+
+/* Columns of the controller's telemetry: NaN in a real-time run without snake-ctrl --telemetry. */
+static int is_telemetry(const char *c)
+{
+    return !strcmp(c, "heading") || !strcmp(c, "heading_cmd") || !strcmp(c, "vt") || !strcmp(c, "vt_cmd") ||
+           !strncmp(c, "phi_ref", 7) || !strcmp(c, "gamma_c") || !strcmp(c, "omega_c");
+}
+
+/* Whether a series has a finite value among the rows gnuplot plots in the time range; when
+ * not and file is given (and not quiet), says so in one line. */
+static int usable(const plotctx *P, const char *file, const series *s)
+{
+    int c = rl_col(P->tb, s->col), ct = P->ct - 1;
+    const char *why = NULL;
+    char buf[200];
+    if (c < 0) {
+        snprintf(buf, sizeof buf, "no column '%s' in the log", s->col);
+        why = buf;
+    } else {
+        size_t nc = (size_t)P->tb->ncols;
+        for (size_t k = 0; k < P->tb->nrows; k += P->every) {
+            double t = P->tb->v[k * nc + (size_t)ct], v = P->tb->v[k * nc + (size_t)c];
+            if (t >= P->t0 && t <= P->t1 && isfinite(v))
+                return 1;
+        }
+        snprintf(buf, sizeof buf, "column '%s' has no finite value in [%g, %g] s%s", s->col, P->t0, P->t1,
+                 is_telemetry(s->col) ? " (controller telemetry: a real-time run logs it with snake-ctrl --telemetry)"
+                                      : "");
+        why = buf;
+    }
+    if (file && !P->quiet)
+        fprintf(stderr, "snake-plot: %s: skipped '%s': %s\n", file, s->title, why);
+    return 0;
+}
+
+/* How many of n series have data (reporting the others for file when report); a plot with
+ * none is not drawn, and says so. */
+static int usable_count(const plotctx *P, const char *file, const series *s, int n, int report)
+{
+    int k = 0;
+    for (int i = 0; i < n; i++)
+        k += usable(P, report ? file : NULL, &s[i]);
+    if (k == 0 && report && file && !P->quiet && n > 1 && strcmp(file, "joints.png"))
+        fprintf(stderr, "snake-plot: %s: not drawn: none of its %d series has data\n", file, n);
+    return k;
+}
+
+/* "plot ..." of the series that have data. */
+static void plot_series(const plotctx *P, const series *s, int n)
+{
+    int first = 1;
+    for (int i = 0; i < n; i++) {
+        if (!usable(P, NULL, &s[i]))
+            continue;
+        int c = rl_col(P->tb, s[i].col) + 1;
+        fprintf(P->g, "%s f skip 1 every %zu using %d:", first ? "plot" : ", \\\n    ", P->every, P->ct);
+        if (s[i].deg)
+            fprintf(P->g, "($%d*d)", c);
+        else
+            fprintf(P->g, "%d", c);
+        fprintf(P->g, " with lines %s title ", s[i].style);
+        gp_quote(P->g, s[i].title);
+        first = 0;
+    }
+    fprintf(P->g, "\n");
+}
+
+/* A panel of a multiplot with a note instead of curves. */
+static void empty_panel(FILE *g, const char *note)
+{
+    fprintf(g, "set label 1 '%s' at graph 0.5,0.5 center\nset yrange [-1:1]\n", note);
+    fprintf(g, "plot 0 with lines lt nodraw notitle\nunset label 1\nset autoscale y\n");
+}
 
 int main(int argc, char **argv)
 {
@@ -144,27 +234,20 @@ int main(int argc, char **argv)
         rl_table_free(&tb);
         return EXIT_USAGE;
     }
-    static const char *const need[] = {"t", "heading", "heading_cmd", "vt", "vt_cmd"};
-    int col[5];
-    for (int i = 0; i < 5; i++)
-        if ((col[i] = rl_col(&tb, need[i])) < 0) {
-            fprintf(stderr, "snake-plot: %s:1: no column '%s'\n", log, need[i]);
+    int ct0 = rl_col(&tb, "t");
+    if (ct0 < 0) {
+        fprintf(stderr, "snake-plot: %s:1: no column 't'\n", log);
+        rl_table_free(&tb);
+        return EXIT_USAGE;
+    }
+    for (size_t k = 0; k < tb.nrows; k++)
+        if (!isfinite(tb.v[k * (size_t)tb.ncols + (size_t)ct0])) {
+            fprintf(stderr, "snake-plot: %s:%zu: column 't': not finite\n", log, k + 2);
             rl_table_free(&tb);
             return EXIT_USAGE;
         }
-    int J = 0, phi[MAX_JOINTS], ref[MAX_JOINTS], tau[MAX_JOINTS];
-    for (; J < MAX_JOINTS; J++) {
-        char a[32], b[32], d[32];
-        snprintf(a, sizeof a, "phi%d", J + 1);
-        snprintf(b, sizeof b, "phi_ref%d", J + 1);
-        snprintf(d, sizeof d, "tau%d", J + 1);
-        phi[J] = rl_col(&tb, a), ref[J] = rl_col(&tb, b), tau[J] = rl_col(&tb, d);
-        if (phi[J] < 0 || ref[J] < 0 || tau[J] < 0)
-            break;
-    }
-    int nav = rl_col(&tb, "target_x") >= 0;
-    double t0 = isnan(from) ? tb.v[col[0]] : from;
-    double t1 = isnan(to) ? tb.v[(tb.nrows - 1) * (size_t)tb.ncols + (size_t)col[0]] : to;
+    double t0 = isnan(from) ? tb.v[ct0] : from;
+    double t1 = isnan(to) ? tb.v[(tb.nrows - 1) * (size_t)tb.ncols + (size_t)ct0] : to;
     if (!(t1 > t0)) {
         fprintf(stderr, "snake-plot: time range [%g, %g] s is empty\n", t0, t1);
         rl_table_free(&tb);
@@ -172,6 +255,17 @@ int main(int argc, char **argv)
     }
     /* Enough points for smooth curves (the gait's period is about 1 s) without slowing gnuplot. */
     size_t every = tb.nrows / 8000 + 1;
+    /* Joints: as many as the log has angle, reference or torque columns for, from 1 on. */
+    int J = 0;
+    for (; J < MAX_JOINTS; J++) {
+        char a[32], b[32], d[32];
+        snprintf(a, sizeof a, "phi%d", J + 1);
+        snprintf(b, sizeof b, "phi_ref%d", J + 1);
+        snprintf(d, sizeof d, "tau%d", J + 1);
+        if (rl_col(&tb, a) < 0 && rl_col(&tb, b) < 0 && rl_col(&tb, d) < 0)
+            break;
+    }
+    int nav = rl_col(&tb, "target_x") >= 0;
 
     char deftitle[300] = "";
     if (!title) {
@@ -191,17 +285,17 @@ int main(int argc, char **argv)
         json_decref(root);
         title = deftitle;
     }
-    rl_table_free(&tb);
 
     if (dirs_make(out)) {
         fprintf(stderr, "snake-plot: cannot create folder %s: %s\n", out, strerror(errno));
+        rl_table_free(&tb);
         return 1;
     }
     static const char *const names[5] = {"heading", "velocity", "joints", "torques", "navigation"};
     output outs[5];
-    int nout = nav ? 5 : 4;
-    for (int i = 0; i < nout; i++) {
+    for (int i = 0; i < 5; i++) {
         outs[i].name = names[i];
+        outs[i].drawn = 0;
         snprintf(outs[i].tmp, sizeof outs[i].tmp, "%s/.%s.png.tmp", out, outs[i].name);
         snprintf(outs[i].fin, sizeof outs[i].fin, "%s/%s.png", out, outs[i].name);
     }
@@ -210,10 +304,10 @@ int main(int argc, char **argv)
     FILE *g = fopen(script, "w");
     if (!g) {
         fprintf(stderr, "snake-plot: %s: %s\n", script, strerror(errno));
+        rl_table_free(&tb);
         return 1;
     }
-    /* Column numbers for gnuplot are 1-based. */
-    int ct = col[0] + 1, ch = col[1] + 1, chc = col[2] + 1, cv = col[3] + 1, cvc = col[4] + 1;
+    plotctx P = {&tb, g, every, t0, t1, ct0 + 1, quiet};
     fprintf(g, "set datafile separator ','\nset encoding utf8\nset grid\nset key inside top right box opaque\n");
     fprintf(g, "set xrange [%.9g:%.9g]\nset xlabel 't [s]'\nd = 180/pi\nf = ", t0, t1);
     gp_quote(g, log);
@@ -221,63 +315,113 @@ int main(int argc, char **argv)
     gp_quote(g, title);
     fprintf(g, " noenhanced\n");
     const char *style_a = "lw 2 lc rgb '#1E50DC'", *style_c = "lw 2 dt 2 lc rgb '#DC0000'";
+    const series heading[2] = {{"heading", "heading", style_a, 1}, {"heading_cmd", "command", style_c, 1}};
+    const series speed[2] = {{"vt", "speed", style_a, 0}, {"vt_cmd", "command", style_c, 0}};
     /* heading (Figs. 6, 8) */
-    fprintf(g, "set terminal pngcairo size %d,%d font 'sans,10'\nset output ", w, h);
-    gp_quote(g, outs[0].tmp);
-    fprintf(g, "\nset ylabel 'heading [deg]'\n");
-    fprintf(g, "plot f skip 1 every %zu using %d:($%d*d) with lines %s title 'heading', \\\n", every, ct, ch, style_a);
-    fprintf(g, "     f skip 1 every %zu using %d:($%d*d) with lines %s title 'command'\n", every, ct, chc, style_c);
-    /* velocity (Fig. 10) */
-    fprintf(g, "set output ");
-    gp_quote(g, outs[1].tmp);
-    fprintf(g, "\nset ylabel 'forward speed [m/s]'\n");
-    fprintf(g, "plot f skip 1 every %zu using %d:%d with lines %s title 'speed', \\\n", every, ct, cv, style_a);
-    fprintf(g, "     f skip 1 every %zu using %d:%d with lines %s title 'command'\n", every, ct, cvc, style_c);
-    /* joints: one panel a joint, measured against reference */
-    int jh = J > 0 ? 60 + 170 * J : h;
-    fprintf(g, "set terminal pngcairo size %d,%d font 'sans,10'\nset output ", w, jh);
-    gp_quote(g, outs[2].tmp);
-    fprintf(g, "\nset multiplot layout %d,1 title ", J > 0 ? J : 1);
-    gp_quote(g, title);
-    fprintf(g, " noenhanced\nunset title\n");
-    for (int j = 0; j < J; j++) {
-        fprintf(g, "set ylabel 'phi_%d [deg]'\n", j + 1);
-        fprintf(g, "%s\n", j + 1 < J ? "unset xlabel" : "set xlabel 't [s]'");
-        fprintf(g, "plot f skip 1 every %zu using %d:($%d*d) with lines %s title 'joint %d', \\\n", every, ct,
-                phi[j] + 1, style_a, j + 1);
-        fprintf(g, "     f skip 1 every %zu using %d:($%d*d) with lines lw 1.2 lc rgb '#DC0000' title 'reference'\n",
-                every, ct, ref[j] + 1);
+    if (usable_count(&P, "heading.png", heading, 2, 1)) {
+        fprintf(g, "set terminal pngcairo size %d,%d font 'sans,10'\nset output ", w, h);
+        gp_quote(g, outs[0].tmp);
+        fprintf(g, "\nset ylabel 'heading [deg]'\n");
+        plot_series(&P, heading, 2);
+        outs[0].drawn = 1;
     }
-    if (J == 0)
-        fprintf(g, "set label 1 'no joint columns' at graph 0.5,0.5 center\nplot 0 notitle\nunset label 1\n");
-    fprintf(g, "unset multiplot\nset xlabel 't [s]'\nset title ");
-    gp_quote(g, title);
-    fprintf(g, " noenhanced\n");
+    /* velocity (Fig. 10) */
+    if (usable_count(&P, "velocity.png", speed, 2, 1)) {
+        fprintf(g, "set terminal pngcairo size %d,%d font 'sans,10'\nset output ", w, h);
+        gp_quote(g, outs[1].tmp);
+        fprintf(g, "\nset ylabel 'forward speed [m/s]'\n");
+        plot_series(&P, speed, 2);
+        outs[1].drawn = 1;
+    }
+    /* joints: one panel a joint, measured against reference; the legend right of the
+     * panels, where it covers no curve */
+    char (*jnames)[2][32] = calloc((size_t)(J ? J : 1), sizeof *jnames);
+    char (*jtitles)[32] = calloc((size_t)(J ? J : 1), sizeof *jtitles);
+    int jdata = 0;
+    for (int j = 0; j < J; j++) {
+        snprintf(jnames[j][0], sizeof jnames[j][0], "phi%d", j + 1);
+        snprintf(jnames[j][1], sizeof jnames[j][1], "phi_ref%d", j + 1);
+        snprintf(jtitles[j], sizeof jtitles[j], "joint %d", j + 1);
+        const series js[2] = {{jnames[j][0], jtitles[j], style_a, 1},
+                              {jnames[j][1], "reference", "lw 1.2 lc rgb '#DC0000'", 1}};
+        jdata += usable_count(&P, "joints.png", js, 2, 1);
+    }
+    if (jdata) {
+        fprintf(g, "set terminal pngcairo size %d,%d font 'sans,10'\nset output ", w, 60 + 170 * J);
+        gp_quote(g, outs[2].tmp);
+        fprintf(g, "\nset key outside right top vertical box\nset multiplot layout %d,1 title ", J);
+        gp_quote(g, title);
+        fprintf(g, " noenhanced\nunset title\n");
+        for (int j = 0; j < J; j++) {
+            const series js[2] = {{jnames[j][0], jtitles[j], style_a, 1},
+                                  {jnames[j][1], "reference", "lw 1.2 lc rgb '#DC0000'", 1}};
+            fprintf(g, "set ylabel 'phi_%d [deg]'\n", j + 1);
+            fprintf(g, "%s\n", j + 1 < J ? "unset xlabel" : "set xlabel 't [s]'");
+            if (usable_count(&P, NULL, js, 2, 0))
+                plot_series(&P, js, 2);
+            else
+                empty_panel(g, "no data for this joint");
+        }
+        fprintf(g, "unset multiplot\nset key inside top right box opaque\nset xlabel 't [s]'\nset title ");
+        gp_quote(g, title);
+        fprintf(g, " noenhanced\n");
+        outs[2].drawn = 1;
+    } else if (!quiet) {
+        fprintf(stderr, "snake-plot: joints.png: not drawn: %s\n",
+                J ? "no joint angle or reference has data" : "no phiN or phi_refN columns");
+    }
     /* torques */
-    fprintf(g, "set terminal pngcairo size %d,%d font 'sans,10'\nset output ", w, h);
-    gp_quote(g, outs[3].tmp);
-    fprintf(g, "\nset ylabel 'joint torque [N m]'\nset key outside right top box\n");
-    if (J == 0)
-        fprintf(g, "plot 0 title 'no torque columns'\n");
-    for (int j = 0; j < J; j++)
-        fprintf(g, "%s f skip 1 every %zu using %d:%d with lines lw 1.5 title 'tau_%d'%s\n", j ? "    " : "plot", every,
-                ct, tau[j] + 1, j + 1, j + 1 < J ? ", \\" : "");
-    fprintf(g, "set key inside top right box opaque\n");
+    char (*tnames)[2][32] = calloc((size_t)(J ? J : 1), sizeof *tnames);
+    series *ts = calloc((size_t)(J ? J : 1), sizeof *ts);
+    for (int j = 0; j < J; j++) {
+        snprintf(tnames[j][0], sizeof tnames[j][0], "tau%d", j + 1);
+        snprintf(tnames[j][1], sizeof tnames[j][1], "tau_%d", j + 1);
+        ts[j] = (series){tnames[j][0], tnames[j][1], "lw 1.5", 0};
+    }
+    if (J && usable_count(&P, "torques.png", ts, J, 1)) {
+        fprintf(g, "set terminal pngcairo size %d,%d font 'sans,10'\nset output ", w, h);
+        gp_quote(g, outs[3].tmp);
+        fprintf(g, "\nset ylabel 'joint torque [N m]'\nset key outside right top box\n");
+        plot_series(&P, ts, J);
+        fprintf(g, "set key inside top right box opaque\n");
+        outs[3].drawn = 1;
+    } else if (!J && !quiet) {
+        fprintf(stderr, "snake-plot: torques.png: not drawn: no tauN columns\n");
+    }
     /* navigation runs: speed and heading in two panels (Figs. 12, 14) */
-    if (nav) {
+    if (nav && (usable_count(&P, NULL, speed, 2, 0) || usable_count(&P, NULL, heading, 2, 0))) {
         fprintf(g, "set terminal pngcairo size %d,%d font 'sans,10'\nset output ", w, 2 * h);
         gp_quote(g, outs[4].tmp);
         fprintf(g, "\nset multiplot layout 2,1 title ");
         gp_quote(g, title);
         fprintf(g, " noenhanced\nunset title\nunset xlabel\nset ylabel 'forward speed [m/s]'\n");
-        fprintf(g, "plot f skip 1 every %zu using %d:%d with lines %s title 'speed', \\\n", every, ct, cv, style_a);
-        fprintf(g, "     f skip 1 every %zu using %d:%d with lines %s title 'command'\n", every, ct, cvc, style_c);
+        if (usable_count(&P, NULL, speed, 2, 0))
+            plot_series(&P, speed, 2);
+        else
+            empty_panel(g, "no speed data");
         fprintf(g, "set xlabel 't [s]'\nset ylabel 'heading [deg]'\n");
-        fprintf(g, "plot f skip 1 every %zu using %d:($%d*d) with lines %s title 'heading', \\\n", every, ct, ch,
-                style_a);
-        fprintf(g, "     f skip 1 every %zu using %d:($%d*d) with lines %s title 'command'\n", every, ct, chc,
-                style_c);
+        if (usable_count(&P, NULL, heading, 2, 0))
+            plot_series(&P, heading, 2);
+        else
+            empty_panel(g, "no heading data");
         fprintf(g, "unset multiplot\n");
+        outs[4].drawn = 1;
+    } else if (nav && !quiet) {
+        fprintf(stderr, "snake-plot: navigation.png: not drawn: neither speed nor heading has data\n");
+    }
+    free(jnames);
+    free(jtitles);
+    free(tnames);
+    free(ts);
+    rl_table_free(&tb);
+    int nout = 5, ndrawn = 0;
+    for (int i = 0; i < nout; i++)
+        ndrawn += outs[i].drawn;
+    if (ndrawn == 0) {
+        fclose(g);
+        unlink(script);
+        fprintf(stderr, "snake-plot: %s: nothing to plot (no series has a finite value)\n", log);
+        return EXIT_USAGE;
     }
     fprintf(g, "set output\n");
     if (fclose(g) != 0) {
@@ -299,7 +443,7 @@ int main(int argc, char **argv)
     ok = pid > 0 && WIFEXITED(st) && WEXITSTATUS(st) == 0;
     for (int i = 0; ok && i < nout; i++) {
         struct stat sb;
-        if (stat(outs[i].tmp, &sb) != 0 || sb.st_size == 0)
+        if (outs[i].drawn && (stat(outs[i].tmp, &sb) != 0 || sb.st_size == 0))
             ok = 0;
     }
     unlink(script);
@@ -310,6 +454,10 @@ int main(int argc, char **argv)
         return 1;
     }
     for (int i = 0; i < nout; i++) {
+        if (!outs[i].drawn) {
+            unlink(outs[i].fin); /* an earlier run's plot would pass for this log's */
+            continue;
+        }
         if (rename(outs[i].tmp, outs[i].fin) != 0) {
             fprintf(stderr, "snake-plot: rename %s: %s\n", outs[i].tmp, strerror(errno));
             for (int k = i; k < nout; k++)
