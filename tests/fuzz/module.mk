@@ -1,0 +1,51 @@
+# tests/fuzz: libFuzzer targets, built with clang -fsanitize=fuzzer,address,undefined into
+# $(BUILD)/fuzz/<name>/ (by `all`, when clang is installed) and run by `make fuzz`, which is
+# not part of `make test` (that only runs each target over its seed corpus, briefly):
+#   make fuzz FUZZ_SECONDS=60               every target for N seconds, one after the other
+#   make fuzz FUZZ=render_csv               only the targets named
+# Each run prints one line: executions, coverage (libFuzzer's cov and ft), corpus size and
+# crashes; a crash, leak, timeout or sanitizer report fails it and leaves the input in
+# $(BUILD)/fuzz/<name>/ (crash-*, leak-*, timeout-*, oom-*).  New inputs found go to
+# $(BUILD)/fuzz/<name>/corpus/, never into the committed seeds.
+#
+# Adding a target is one line in the list of targets below:
+#   $(eval $(call fuzz_target,NAME,SOURCES,CPPFLAGS,LIBS))
+# SOURCES: its tests/fuzz/fuzz_NAME.c (defines LLVMFuzzerTestOneInput) and the tree's C
+# sources it exercises, compiled together with the sanitizers; CPPFLAGS, LIBS: what they
+# need.  Seeds: a few small valid and damaged inputs in tests/fuzz/corpus/NAME/; a libFuzzer
+# dictionary (tokens of the format) in tests/fuzz/NAME.dict when it helps.
+FUZZ_CC      ?= clang
+FUZZ_SECONDS ?= 60
+FUZZ_CFLAGS  := -g -O1 -fno-omit-frame-pointer -std=c11 -D_POSIX_C_SOURCE=200809L \
+                -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+FUZZ_HAVE_CC := $(shell command -v $(FUZZ_CC) 2>/dev/null)
+FUZZ_NAMES   :=
+
+# $(call fuzz_target,NAME,SOURCES,CPPFLAGS,LIBS)
+define fuzz_target
+FUZZ_NAMES += $(1)
+$(BUILD)/fuzz/$(1)/fuzz_$(1): $(2) tests/fuzz/module.mk | $(LCMTYPES_HDRS)
+	@mkdir -p $$(@D)
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -MMD -MP -MF $$@.d $(3) -o $$@ $(2) $(4)
+-include $(BUILD)/fuzz/$(1)/fuzz_$(1).d
+endef
+
+
+# ---- targets ----
+RENDER_FUZZ_FLAGS := -Itools/render -I$(GEN) $(JANSSON_CFLAGS) $(LCM_CFLAGS)
+RENDER_FUZZ_LIBS  := $(LCM_LIBS) $(JANSSON_LIBS) -lm
+
+$(eval $(call fuzz_target,render_csv,tests/fuzz/fuzz_render_csv.c tools/render/runlog.c,$(RENDER_FUZZ_FLAGS),$(RENDER_FUZZ_LIBS)))
+$(eval $(call fuzz_target,render_summary,tests/fuzz/fuzz_render_summary.c tools/render/runlog.c,$(RENDER_FUZZ_FLAGS),$(RENDER_FUZZ_LIBS)))
+$(eval $(call fuzz_target,render_lcmlog,tests/fuzz/fuzz_render_lcmlog.c tools/render/lcmlog.c tools/render/runlog.c $(GEN)/lcmtypes/snake_pose_t.c,$(RENDER_FUZZ_FLAGS),$(RENDER_FUZZ_LIBS)))
+
+# (after the targets: the lists above are complete here)
+FUZZ ?= $(FUZZ_NAMES)
+.PHONY: fuzz fuzz-build
+fuzz-build: $(foreach t,$(FUZZ_NAMES),$(BUILD)/fuzz/$(t)/fuzz_$(t))
+fuzz: $(foreach t,$(FUZZ),$(BUILD)/fuzz/$(t)/fuzz_$(t))
+	@tests/fuzz/run-fuzz.sh $(BUILD)/fuzz $(FUZZ_SECONDS) $(FUZZ)
+ifneq ($(FUZZ_HAVE_CC),)
+all: fuzz-build
+SCRIPT_TESTS += tests/fuzz/test_fuzz_smoke.sh
+endif
