@@ -43,8 +43,13 @@ static int teardown(void **state)
 }
 
 /* Address space a child may use: a normal render of these small runs needs a few hundred MB
- * (llvmpipe's threads and code included); the defects grew to many GB. */
+ * (llvmpipe's threads and code included); the defects grew to many GB.  Not with
+ * AddressSanitizer (make SANITIZE=address), which reserves terabytes of shadow space. */
+#if defined(__SANITIZE_ADDRESS__)
+#define CHILD_AS_BYTES 0L
+#else
 #define CHILD_AS_BYTES (3L << 30)
+#endif
 /* Wall-clock limit of one child, s: the renders here take well under 2 s on this machine;
  * the CPU loop of the old --view defect never ended. */
 #define CHILD_WALL_S 30.0
@@ -71,7 +76,8 @@ static pid_t spawn(const char *const argv[], const char *errfile)
     pid_t pid = fork();
     if (pid == 0) {
         struct rlimit rl = {CHILD_AS_BYTES, CHILD_AS_BYTES};
-        setrlimit(RLIMIT_AS, &rl);
+        if (CHILD_AS_BYTES > 0)
+            setrlimit(RLIMIT_AS, &rl);
         char *args[64];
         int n = 0;
         for (; argv[n] && n < 63; n++)

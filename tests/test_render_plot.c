@@ -250,7 +250,11 @@ static void test_realtime_log(void **state)
     snprintf(png, sizeof png, "%s/velocity.png", out);
     assert_false(exists(png));
     /* one line for each skipped series, naming its column and why */
-    print_message("%s", msg);
+    for (const char *p = msg; *p;) { /* line by line: cmocka's messages are short */
+        size_t n = strcspn(p, "\n");
+        print_message("%.*s\n", (int)n, p);
+        p += n + (p[n] == '\n');
+    }
     static const char *const skipped[] = {"heading.png: skipped 'heading': column 'heading' has no finite value",
                                           "heading.png: skipped 'command': column 'heading_cmd'",
                                           "velocity.png: skipped 'speed': column 'vt'",

@@ -56,8 +56,8 @@ BENCHES += $(BUILD)/bench/bench_render
 # Limits (tests/test_render_limits.c): options and log values that are refused, extremes that
 # render, SIGTERM at every stage; it runs $(BIN)/snake-render.
 $(call objs,tests/test_render_limits.c): CPPFLAGS += $(RENDER_CPPFLAGS) $(CMOCKA_CFLAGS)
-$(call objs,tests/test_render_limits.c): | $(LCMTYPES_HDRS)
-$(TESTBIN)/test_render_limits: $(call objs,tests/test_render_limits.c) $(RENDER_LIB) $(RENDER_LCM_LIB) $(LIB)/libsnakenav.a ; $(link)
+$(call objs,tests/test_render_limits.c): | $$(LCMTYPES_HDRS)
+$(TESTBIN)/test_render_limits: $(call objs,tests/test_render_limits.c) $$(RENDER_LIBS) ; $(link)
 $(TESTBIN)/test_render_limits: LDLIBS += $(RENDER_LDLIBS) $(CMOCKA_LIBS)
 TESTS += $(TESTBIN)/test_render_limits
 
