@@ -1,5 +1,4 @@
 # tests/: the cmocka tests are registered by the modules they test; sub-folders with scripts of
 # their own describe themselves here.
 include tests/vm/vm.mk
-include tests/fuzz/module.mk
 SCRIPT_TESTS += tests/install/test_install.sh

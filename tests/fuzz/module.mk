@@ -24,7 +24,7 @@ FUZZ_NAMES   :=
 # $(call fuzz_target,NAME,SOURCES,CPPFLAGS,LIBS)
 define fuzz_target
 FUZZ_NAMES += $(1)
-$(BUILD)/fuzz/$(1)/fuzz_$(1): $(2) tests/fuzz/module.mk | $(LCMTYPES_HDRS)
+$(BUILD)/fuzz/$(1)/fuzz_$(1): $(2) tests/fuzz/module.mk | $$$$(LCMTYPES_HDRS)
 	@mkdir -p $$(@D)
 	$(FUZZ_CC) $(FUZZ_CFLAGS) -MMD -MP -MF $$@.d $(3) -o $$@ $(2) $(4)
 -include $(BUILD)/fuzz/$(1)/fuzz_$(1).d

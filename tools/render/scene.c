@@ -477,7 +477,7 @@ int sr_fit_height(const rl_run *run, const sr_opts *o, int min_h, int max_h)
         layout(&tmp);
         double pw = tmp.px1 - tmp.px0;
         double hd = ceil(pw * (v[3] - v[1]) / (v[2] - v[0])) + tmp.py0 + (h - tmp.py1);
-        int hn = hd < min_h ? min_h : hd > max_h ? max_h : (int)hd;
+        int hn = !(hd >= min_h) ? min_h : hd > max_h ? max_h : (int)hd;
         h = hn < min_h ? min_h : hn > max_h ? max_h : hn;
     }
     return h;
