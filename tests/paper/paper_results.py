@@ -57,7 +57,8 @@ def main():
     res = {}
     for name in ["tuned_heading_0", "tuned_heading_45", "tuned_velocity_014",
                  "tuned_velocity_017", "tuned_velocity_014_pi", "tuned_velocity_017_pi",
-                 "paper_heading_0"]:
+                 "paper_heading_0", "auto_heading_0", "auto_heading_45", "auto_velocity_014",
+                 "auto_velocity_017"]:
         res[name] = run(os.path.join(sc, name + ".json"), os.path.join(tmp, name))["metrics"]
     # The paper's values at a 1 ms control period (the period is ours, not the paper's).
     p1 = os.path.join(tmp, "paper_1khz.json")
@@ -109,6 +110,35 @@ def main():
               f"{name}: moves head first (mean forward speed {mo['forward_speed_mean']:.4f} m/s, "
               f"progress {mo['progress_along_cmd']:.3f} m)")
 
+    # The auto preset (settings derived from the robot, docs/tuning.md): the same figures,
+    # except the time to reach 45 deg: the rule aims at a distance (about one body
+    # length), and the auto robot keeps its speed in the turn, so it gets there sooner
+    # than the paper's 10 s (docs/tuning.md, "The paper's robot under auto").
+    h = res["auto_heading_0"]["heading"]
+    check(h["err_max_abs_deg"] <= HEADING_0_BAND_DEG,
+          f"auto heading 0: within +-{HEADING_0_BAND_DEG} deg ({h['err_max_abs_deg']:.2f} deg)")
+    h = res["auto_heading_45"]["heading"]
+    check(h["turn"] == "left" and h["min_deg"] > -HEADING_45_BAND_DEG,
+          f"auto heading 45: turns left, never right beyond {HEADING_45_BAND_DEG} deg "
+          f"(min {h['min_deg']:.2f})")
+    check(h["err_max_abs_deg"] <= HEADING_45_BAND_DEG,
+          f"auto heading 45: holds 45 +- {HEADING_45_BAND_DEG} deg ({h['err_max_abs_deg']:.2f} deg)")
+    d = h["reach_distance"]
+    check(d is not None and PAPER_TURN_DIST / ABOUT_FACTOR <= d <= PAPER_TURN_DIST * ABOUT_FACTOR,
+          f"auto heading 45: reached within about {PAPER_TURN_DIST:g} m of travel ({d} m)")
+    for v in ("014", "017"):
+        p = res[f"auto_velocity_{v}"]["speed"]
+        check(abs(p["err_pct"]) <= PI_LAW_ERR_PCT,
+              f"auto velocity 0.{v[1:]}: steady-state error within {PI_LAW_ERR_PCT} % "
+              f"({p['err_pct']:+.2f} %)")
+        r = p["rise_time"]
+        check(r is not None and RISE_MIN <= r <= RISE_MAX,
+              f"auto velocity 0.{v[1:]}: 10-90 % rise time between {RISE_MIN} and {RISE_MAX} s ({r} s)")
+    for name in ("auto_heading_0", "auto_heading_45", "auto_velocity_014", "auto_velocity_017"):
+        c = res[name]["controller"]["tau_saturated_periods"]
+        check(c == 0 and res[name]["motion"]["head_first"],
+              f"{name}: head first, no saturated period ({c})")
+
     # The paper's printed values: chatter at 2 ms, none at 1 ms.
     c2 = res["paper_heading_0"]["controller"]["tau_saturated_periods"] / res["paper_heading_0"]["periods"]
     c1 = res["paper_1khz"]["controller"]["tau_saturated_periods"]
@@ -127,6 +157,12 @@ def main():
         pi = res[f"tuned_velocity_{v}_pi"]["speed"]
         print(f"0.{v[1:]} m/s error P / PI          negligible    {p['err_pct']:+.2f} % / {pi['err_pct']:+.2f} %")
         print(f"0.{v[1:]} m/s rise 10-90 %          ~5 s          {p['rise_time']:.2f} s")
+    h = res["auto_heading_45"]["heading"]
+    print(f"auto: heading 0 deg band        +-4 deg       +-{res['auto_heading_0']['heading']['err_max_abs_deg']:.2f} deg")
+    print(f"auto: 45 deg reached            ~10 s, ~1 m   {h['reach_time']:.2f} s, {h['reach_distance']:.2f} m")
+    for v in ("014", "017"):
+        p = res[f"auto_velocity_{v}"]["speed"]
+        print(f"auto: 0.{v[1:]} m/s error, rise     negligible    {p['err_pct']:+.2f} %, {p['rise_time']:.2f} s")
     return 1 if failures else 0
 
 

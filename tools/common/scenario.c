@@ -27,7 +27,7 @@ struct scn_ctx {
 };
 
 const char *const scn_reserved_keys[] = {"waypoints", "obstacles", "sensor", "nav", "bus", NULL};
-const char *const scn_preset_names[] = {"paper", "tuned", NULL};
+const char *const scn_preset_names[] = {"paper", "tuned", "auto", NULL};
 
 static const char *const friction_names[] = {"none", "coulomb", "viscous", NULL};
 static const char *const integrator_names[] = {"rk4", "euler", "implicit", NULL};
@@ -125,11 +125,33 @@ static void preset_tuned(scn_scenario *s)
     s->gait.gamma_max = SCN_PI / 6.0;
 }
 
+/* The paper's robot (replaced by the file's robot and friction) with every setting the
+ * design rule of docs/tuning.md derives left NaN: the program computes them from the
+ * robot, the friction, the control period and the torque limit (run_fill_defaults,
+ * tools/run/autotune.c).  A value the file gives wins over the derived one.  The laws
+ * are PI (the P law leaves an error wherever the feed-forward is not exact). */
+static void preset_auto(scn_scenario *s)
+{
+    preset_paper(s);
+    s->gains.kp = NAN;
+    s->gains.kd = NAN;
+    s->gait.omega0 = NAN;
+    s->gains.k_gamma = NAN;
+    s->gains.k_omega = NAN;
+    s->gains.speed_law = SCN_LAW_PI;
+    s->gains.ki_omega = NAN;
+    s->estimation.heading_filter_tc = NAN;
+    s->estimation.vel_filter_tc = 0.0;
+    s->gait.start_ramp = NAN;
+    s->supervision.speed_cmd_max = NAN;
+}
+
 int scn_preset(scn_scenario *s, const char *name)
 {
     void (*fill)(scn_scenario *) = NULL;
     if (strcmp(name, "paper") == 0) fill = preset_paper;
     else if (strcmp(name, "tuned") == 0) fill = preset_tuned;
+    else if (strcmp(name, "auto") == 0) fill = preset_auto;
     else return -1;
     memset(s, 0, sizeof *s);
     snprintf(s->preset, sizeof s->preset, "%s", name);
@@ -708,6 +730,7 @@ void scn_free(scn_scenario *s)
     free(s->cmds);
     free(s->path);
     free(s->description);
+    if (s->derived) json_decref(s->derived);
     memset(s, 0, sizeof *s);
 }
 
@@ -831,5 +854,6 @@ json_t *scn_settings_json(const scn_scenario *s)
         if (s->ext[i].section->dump)
             json_object_set_new(root, s->ext[i].section->key,
                                 s->ext[i].section->dump(s->ext[i].data));
+    if (s->derived) json_object_set(root, "derived", s->derived);
     return root;
 }

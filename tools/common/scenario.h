@@ -127,6 +127,12 @@ typedef struct {
 
     scn_ext ext[SCN_MAX_EXT];     /* extension sections present in the file      */
     int n_ext;
+
+    /* Preset "auto" (docs/tuning.md): the settings derived from the robot, filled by
+     * the program (run_fill_defaults), with the bound each came from; NULL otherwise.
+     * infeasible: empty, or why this robot cannot follow the command (a run refuses). */
+    json_t *derived;
+    char infeasible[SCN_ERR_LEN];
 } scn_scenario;
 
 /* ---- extension sections ------------------------------------------------------- */

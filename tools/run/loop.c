@@ -25,6 +25,7 @@
  * scenario gives the same bytes.
  */
 #include "loop.h"
+#include "autotune.h"
 #include "run_fmt.h"
 
 #include <math.h>
@@ -57,17 +58,12 @@ void run_fill_defaults(scn_scenario *s)
     s->gait.omega_max = nan_or(s->gait.omega_max, c.omega_max);
     s->gait.gamma_max = nan_or(s->gait.gamma_max, c.gamma_max);
     s->gait.phi_max = nan_or(s->gait.phi_max, c.phi_max);
-    s->gait.start_ramp = nan_or(s->gait.start_ramp, c.start_ramp);
     s->gait.stop_ramp = nan_or(s->gait.stop_ramp, c.stop_ramp);
     s->gains.tau_max = nan_or(s->gains.tau_max, c.tau_max);
     s->gains.ki_gamma = nan_or(s->gains.ki_gamma, c.ki_gamma);
-    s->gains.ki_omega = nan_or(s->gains.ki_omega, c.ki_omega);
     s->estimation.vel_filter_tc = nan_or(s->estimation.vel_filter_tc, c.vel_filter_tc);
-    s->estimation.heading_filter_tc =
-        nan_or(s->estimation.heading_filter_tc, c.heading_filter_tc);
     s->supervision.sensor_timeout = nan_or(s->supervision.sensor_timeout, c.sensor_timeout);
     s->supervision.cmd_timeout = nan_or(s->supervision.cmd_timeout, c.cmd_timeout);
-    s->supervision.speed_cmd_max = nan_or(s->supervision.speed_cmd_max, c.speed_cmd_max);
     /* Steady state: the second half of the run unless the scenario says. */
     s->analysis.settle_time = nan_or(s->analysis.settle_time, 0.5 * s->timing.duration);
     if (s->timing.plant_substeps <= 0) {
@@ -75,6 +71,13 @@ void run_fill_defaults(scn_scenario *s)
         double k = ceil(s->timing.control_period / sk_default_dt(s->timing.integrator) - 1e-9);
         s->timing.plant_substeps = k < 1.0 ? 1 : (int)k;
     }
+    /* Preset auto: the settings derived from the robot (docs/tuning.md). */
+    if (strcmp(s->preset, "auto") == 0 && !s->derived) run_autotune(s);
+    s->gait.start_ramp = nan_or(s->gait.start_ramp, c.start_ramp);
+    s->gains.ki_omega = nan_or(s->gains.ki_omega, c.ki_omega);
+    s->estimation.heading_filter_tc =
+        nan_or(s->estimation.heading_filter_tc, c.heading_filter_tc);
+    s->supervision.speed_cmd_max = nan_or(s->supervision.speed_cmd_max, c.speed_cmd_max);
 }
 
 /* ---- stage 1: the plant's sensors ---------------------------------------------- */
@@ -207,6 +210,16 @@ int run_loop_init(run_loop *L, const scn_scenario *s, const run_link *link,
                   const run_commander *cmd, FILE *log, char *err, size_t errlen)
 {
     memset(L, 0, sizeof *L);
+    if (s->infeasible[0]) {
+        snprintf(err, errlen, "%s: preset auto: %s", s->path, s->infeasible);
+        return -1;
+    }
+    if (isnan(s->gains.kp) || isnan(s->gains.kd) || isnan(s->gait.omega0) ||
+        isnan(s->gains.k_gamma) || isnan(s->gains.k_omega)) {
+        snprintf(err, errlen, "%s: a gain is not set (preset auto: derive it with "
+                 "run_fill_defaults)", s->path);
+        return -1;
+    }
     L->scn = s;
     L->log = log;
     L->link = link ? *link : (run_link){.name = "direct"};

@@ -1,0 +1,335 @@
+/* autotune.c: the design rule of docs/tuning.md (preset "auto").  Reasoning and the
+ * runs behind each constant are in docs/tuning.md; the contract is in autotune.h. */
+#include "autotune.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "loop.h"
+
+#define AT_PI 3.14159265358979323846
+
+/* Margins of the rule (docs/tuning.md says why each). */
+#define KD_MARGIN 0.5        /* kd at half the sampled loop's stability limit          */
+#define EPS_TRACK 0.25       /* wave tracking error under the ground's full demand, x alpha */
+#define KP_TAU_FRACTION 0.9  /* kp alpha at most this share of tau_max                 */
+#define GROUND_SHARE_MAX 0.5 /* the ground's demand at most half the torque limit      */
+#define OMEGA_HEADROOM 1.25  /* omega_max / omega_top: room for the speed law above     */
+#define LOOP_GAIN 1.0        /* G = k_omega omega0 dv/domega of the speed law (eq. 6)  */
+#define TURN_TC_PER_L 1.5    /* heading distance constant: 2/3 of a body length of travel */
+#define GAMMA_CAL 0.1        /* rad of bias in the turn calibration (linear range)     */
+#define SAT_MAX 0.01         /* calibration runs with saturated periods above this fail */
+#define SLIP_MIN 0.05        /* v / (wave speed along the body) below this: no propulsion */
+#define CAL_PERIODS 4.0      /* gait periods per calibration run                       */
+
+static double sq(double x) { return x * x; }
+
+void run_robot_figures_of(const scn_scenario *s, run_robot_figures *f)
+{
+    int n = s->robot.links;
+    double m = s->robot.mass, l = 0.5 * s->robot.link_length, w = 0.5 * s->robot.link_width;
+    double I = m * (sq(2.0 * l) + sq(2.0 * w)) / 12.0;
+    f->J = (double)n * I / (4.0 * (double)(n - 1));
+    f->kd_max = 2.0 * f->J / s->timing.control_period;
+    double beta = fabs(s->gait.beta) > 1e-6 ? fabs(s->gait.beta) : 1e-6;
+    f->n_h = fmin(0.5 * n, AT_PI / beta);
+    f->tau_g = sq(f->n_h) * s->friction.mu_n * m * s->friction.gravity * l;
+    f->kp_need = s->gait.alpha > 0.0 ? f->tau_g / (EPS_TRACK * s->gait.alpha) : NAN;
+    f->body_length = s->robot.link_length * n;
+}
+
+/* ---- calibration: short runs of the closed loop ----------------------------------- */
+
+typedef struct {
+    double omega;       /* gait frequency held, rad/s                   */
+    double v;           /* mean forward speed over the last two periods */
+    double kappa;       /* turn runs: heading change per metre per rad of bias */
+    double sat;         /* fraction of periods with a saturated torque  */
+} cal_point;
+
+/* One run of CAL_PERIODS gait periods at omega (speed law off: k_omega 0), straight
+ * (k_gamma 0) or with the bias held at -GAMMA_CAL (turn: k_gamma large, gamma_max
+ * GAMMA_CAL, the command 90 deg to the left). */
+static int cal_run(const scn_scenario *base, double omega, int turn, cal_point *p,
+                   char *err, size_t errlen)
+{
+    scn_scenario c = *base;
+    scn_cmd cmd = {0.0, turn ? 0.5 * AT_PI : 0.0, 0.0};
+    c.cmds = &cmd;
+    c.n_cmds = 1;
+    c.n_ext = 0;
+    c.derived = NULL;
+    c.infeasible[0] = '\0';
+    snprintf(c.preset, sizeof c.preset, "auto-calibration");
+    c.gait.omega0 = omega;
+    c.gait.start_ramp = 0.0;
+    c.gains.k_omega = 0.0;
+    c.gains.speed_law = SCN_LAW_P;
+    c.gains.ki_omega = 0.0;
+    c.gains.heading_law = SCN_LAW_P;
+    c.gains.ki_gamma = 0.0;
+    c.gains.k_gamma = turn ? 1e3 : 0.0;
+    if (turn) c.gait.gamma_max = GAMMA_CAL;
+    c.estimation.heading_filter_tc = 0.0;
+    c.estimation.vel_filter_tc = 0.0;
+    c.supervision.speed_cmd_max = 1e3;
+    double T = 2.0 * AT_PI / omega;
+    c.timing.duration = CAL_PERIODS * T;
+    c.analysis.settle_time = 0.5 * c.timing.duration;
+    c.initial.x = c.initial.y = c.initial.heading = 0.0;
+
+    run_loop L;
+    if (run_loop_init(&L, &c, NULL, NULL, NULL, err, errlen)) return -1;
+    int rc;
+    while ((rc = run_loop_period(&L, err, errlen)) == 0) {}
+    if (rc < 0) {
+        run_loop_free(&L);
+        return -1;
+    }
+    const run_series *r = &L.series;
+    long n = r->n, w = (long)floor(T / L.tc + 0.5);
+    if (w < 1) w = 1;
+    double vs = 0.0;
+    for (long i = n - 2 * w; i < n; i++) vs += r->speed[i];
+    p->omega = omega;
+    p->v = vs / (double)(2 * w);
+    p->sat = (double)L.tau_saturated / (double)(n > 0 ? n : 1);
+    p->kappa = NAN;
+    if (turn) {
+        /* heading means over periods 2 and 4, path length between their centres */
+        double h1 = 0.0, h2 = 0.0, s = 0.0;
+        for (long i = w; i < 2 * w; i++) h1 += r->heading[i];
+        for (long i = 3 * w; i < 4 * w && i < n; i++) h2 += r->heading[i];
+        for (long i = w + w / 2 + 1; i <= 3 * w + w / 2 && i < n; i++)
+            s += hypot(r->com_x[i] - r->com_x[i - 1], r->com_y[i] - r->com_y[i - 1]);
+        p->kappa = s > 0.0 ? (h2 - h1) / (double)w / s / GAMMA_CAL : NAN;
+    }
+    run_loop_free(&L);
+    return 0;
+}
+
+/* v(omega) piecewise linear through the origin and the calibration points (sorted by
+ * omega); its inverse, and its slope at omega. */
+static double model_inverse(const cal_point *p, int n, double v)
+{
+    double w0 = 0.0, v0 = 0.0;
+    for (int i = 0; i < n; i++) {
+        if (v <= p[i].v && p[i].v > v0)
+            return w0 + (v - v0) * (p[i].omega - w0) / (p[i].v - v0);
+        if (p[i].v > v0) { w0 = p[i].omega; v0 = p[i].v; }
+    }
+    return w0 > 0.0 && v0 > 0.0 ? w0 * v / v0 : NAN;
+}
+
+static double model_slope(const cal_point *p, int n, double omega)
+{
+    double w0 = 0.0, v0 = 0.0;
+    for (int i = 0; i < n; i++) {
+        if (omega <= p[i].omega || i == n - 1)
+            return (p[i].v - v0) / (p[i].omega - w0);
+        w0 = p[i].omega;
+        v0 = p[i].v;
+    }
+    return NAN;
+}
+
+static void sort_points(cal_point *p, int n)
+{
+    for (int i = 1; i < n; i++)
+        for (int j = i; j > 0 && p[j].omega < p[j - 1].omega; j--) {
+            cal_point t = p[j];
+            p[j] = p[j - 1];
+            p[j - 1] = t;
+        }
+}
+
+/* ---- the rule ------------------------------------------------------------------------ */
+
+static void put_rule(json_t *o, const char *key, double value, int derived, const char *fmt, ...)
+    __attribute__((format(printf, 5, 6)));
+static void put_rule(json_t *o, const char *key, double value, int derived, const char *fmt, ...)
+{
+    char why[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(why, sizeof why, fmt, ap);
+    va_end(ap);
+    json_t *e = json_object();
+    json_object_set_new(e, "value", isfinite(value) ? json_real(value) : json_null());
+    json_object_set_new(e, "from", json_string(derived ? why : "given by the scenario"));
+    json_object_set_new(o, key, e);
+}
+
+static int fail(scn_scenario *s, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static int fail(scn_scenario *s, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(s->infeasible, sizeof s->infeasible, fmt, ap);
+    va_end(ap);
+    if (s->derived) {
+        json_object_set_new(s->derived, "feasible", json_false());
+        json_object_set_new(s->derived, "infeasible", json_string(s->infeasible));
+    }
+    return 0;
+}
+
+int run_autotune(scn_scenario *s)
+{
+    run_robot_figures f;
+    run_robot_figures_of(s, &f);
+    double tc = s->timing.control_period, alpha = s->gait.alpha, tau_max = s->gains.tau_max;
+    json_t *d = json_object();
+    s->derived = d;
+    json_t *in = json_object();
+    json_object_set_new(in, "effective_joint_inertia", json_real(f.J));
+    json_object_set_new(in, "kd_stability_limit", json_real(f.kd_max));
+    json_object_set_new(in, "links_per_half_wave", json_real(f.n_h));
+    json_object_set_new(in, "ground_torque_demand", json_real(f.tau_g));
+    json_object_set_new(in, "body_length", json_real(f.body_length));
+    json_object_set_new(d, "figures", in);
+    json_t *g = json_object();
+    json_object_set_new(d, "settings", g);
+
+    /* The ground's demand against the drive: the torque limit must leave room. */
+    if (f.tau_g > GROUND_SHARE_MAX * tau_max)
+        return fail(s, "the ground's demand n_h^2 mu_n m g l = %.3g N m exceeds %.0f %% of the "
+                    "torque limit tau_max %.3g N m: the joints cannot bend the body against "
+                    "the friction (stronger drives, lighter or shorter links, or less mu_n)",
+                    f.tau_g, 100.0 * GROUND_SHARE_MAX, tau_max);
+
+    int dk = isnan(s->gains.kd);
+    if (dk) s->gains.kd = KD_MARGIN * f.kd_max;
+    put_rule(g, "kd", s->gains.kd, dk, "%.2f x the sampled PD loop's stability limit 2 J / Tc "
+             "= %.4g N m s/rad (J = N I / (4 (N - 1)) = %.4g kg m^2, Tc = %.4g s)",
+             KD_MARGIN, f.kd_max, f.J, tc);
+    int dp = isnan(s->gains.kp);
+    if (dp) {
+        double kp_tau = KP_TAU_FRACTION * tau_max / alpha;
+        double kp_jury = KD_MARGIN * 2.0 * s->gains.kd / tc; /* kd > kp Tc / 2, margin */
+        s->gains.kp = fmin(f.kp_need, fmin(kp_tau, kp_jury));
+        put_rule(g, "kp", s->gains.kp, 1, "the ground's demand tau_g = n_h^2 mu_n m g l = %.4g "
+                 "N m with a tracking error of %.2f alpha: tau_g / (%.2f alpha) = %.4g; capped "
+                 "by %.1f tau_max / alpha = %.4g and by the sampled loop (kd > kp Tc / 2, "
+                 "margin 2) %.4g", f.tau_g, EPS_TRACK, EPS_TRACK, f.kp_need, KP_TAU_FRACTION,
+                 kp_tau, kp_jury);
+    } else {
+        put_rule(g, "kp", s->gains.kp, 0, "-");
+    }
+
+    /* Speed model: the gait's speed at fixed omega, calibrated. */
+    double omega_max = s->gait.omega_max;
+    double omega_top = omega_max / OMEGA_HEADROOM;
+    cal_point pts[8];
+    int np = 0;
+    char err[SCN_ERR_LEN - 32];
+    for (int attempt = 0; attempt < 5; attempt++) {
+        cal_point hi, mid;
+        if (cal_run(s, omega_top, 0, &hi, err, sizeof err) ||
+            cal_run(s, 0.5 * omega_top, 0, &mid, err, sizeof err))
+            return snprintf(s->infeasible, sizeof s->infeasible, "calibration: %s", err), -1;
+        if (hi.sat <= SAT_MAX && hi.v >= mid.v) {
+            pts[0] = mid;
+            pts[1] = hi;
+            np = 2;
+            break;
+        }
+        omega_top *= 0.5; /* the wave saturates or collapses: a slower top gait */
+    }
+    if (np == 0)
+        return fail(s, "the joints saturate or the wave collapses at every gait frequency "
+                    "tried (down to %.3g rad/s): the torque limit %.3g N m is too low for "
+                    "this robot", omega_top, tau_max);
+    double v_top = pts[1].v;
+    double wave_speed = omega_top / fabs(s->gait.beta) * s->robot.link_length;
+    double slip = v_top / wave_speed;
+    json_t *cal = json_object();
+    json_object_set_new(d, "calibration", cal);
+    json_object_set_new(cal, "omega_top", json_real(omega_top));
+    json_object_set_new(cal, "top_speed", json_real(v_top));
+    json_object_set_new(cal, "top_speed_rule",
+                        json_string("the gait's speed at omega_top = omega_max / 1.25 (or "
+                                    "lower while the joints saturate or the wave collapses), "
+                                    "measured in a short run of the loop"));
+    json_object_set_new(cal, "propulsion_ratio", json_real(slip));
+    if (!(slip >= SLIP_MIN))
+        return fail(s, "mu_n / mu_t = %.3g is too small to propel: the robot advances at %.1f "
+                    "%% of its body wave's speed (at least %.0f %% needed; top speed %.3g m/s)",
+                    s->friction.mu_n / fmax(s->friction.mu_t, 1e-12), 100.0 * slip,
+                    100.0 * SLIP_MIN, v_top);
+
+    /* The command the feed-forward aims at: the largest speed of the schedule. */
+    double v_ref = 0.0;
+    for (int i = 0; i < s->n_cmds; i++) v_ref = fmax(v_ref, s->cmds[i].speed);
+    json_object_set_new(cal, "reference_speed", json_real(v_ref));
+    if (v_ref > v_top)
+        return fail(s, "the command %.4g m/s is above the robot's feasible top speed %.4g m/s "
+                    "(the gait's speed at %.3g rad/s)", v_ref, v_top, omega_top);
+    if (v_ref < 0.1 * v_top) v_ref = 0.1 * v_top;
+
+    int d0 = isnan(s->gait.omega0);
+    if (d0) {
+        double w1 = model_inverse(pts, np, v_ref);
+        cal_point p1;
+        if (cal_run(s, w1, 0, &p1, err, sizeof err))
+            return snprintf(s->infeasible, sizeof s->infeasible, "calibration: %s", err), -1;
+        pts[np++] = p1;
+        sort_points(pts, np);
+        s->gait.omega0 = model_inverse(pts, np, v_ref);
+    }
+    double slope = model_slope(pts, np, s->gait.omega0);
+    json_t *arr = json_array();
+    for (int i = 0; i < np; i++) {
+        json_t *e = json_object();
+        json_object_set_new(e, "omega", json_real(pts[i].omega));
+        json_object_set_new(e, "speed", json_real(pts[i].v));
+        json_object_set_new(e, "saturated_fraction", json_real(pts[i].sat));
+        json_array_append_new(arr, e);
+    }
+    json_object_set_new(cal, "speed_points", arr);
+    put_rule(g, "omega0", s->gait.omega0, d0, "the speed model v(omega) (piecewise linear "
+             "through the calibration points) inverted at the reference speed %.4g m/s", v_ref);
+    double T0 = 2.0 * AT_PI / s->gait.omega0;
+
+    int dw = isnan(s->gains.k_omega);
+    if (dw) s->gains.k_omega = LOOP_GAIN / (s->gait.omega0 * slope);
+    put_rule(g, "k_omega", s->gains.k_omega, dw, "loop gain G = k_omega omega0 dv/domega = "
+             "%.2f with dv/domega = %.4g m/rad at omega0", LOOP_GAIN, slope);
+    int di = isnan(s->gains.ki_omega);
+    if (di) s->gains.ki_omega = 2.0 * s->gains.k_omega / T0;
+    put_rule(g, "ki_omega", s->gains.ki_omega, di, "2 k_omega / T0: integral time half a gait "
+             "period T0 = 2 pi / omega0 = %.4g s (the speed ripples at the gait frequency)", T0);
+    int df = isnan(s->estimation.heading_filter_tc);
+    if (df) s->estimation.heading_filter_tc = 0.25 * T0;
+    put_rule(g, "heading_filter_tc", s->estimation.heading_filter_tc, df,
+             "T0 / 4: the heading's gait ripple attenuated, the turn's lag a quarter period (T0 / 2 overshoots a 90 deg turn by 20 deg)");
+    int dr = isnan(s->gait.start_ramp);
+    if (dr) s->gait.start_ramp = 0.0;
+    put_rule(g, "start_ramp", s->gait.start_ramp, dr,
+             "none: kp alpha <= 0.9 tau_max, the first step does not saturate (a ramp winds the speed integral up)");
+    int ds = isnan(s->supervision.speed_cmd_max);
+    if (ds) s->supervision.speed_cmd_max = v_top;
+    put_rule(g, "speed_cmd_max", s->supervision.speed_cmd_max, ds, "the feasible top speed");
+
+    int dg = isnan(s->gains.k_gamma);
+    if (dg) {
+        cal_point pt;
+        if (cal_run(s, s->gait.omega0, 1, &pt, err, sizeof err))
+            return snprintf(s->infeasible, sizeof s->infeasible, "calibration: %s", err), -1;
+        json_object_set_new(cal, "turn_curvature_per_rad", json_real(pt.kappa));
+        if (!(pt.kappa > 0.0))
+            return fail(s, "a bias of %.2g rad does not turn the robot (curvature %.3g /m "
+                        "per rad): it cannot steer", GAMMA_CAL, pt.kappa);
+        s->gains.k_gamma = TURN_TC_PER_L / (pt.kappa * f.body_length);
+        put_rule(g, "k_gamma", s->gains.k_gamma, 1, "a turn of one body length: heading "
+                 "distance constant 1 / (kappa k_gamma) = L / %.0f with kappa = %.4g /m per "
+                 "rad of bias (calibrated) and L = %.4g m", TURN_TC_PER_L, pt.kappa,
+                 f.body_length);
+    } else {
+        put_rule(g, "k_gamma", s->gains.k_gamma, 0, "-");
+    }
+    json_object_set_new(d, "feasible", json_true());
+    return 0;
+}
