@@ -24,6 +24,11 @@ $(BUILD)/bench/snake-run-printf: LDLIBS += $(APP_LDLIBS)
 
 # The paper's heading and velocity results (section V.A-B), and snake-run at the command line.
 SCRIPT_TESTS += tests/test_scenario_cli.sh tests/paper/paper_results.py
+# The auto preset on a few robots (< 60 s); make validate: the whole grid (docs/tuning.md).
+SCRIPT_TESTS += tests/paper/validate_subset.sh
+.PHONY: validate
+validate: $(BIN)/snake-run
+	tools/app/validate.py --jobs 2 --out out/validate.json
 
 # make sweep: the moderate-clutter field of docs/nav.md (not part of make test)
 SWEEP_SCENARIO ?= scenarios/nav_clutter.json

@@ -83,7 +83,10 @@ static int cal_run(const scn_scenario *base, double omega, int turn, cal_point *
     run_loop L;
     if (run_loop_init(&L, &c, NULL, NULL, NULL, err, errlen)) return -1;
     int rc;
-    while ((rc = run_loop_period(&L, err, errlen)) == 0) {}
+    long sat_first = 0; /* saturated periods in the first gait period (the start) */
+    double T_first = 2.0 * AT_PI / omega;
+    while ((rc = run_loop_period(&L, err, errlen)) == 0)
+        if ((double)L.period * L.tc <= T_first) sat_first = L.tau_saturated;
     if (rc < 0) {
         run_loop_free(&L);
         return -1;
@@ -95,7 +98,7 @@ static int cal_run(const scn_scenario *base, double omega, int turn, cal_point *
     for (long i = n - 2 * w; i < n; i++) vs += r->speed[i];
     p->omega = omega;
     p->v = vs / (double)(2 * w);
-    p->sat = (double)L.tau_saturated / (double)(n > 0 ? n : 1);
+    p->sat = (double)(L.tau_saturated - sat_first) / (double)(n - w > 0 ? n - w : 1);
     p->kappa = NAN;
     if (turn) {
         /* heading means over periods 2 and 4, path length between their centres */
@@ -200,16 +203,18 @@ int run_autotune(scn_scenario *s)
                     "the friction (stronger drives, lighter or shorter links, or less mu_n)",
                     f.tau_g, 100.0 * GROUND_SHARE_MAX, tau_max);
 
-    int dk = isnan(s->gains.kd);
-    if (dk) s->gains.kd = KD_MARGIN * f.kd_max;
-    put_rule(g, "kd", s->gains.kd, dk, "%.2f x the sampled PD loop's stability limit 2 J / Tc "
-             "= %.4g N m s/rad (J = N I / (4 (N - 1)) = %.4g kg m^2, Tc = %.4g s)",
-             KD_MARGIN, f.kd_max, f.J, tc);
     int dp = isnan(s->gains.kp);
+    double kp_tau = KP_TAU_FRACTION * tau_max / alpha;
+    if (dp) s->gains.kp = fmin(f.kp_need, kp_tau);
+    int dk = isnan(s->gains.kd);
+    double kd_damp = 2.0 * sqrt(s->gains.kp * f.J); /* critical damping of kp on J */
+    if (dk) s->gains.kd = fmin(KD_MARGIN * f.kd_max, kd_damp);
+    put_rule(g, "kd", s->gains.kd, dk, "the smaller of %.2f x the sampled PD loop's stability "
+             "limit 2 J / Tc = %.4g N m s/rad (J = N I / (4 (N - 1)) = %.4g kg m^2, Tc = %.4g s) "
+             "and critical damping 2 sqrt(kp J) = %.4g", KD_MARGIN, f.kd_max, f.J, tc, kd_damp);
     if (dp) {
-        double kp_tau = KP_TAU_FRACTION * tau_max / alpha;
-        double kp_jury = KD_MARGIN * 2.0 * s->gains.kd / tc; /* kd > kp Tc / 2, margin */
-        s->gains.kp = fmin(f.kp_need, fmin(kp_tau, kp_jury));
+        double kp_jury = KD_MARGIN * 2.0 * s->gains.kd / tc; /* kd > kp Tc / 2, margin 2 */
+        s->gains.kp = fmin(s->gains.kp, kp_jury);
         put_rule(g, "kp", s->gains.kp, 1, "the ground's demand tau_g = n_h^2 mu_n m g l = %.4g "
                  "N m with a tracking error of %.2f alpha: tau_g / (%.2f alpha) = %.4g; capped "
                  "by %.1f tau_max / alpha = %.4g and by the sampled loop (kd > kp Tc / 2, "
@@ -225,12 +230,16 @@ int run_autotune(scn_scenario *s)
     cal_point pts[8];
     int np = 0;
     char err[SCN_ERR_LEN - 32];
+    double last_sat = NAN, last_v_hi = NAN, last_v_mid = NAN;
     for (int attempt = 0; attempt < 5; attempt++) {
         cal_point hi, mid;
         if (cal_run(s, omega_top, 0, &hi, err, sizeof err) ||
             cal_run(s, 0.5 * omega_top, 0, &mid, err, sizeof err))
             return snprintf(s->infeasible, sizeof s->infeasible, "calibration: %s", err), -1;
-        if (hi.sat <= SAT_MAX && hi.v >= mid.v) {
+        last_sat = hi.sat;
+        last_v_hi = hi.v;
+        last_v_mid = mid.v;
+        if (hi.sat <= SAT_MAX && hi.v >= mid.v && hi.v > 0.0) {
             pts[0] = mid;
             pts[1] = hi;
             np = 2;
@@ -238,10 +247,18 @@ int run_autotune(scn_scenario *s)
         }
         omega_top *= 0.5; /* the wave saturates or collapses: a slower top gait */
     }
+    if (np == 0 && last_sat <= SAT_MAX)
+        return fail(s, "mu_n / mu_t = %.3g is too small to propel a %d-link body at the gait's "
+                    "amplitude %.3g deg: the joints track without saturating, but the gait gives "
+                    "%.3g m/s at %.3g rad/s and %.3g m/s at half that", s->friction.mu_n /
+                    fmax(s->friction.mu_t, 1e-12), s->robot.links, s->gait.alpha * 180.0 / AT_PI,
+                    last_v_hi, 2.0 * omega_top, last_v_mid);
     if (np == 0)
         return fail(s, "the joints saturate or the wave collapses at every gait frequency "
-                    "tried (down to %.3g rad/s): the torque limit %.3g N m is too low for "
-                    "this robot", omega_top, tau_max);
+                    "tried (at the lowest, %.3g rad/s: %.1f %% of periods saturated, speed "
+                    "%.3g m/s against %.3g at half the frequency): the torque limit %.3g N m "
+                    "is too low for this robot", 2.0 * omega_top, 100.0 * last_sat, last_v_hi,
+                    last_v_mid, tau_max);
     double v_top = pts[1].v;
     double wave_speed = omega_top / fabs(s->gait.beta) * s->robot.link_length;
     double slip = v_top / wave_speed;

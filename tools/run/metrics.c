@@ -77,13 +77,15 @@ json_t *run_metrics(const run_loop *L)
 
     /* ---- heading ---- */
     double sum = 0.0, sum2 = 0.0, maxabs = 0.0, hmin = INFINITY, hmax = -INFINITY;
+    double mean_maxabs = 0.0; /* gait-period mean heading's largest error after settling */
     long cnt = 0, first_reach = -1, settle = -1;
     for (long i = 0; i < n; i++) {
         double e = r->heading[i] - r->heading_cmd[i];
         if (r->heading[i] < hmin) hmin = r->heading[i];
         if (r->heading[i] > hmax) hmax = r->heading[i];
         if (r->t[i] >= t_seg) {
-            double ea = hav[i] - r->heading_cmd[i]; /* gait-period mean */
+            /* gait-period mean, the short way round (a 180 deg turn may go either way) */
+            double ea = run_wrap_pi(hav[i] - r->heading_cmd[i]);
             if (first_reach < 0 && fabs(ea) <= tol) first_reach = i;
             if (fabs(ea) > tol) settle = -1;
             else if (settle < 0) settle = i;
@@ -92,6 +94,8 @@ json_t *run_metrics(const run_loop *L)
             sum += e;
             sum2 += e * e;
             if (fabs(e) > maxabs) maxabs = fabs(e);
+            double ea = fabs(run_wrap_pi(hav[i] - r->heading_cmd[i]));
+            if (ea > mean_maxabs) mean_maxabs = ea;
             cnt++;
         }
     }
@@ -107,6 +111,7 @@ json_t *run_metrics(const run_loop *L)
     put(h, "err_mean_deg", cnt ? sum / cnt * RAD2DEG : NAN);
     put(h, "err_rms_deg", cnt ? sqrt(sum2 / cnt) * RAD2DEG : NAN);
     put(h, "err_max_abs_deg", cnt ? maxabs * RAD2DEG : NAN);
+    put(h, "mean_err_max_abs_deg", cnt ? mean_maxabs * RAD2DEG : NAN);
     put(h, "min_deg", hmin * RAD2DEG);
     put(h, "max_deg", hmax * RAD2DEG);
     put(h, "tol_deg", tol * RAD2DEG);
