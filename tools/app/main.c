@@ -255,9 +255,23 @@ int main(int argc, char **argv)
             snprintf(steady, sizeof steady, "; after %.3g s: heading error max %.2f deg, speed "
                      "%.4f m/s (%+.2f %%)", s.analysis.settle_time, json_number_value(em),
                      json_number_value(vm), json_is_number(ve) ? json_number_value(ve) : 0.0);
-        printf("snake-run: %s: %.3g s simulated in %.3g s (%.0fx real time)%s; wrote %s/log.csv, "
+        char follow[768] = "";
+        json_t *fo = json_object_get(json_object_get(root, "metrics"), "following");
+        if (fo && !json_is_true(json_object_get(fo, "ok"))) {
+            json_t *lc = json_object_get(fo, "likely_cause");
+            char what[128] = "";
+            if (!json_is_true(json_object_get(fo, "speed_in_band")))
+                strcat(what, ", speed never within its band");
+            if (!json_is_true(json_object_get(fo, "heading_in_band")))
+                strcat(what, ", heading never within its band");
+            if (json_number_value(json_object_get(fo, "saturated_pct")) > 1.0)
+                strcat(what, ", torques saturated");
+            snprintf(follow, sizeof follow, "; CANNOT FOLLOW: %s (likely: %s)",
+                     what[0] ? what + 2 : "?", json_is_string(lc) ? json_string_value(lc) : "?");
+        }
+        printf("snake-run: %s: %.3g s simulated in %.3g s (%.0fx real time)%s%s; wrote %s/log.csv, "
                "%s/summary.json%s\n",
-               path, sim, wall, wall > 0 ? sim / wall : 0.0, steady, out_dir, out_dir,
+               path, sim, wall, wall > 0 ? sim / wall : 0.0, steady, follow, out_dir, out_dir,
                interrupted ? " (interrupted)" : "");
         print_mission(json_object_get(root, "nav"));
     }

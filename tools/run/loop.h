@@ -115,6 +115,12 @@ void run_sense(const run_loop *L, run_sensors *sens);
 /* The scenario's metrics for the run so far (docs/paper-results.md), a new object. */
 json_t *run_metrics(const run_loop *L);
 
+/* metrics.following: flags for a run that never reaches its speed band, its heading
+ * band, or whose torques saturate (sat: fraction of periods), with the likely cause
+ * from the design rule's bounds (docs/tuning.md).  A new object. */
+json_t *run_follow_check(const run_loop *L, int speed_in_band, int heading_in_band,
+                         double sat);
+
 /* Wrap an angle to (-pi, pi]. */
 double run_wrap_pi(double a);
 

@@ -9,12 +9,18 @@
  * paper is loose").  Errors and bands (+-4 deg) are on the raw signals.
  */
 #include "loop.h"
+#include "autotune.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #define RAD2DEG (180.0 / 3.14159265358979323846)
+/* "Cannot follow" (summary.json metrics.following): the gait-period mean speed never
+ * within SPEED_BAND of the command, the heading never within analysis.heading_tol, or
+ * torques saturated in more than SAT_BAND of the periods. */
+#define SPEED_BAND 0.10
+#define SAT_BAND 0.01
 
 static void put(json_t *o, const char *key, double x)
 {
@@ -180,6 +186,15 @@ json_t *run_metrics(const run_loop *L)
     put(mo, "com_final_y", r->com_y[n - 1]);
     json_object_set_new(m, "motion", mo);
 
+    /* ---- following: does the robot reach its command at all? ---- */
+    {
+        int v_in = vc <= 0.0, h_in = first_reach >= 0;
+        for (long i = 0; i < n && !v_in; i++)
+            if (r->t[i] >= t_seg && fabs(vav[i] - vc) <= SPEED_BAND * vc) v_in = 1;
+        double sat = (double)L->tau_saturated / (double)(L->period > 0 ? L->period : 1);
+        json_object_set_new(m, "following", run_follow_check(L, v_in, h_in, sat));
+    }
+
     /* ---- controller ---- */
     json_t *c = json_object();
     json_object_set_new(c, "final_mode", json_integer((int)L->out.mode));
@@ -193,4 +208,51 @@ json_t *run_metrics(const run_loop *L)
     free(hav);
     free(vav);
     return m;
+}
+
+json_t *run_follow_check(const run_loop *L, int speed_in_band, int heading_in_band,
+                         double sat)
+{
+    const scn_scenario *s = L->scn;
+    run_robot_figures f;
+    run_robot_figures_of(s, &f);
+    json_t *o = json_object();
+    int sat_bad = sat > SAT_BAND;
+    json_object_set_new(o, "speed_in_band", json_boolean(speed_in_band));
+    json_object_set_new(o, "heading_in_band", json_boolean(heading_in_band));
+    put(o, "speed_band_pct", 100.0 * SPEED_BAND);
+    put(o, "saturated_pct", 100.0 * sat);
+    json_object_set_new(o, "ok", json_boolean(speed_in_band && heading_in_band && !sat_bad));
+    char cause[512] = "";
+    double kp = s->gains.kp, kd = s->gains.kd, tau_max = s->gains.tau_max;
+    if (sat_bad || !speed_in_band || !heading_in_band) {
+        if (kd > f.kd_max)
+            snprintf(cause, sizeof cause, "kd %.3g is above the sampled PD loop's stability limit "
+                     "2 J / Tc = %.3g: the torques chatter between +-tau_max (lower kd, a "
+                     "shorter control period, or preset auto)", kd, f.kd_max);
+        else if (f.tau_g > 0.5 * tau_max)
+            snprintf(cause, sizeof cause, "the ground's demand %.3g N m is above half the torque "
+                     "limit %.3g N m: the joints cannot bend the body", f.tau_g, tau_max);
+        else if (kp < 0.5 * f.kp_need)
+            snprintf(cause, sizeof cause, "kp %.3g is below half what the ground demands "
+                     "(tau_g / (0.25 alpha) = %.3g): the body wave collapses", kp, f.kp_need);
+        else if (sat_bad)
+            snprintf(cause, sizeof cause, "torques at tau_max %.3g N m in %.1f %% of periods: "
+                     "kp alpha = %.3g N m plus the bias and the D share leave no room",
+                     tau_max, 100.0 * sat, kp * s->gait.alpha);
+        else if (!speed_in_band && s->gains.speed_law == SCN_LAW_P)
+            snprintf(cause, sizeof cause, "the P speed law is exact only where the gait's speed "
+                     "at omega0 %.3g rad/s is the command: use the PI law or preset auto",
+                     s->gait.omega0);
+        else if (!speed_in_band)
+            snprintf(cause, sizeof cause, "the command may be above what the gait gives up to "
+                     "omega_max %.3g rad/s (preset auto states the feasible top speed)",
+                     s->gait.omega_max);
+        else
+            snprintf(cause, sizeof cause, "the heading law does not bring the heading in: "
+                     "k_gamma %.3g, heading filter %.3g s (preset auto derives both)",
+                     s->gains.k_gamma, s->estimation.heading_filter_tc);
+        json_object_set_new(o, "likely_cause", json_string(cause));
+    }
+    return o;
 }
