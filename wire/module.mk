@@ -11,11 +11,15 @@ WIRE_CFLAGS := -std=c99 -ffreestanding -Wdouble-promotion -Wfloat-conversion
 
 $(call objs,$(WIRE_SRCS)): CPPFLAGS += $(WIRE_CPPFLAGS)
 $(call objs,$(WIRE_SRCS)): CFLAGS += $(WIRE_CFLAGS)
-$(WIRE_LIB): $(call objs,$(WIRE_SRCS))
+# The bus-load report (host-side, double precision): in the host library only, not in
+# the MCU build (firmware_ctrl/arm takes wire/src/*.c).
+WIRE_HOST_SRCS := wire/busload/sw_busload.c
+$(call objs,$(WIRE_HOST_SRCS)): CPPFLAGS += $(WIRE_CPPFLAGS)
+$(WIRE_LIB): $(call objs,$(WIRE_SRCS) $(WIRE_HOST_SRCS))
 	$(archive)
-$(eval $(call installed_lib,snakewire,$(WIRE_SRCS),WIRE_CPPFLAGS,WIRE_CFLAGS,,))
+$(eval $(call installed_lib,snakewire,$(WIRE_SRCS) $(WIRE_HOST_SRCS),WIRE_CPPFLAGS,WIRE_CFLAGS,,))
 LIBS += $(WIRE_LIB)
-INSTALL_HEADERS += wire/include/snakewire/sw_wire.h
+INSTALL_HEADERS += wire/include/snakewire/sw_wire.h wire/include/snakewire/sw_busload.h
 PC_snakewire_DESC := Snake robot CAN wire protocol (frame codec, CRC-8, alive counters)
 PC_snakewire_LIBS :=
 

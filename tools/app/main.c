@@ -14,6 +14,7 @@
 
 #include "dirs.h"
 #include "atomic_file.h"
+#include "budget.h"
 #include "loop.h"
 #include "seams.h"
 #include "sweep.h" /* --sweep: cluttered-field sweeps (tools/app/sweep.c, docs/nav.md) */
@@ -208,6 +209,18 @@ int main(int argc, char **argv)
         return 2;
     }
 
+    /* The in-memory bus carries every frame a real bus would: say so when a real
+     * 1 Mbit/s classic CAN bus could not (the run goes on; docs/wire.md, "Bus load"). */
+    json_t *bus_budget = NULL;
+    if (L->link.name && strcmp(L->link.name, "inmem-can") == 0) {
+        char bmsg[512];
+        if (app_bus_budget(&s, 0, bmsg, sizeof bmsg) == 1) {
+            fprintf(stderr, "snake-run: warning: %s: the in-memory bus carries more than a real "
+                    "bus could: %s\n", path, bmsg);
+            bus_budget = app_bus_budget_json(&s, 0);
+        }
+    }
+
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
@@ -240,6 +253,7 @@ int main(int argc, char **argv)
     json_object_set_new(root, "settings", scn_settings_json(&s));
     json_object_set_new(root, "metrics", run_metrics(L));
     if (L->link.summary) json_object_set_new(root, "bus", L->link.summary(L->link.self));
+    if (bus_budget) json_object_set_new(root, "bus_budget", bus_budget);
     if (L->cmd.summary && L->cmd.summary_key)
         json_object_set_new(root, L->cmd.summary_key, L->cmd.summary(L->cmd.self));
     int werr = json_dumpf(root, sum.f, JSON_INDENT(2) | JSON_REAL_PRECISION(15)) != 0;

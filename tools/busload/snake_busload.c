@@ -1,18 +1,18 @@
 /* snake-busload: frames per second and worst-case CAN bus load of the protocol
  * (docs/wire.md) for a control rate, a link count and a bit rate.
  *
- * Worst-case length of a classic CAN frame with an 11-bit identifier and n data
- * bytes, with bit stuffing (Davis et al., "Controller Area Network (CAN)
- * schedulability analysis", 2007): 8n + 47 + floor((34 + 8n - 1) / 4) bits. */
+ * The computation is sw_busload() (wire/, snakewire/sw_busload.h), the same one the
+ * programs that put a configuration on a bus check. */
 #include <errno.h>
 #include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "snakewire/sw_busload.h"
 #include "snakewire/sw_wire.h"
 
-#define LOAD_LIMIT 0.70 /* design limit: worst-case load <= 70 % (docs/design.md) */
+#define LOAD_LIMIT SW_BUSLOAD_LIMIT
 
 static void usage(FILE *out)
 {
@@ -33,11 +33,6 @@ static void usage(FILE *out)
             "  snake-busload --rate 1000 --links 12 --bitrate 500000\n");
 }
 
-static int worst_bits(int n)
-{
-    return 8 * n + 47 + (34 + 8 * n - 1) / 4;
-}
-
 static double num(const char *opt, const char *s, double lo, double hi)
 {
     char *end;
@@ -50,14 +45,6 @@ static double num(const char *opt, const char *s, double lo, double hi)
     }
     return v;
 }
-
-typedef struct {
-    char name[24];
-    unsigned id;
-    int count; /* identifiers of this type (joints, torque groups) */
-    int dlc;
-    double hz; /* per identifier */
-} row;
 
 int main(int argc, char **argv)
 {
@@ -88,44 +75,22 @@ int main(int argc, char **argv)
         return 2;
     }
     int nj = links - 1;
-    int groups = sw_torque_groups((uint8_t)nj);
-    /* The rejects frame goes every round(rate / 10) periods (sc_port rejects_every). */
-    int rej_every = (int)(rate / 10.0 + 0.5);
-    if (rej_every < 1)
-        rej_every = 1;
-    row rows[16];
-    int nr = 0;
-    rows[nr++] = (row){ "SYNC", SW_ID_SYNC, 1, SW_DLC_SYNC, rate };
-    rows[nr++] = (row){ "JOINT_STATE", SW_ID_JOINT_BASE, nj, SW_DLC_JOINT, rate };
-    rows[nr++] = (row){ "IMU", SW_ID_IMU, 1, SW_DLC_IMU, rate };
-    rows[nr++] = (row){ "BODY_VEL", SW_ID_BODY_VEL, 1, SW_DLC_BODY_VEL, rate };
-    /* Full torque frames (3 joints, DLC 8), then the short last one if any. */
-    int full = nj / SW_TORQUE_PER_FRAME, rem = nj % SW_TORQUE_PER_FRAME;
-    if (full > 0)
-        rows[nr++] = (row){ "TORQUE_CMD", SW_ID_TORQUE_BASE, full, 8, rate };
-    if (rem > 0)
-        rows[nr++] = (row){ "TORQUE_CMD_LAST", SW_ID_TORQUE_BASE + (unsigned)full, 1, 2 + 2 * rem, rate };
-    (void)groups;
-    rows[nr++] = (row){ "CTRL_STATUS", SW_ID_STATUS, 1, SW_DLC_STATUS, rate };
-    rows[nr++] = (row){ "CTRL_REJECTS", SW_ID_REJECTS, 1, SW_DLC_REJECTS, rate / rej_every };
-    if (nav_hz > 0)
-        rows[nr++] = (row){ "NAV_CMD", SW_ID_NAV_CMD, 1, SW_DLC_NAV_CMD, nav_hz };
-    if (telemetry)
-        rows[nr++] = (row){ "CTRL_TELEM", SW_ID_TELEM, SW_TEL_COUNT(nj), SW_DLC_TELEM, rate };
-
-    double total_fps = 0, total_bps = 0;
-    for (int i = 0; i < nr; i++) {
-        total_fps += rows[i].hz * rows[i].count;
-        total_bps += rows[i].hz * rows[i].count * worst_bits(rows[i].dlc);
+    sw_busload_cfg cfg = { rate, links, bitrate, nav_hz, telemetry };
+    sw_busload_report rep;
+    if (sw_busload(&cfg, &rep)) {
+        fprintf(stderr, "snake-busload: configuration out of range\n");
+        return 2;
     }
-    double load = total_bps / bitrate;
+    const sw_busload_row *rows = rep.rows;
+    int nr = rep.n_rows;
+    double total_fps = rep.frames_per_s, total_bps = rep.bits_per_s, load = rep.load;
     if (json) {
         printf("{\"rate\": %g, \"links\": %d, \"bitrate\": %g, \"frames\": [", rate, links, bitrate);
         for (int i = 0; i < nr; i++)
             printf("%s{\"name\": \"%s\", \"id\": %u, \"ids\": %d, \"dlc\": %d, \"frames_per_s\": %.6g, "
                    "\"worst_bits\": %d}",
-                   i ? ", " : "", rows[i].name, rows[i].id, rows[i].count, rows[i].dlc,
-                   rows[i].hz * rows[i].count, worst_bits(rows[i].dlc));
+                   i ? ", " : "", rows[i].name, rows[i].id, rows[i].ids, rows[i].dlc,
+                   rows[i].hz * rows[i].ids, rows[i].worst_bits);
         printf("], \"frames_per_s\": %.6g, \"worst_bits_per_s\": %.6g, \"load\": %.6f, "
                "\"limit\": %.2f}\n", total_fps, total_bps, load, LOAD_LIMIT);
     } else {
@@ -134,11 +99,11 @@ int main(int argc, char **argv)
         printf("%-16s %6s %4s %4s %10s %10s %11s %7s\n", "frame", "id", "ids", "dlc", "frames/s",
                "worst bits", "bits/s", "load %");
         for (int i = 0; i < nr; i++) {
-            double fps = rows[i].hz * rows[i].count;
-            double bps = fps * worst_bits(rows[i].dlc);
+            double fps = rows[i].hz * rows[i].ids;
+            double bps = fps * rows[i].worst_bits;
             printf("%-16s 0x%03X%s %4d %4d %10.1f %10d %11.0f %7.2f\n", rows[i].name, rows[i].id,
-                   rows[i].count > 1 ? "+" : " ", rows[i].count, rows[i].dlc, fps,
-                   worst_bits(rows[i].dlc), bps, 100 * bps / bitrate);
+                   rows[i].ids > 1 ? "+" : " ", rows[i].ids, rows[i].dlc, fps,
+                   rows[i].worst_bits, bps, 100 * bps / bitrate);
         }
         printf("%-16s %6s %4s %4s %10.1f %10s %11.0f %7.2f\n", "total", "", "", "", total_fps, "",
                total_bps, 100 * load);

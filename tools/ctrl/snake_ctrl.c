@@ -30,6 +30,7 @@
 #include "lcmtypes/snake_torque_cmd_t.h"
 #include "bus_link.h"
 #include "loop.h"
+#include "budget.h"
 #include "snakebus/sb_bus.h"
 #include "snakectl/sc_host.h"
 #include "snakebus/sb_rt.h"
@@ -63,6 +64,8 @@ static void usage(FILE *f)
           "      --faults SPEC  inject faults into the frames the controller sends: drop=P,\n"
           "                     burst=P:S, dup=P, delay=P:S, reorder=P, corrupt=P, replay=P:N,\n"
           "                     stall=T:S, kill=T, seed=N (docs/faults.md)\n"
+          "      --allow-overload  run a configuration above 70 % worst-case load of 1 Mbit/s\n"
+          "                     CAN (snake-busload; refused with the figures otherwise)\n"
           "  -s, --summary FILE write the run's figures as JSON (latency, misses, rejections)\n"
           "  -q, --quiet        no summary line on stdout\n"
           "  -h, --help         this text\n"
@@ -366,10 +369,11 @@ int main(int argc, char **argv)
         { "quiet", no_argument, NULL, 'q' },        { "help", no_argument, NULL, 'h' },
         { "nav-lcm", no_argument, NULL, 'L' },     { "typed", no_argument, NULL, 'Y' },
         { "faults", required_argument, NULL, 'F' },
+        { "allow-overload", no_argument, NULL, 'O' },
         { NULL, 0, NULL, 0 },
     };
     const char *spec = NULL, *summary_path = NULL, *faults = NULL;
-    int mode = 0, telem = -1, quiet = 0, nav_lcm = 0, typed = 0, c;
+    int mode = 0, telem = -1, quiet = 0, nav_lcm = 0, typed = 0, allow_overload = 0, c;
     double duration = NAN, timeout = 10.0;
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":b:lrd:t:s:qh", opts, NULL)) != -1) {
@@ -386,6 +390,7 @@ int main(int argc, char **argv)
         case 'L': nav_lcm = 1; break;
         case 'Y': typed = 1; break;
         case 'F': faults = optarg; break;
+        case 'O': allow_overload = 1; break;
         case 'h': usage(stdout); return 0;
         case ':': return usage_error("%s needs a value", argv[optind - 1]);
         default: return usage_error("unknown option %s", argv[optind - 1]);
@@ -408,6 +413,19 @@ int main(int argc, char **argv)
     }
     if (!isnan(duration)) s.timing.duration = duration;
     run_fill_defaults(&s);
+    {
+        /* The bus budget of this configuration (docs/wire.md, "Bus load"); the telemetry
+         * counts in real time only (in lockstep the bus is not timed). */
+        bool tel = telem < 0 ? lockstep : telem == 1;
+        char bmsg[512];
+        int over = app_bus_budget(&s, tel && !lockstep, bmsg, sizeof bmsg);
+        if (over == 1 && !allow_overload) {
+            fprintf(stderr, "snake-ctrl: %s: %s (--allow-overload runs it anyway)\n", path, bmsg);
+            scn_free(&s);
+            return 2;
+        }
+        if (over == 1 && !quiet) fprintf(stderr, "snake-ctrl: warning: %s\n", bmsg);
+    }
     /* The controller exactly as snake-run builds it (the plant model it makes is unused). */
     run_loop *L = calloc(1, sizeof *L);
     if (!L || run_loop_init(L, &s, NULL, NULL, NULL, err, sizeof err)) {

@@ -22,6 +22,7 @@
 #include <jansson.h>
 
 #include "atomic_file.h"
+#include "budget.h"
 #include "bus_link.h"
 #include "dirs.h"
 #include "lcmtypes/snake_nav_cmd_t.h"
@@ -42,7 +43,7 @@ static const sim_opt bus_opts[] = {
     { "bus", 1 },      { "lockstep", 0 }, { "realtime", 0 }, { "out-dir", 1 },
     { "timeout", 1 },  { "no-commands", 0 }, { "quiet", 0 }, { "pose", 0 },
     { "typed", 0 },    { "torque-timeout", 1 }, { "faults", 1 }, { "repeat", 1 },
-    { NULL, 0 },
+    { "allow-overload", 0 }, { NULL, 0 },
 };
 
 typedef struct {
@@ -525,6 +526,17 @@ static int run_bus(const sim_options *o)
     }
     if (o->duration > 0) s.timing.duration = o->duration;
     run_fill_defaults(&s);
+    {
+        /* The bus budget of this configuration (docs/wire.md, "Bus load"). */
+        char bmsg[512];
+        int over = app_bus_budget(&s, 0, bmsg, sizeof bmsg);
+        if (over == 1 && !sim_mode_opt(o, "allow-overload")) {
+            fprintf(stderr, "snake-sim: %s: %s (--allow-overload runs it anyway)\n", o->arg, bmsg);
+            scn_free(&s);
+            return 2;
+        }
+        if (over == 1 && !quiet) fprintf(stderr, "snake-sim: warning: %s\n", bmsg);
+    }
 
     static bus_link b;
     memset(&b, 0, sizeof b);
@@ -689,7 +701,7 @@ const sim_mode sim_mode_bus = {
     bus_opts,
     "  snake-sim --bus can:IFACE|lcm[:URL] --lockstep|--realtime SCENARIO.json --out-dir DIR\n"
     "            [--timeout S] [--no-commands] [--pose] [--typed] [--torque-timeout S]\n"
-    "            [--faults SPEC] [--repeat S]\n"
+    "            [--faults SPEC] [--repeat S] [--allow-overload]\n"
     "            [--quiet] [--duration S]\n"
     "      the plant with its joint nodes and sensors on a bus, with snake-ctrl as the\n"
     "      controller (docs/processes.md); writes DIR/log.csv (as snake-run) and\n"
@@ -709,6 +721,8 @@ const sim_mode sim_mode_bus = {
     "      stop resumes);\n"
     "      a lost controller or navigation (--timeout) or a failed period: the same with\n"
     "      \"error\", exit 1 (docs/faults.md)\n"
+    "      a configuration above 70 % worst-case load of 1 Mbit/s CAN (snake-busload) is\n"
+    "      refused with the figures (exit 2) unless --allow-overload\n"
     "  examples:\n"
     "      snake-sim --bus lcm --lockstep scenarios/paper_heading_45.json --out-dir out/ls\n"
     "      snake-sim --bus can:vcan0 --realtime scenarios/paper_heading_45.json --out-dir out/rt \\\n"
