@@ -139,11 +139,12 @@ def evaluate(i, p, d):
     der = probe["settings"]["derived"]
     v_top = der["calibration"]["top_speed"]
     omega_top = der["calibration"]["omega_top"]
+    tau_v = der["calibration"].get("speed_time_constant") or 0.0
     L = p["links"] * p["link_length"]
     v = p["speed_frac"] * v_top
     t_gait = 2 * math.pi / max(omega_top * p["speed_frac"], 1e-3)
     t_turn = (3.0 if p["heading_deg"] >= 180 else 2.5) * L / v if p["heading_deg"] else 0.0
-    settle = t_turn + 3 * t_gait + 5.0
+    settle = t_turn + 3 * t_gait + 2 * tau_v + 5.0
     duration = settle + max(6 * t_gait, 5.0)
     s = scenario(p, round(v, 6), duration, settle)
     summ, err = run(s, d, f"p{i}")

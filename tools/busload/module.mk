@@ -11,3 +11,6 @@ CANFRAME := $(BIN)/snake-canframe
 $(CANFRAME): $(call objs,tools/busload/snake_canframe.c) $$(WIRE_LIBS)
 	$(link)
 PROGRAMS += $(CANFRAME)
+
+# The bus budget where a bus is configured (docs/wire.md, "Bus load").
+SCRIPT_TESTS += tests/bus/test_bus_budget.sh

@@ -16,13 +16,22 @@
 #define EPS_TRACK 0.25       /* wave tracking error under the ground's full demand, x alpha */
 #define KP_TAU_FRACTION 0.9  /* kp alpha at most this share of tau_max                 */
 #define GROUND_SHARE_MAX 0.5 /* the ground's demand at most half the torque limit      */
-#define OMEGA_HEADROOM 1.25  /* omega_max / omega_top: room for the speed law above     */
+#define OMEGA_HEADROOM 1.25  /* the first omega_top tried: omega_max / 1.25             */
+#define OMEGA_MAX_DEFAULT 18.84955592153876 /* 6 pi, the controller's default limit  */
+#define OMEGA_OVER 1.15      /* derived omega_max = 1.15 omega_top: the speed law's room,
+                                checked to give at least OVER_KEEP of the top speed     */
+#define OVER_KEEP 0.98
 #define LOOP_GAIN 1.0        /* G = k_omega omega0 dv/domega of the speed law (eq. 6)  */
 #define TURN_TC_PER_L 1.5    /* heading distance constant: 2/3 of a body length of travel */
 #define GAMMA_CAL 0.1        /* rad of bias in the turn calibration (linear range)     */
 #define SAT_MAX 0.01         /* calibration runs with saturated periods above this fail */
 #define SLIP_MIN 0.05        /* v / (wave speed along the body) below this: no propulsion */
-#define CAL_PERIODS 4.0      /* gait periods per calibration run                       */
+#define CAL_PERIODS 6.0      /* gait periods of a turn run (periods 2 and 6 compared), and
+                                the least of a straight run                            */
+#define CAL_STEADY 0.01      /* straight runs end when three gait-period mean speeds agree
+                                within 1 %; the speed is the mean of the last two      */
+#define CAL_MAX_PERIODS 40.0 /* ... or after max(40 gait periods, 60 s)                */
+#define CAL_MAX_TIME 60.0
 
 static double sq(double x) { return x * x; }
 
@@ -44,9 +53,11 @@ void run_robot_figures_of(const scn_scenario *s, run_robot_figures *f)
 
 typedef struct {
     double omega;       /* gait frequency held, rad/s                   */
-    double v;           /* mean forward speed over the last two periods */
+    double v;           /* mean forward speed over the last three periods */
     double kappa;       /* turn runs: heading change per metre per rad of bias */
     double sat;         /* fraction of periods with a saturated torque  */
+    double tau_v;       /* straight runs: time to 63 % of the final speed, s */
+    int steady;         /* the speed became steady before the run's cap    */
 } cal_point;
 
 /* One run of CAL_PERIODS gait periods at omega (speed law off: k_omega 0), straight
@@ -64,6 +75,7 @@ static int cal_run(const scn_scenario *base, double omega, int turn, cal_point *
     c.infeasible[0] = '\0';
     snprintf(c.preset, sizeof c.preset, "auto-calibration");
     c.gait.omega0 = omega;
+    if (isnan(c.gait.omega_max)) c.gait.omega_max = OMEGA_MAX_DEFAULT;
     c.gait.start_ramp = 0.0;
     c.gains.k_omega = 0.0;
     c.gains.speed_law = SCN_LAW_P;
@@ -76,36 +88,62 @@ static int cal_run(const scn_scenario *base, double omega, int turn, cal_point *
     c.estimation.vel_filter_tc = 0.0;
     c.supervision.speed_cmd_max = 1e3;
     double T = 2.0 * AT_PI / omega;
-    c.timing.duration = CAL_PERIODS * T;
+    /* Straight runs last until the gait-period mean speed is steady (a robot on slippery
+     * ground accelerates for many periods); turn runs CAL_PERIODS periods. */
+    c.timing.duration = turn ? CAL_PERIODS * T : fmax(CAL_MAX_PERIODS * T, CAL_MAX_TIME);
     c.analysis.settle_time = 0.5 * c.timing.duration;
     c.initial.x = c.initial.y = c.initial.heading = 0.0;
 
     run_loop L;
     if (run_loop_init(&L, &c, NULL, NULL, NULL, err, errlen)) return -1;
+    long w = (long)floor(T / L.tc + 0.5);
+    if (w < 1) w = 1;
     int rc;
     long sat_first = 0; /* saturated periods in the first gait period (the start) */
-    double T_first = 2.0 * AT_PI / omega;
-    while ((rc = run_loop_period(&L, err, errlen)) == 0)
-        if ((double)L.period * L.tc <= T_first) sat_first = L.tau_saturated;
+    double vk[3] = {NAN, NAN, NAN}; /* the last three gait-period mean speeds */
+    int steady = 0;
+    p->tau_v = NAN;
+    while ((rc = run_loop_period(&L, err, errlen)) == 0) {
+        if (L.period <= w) sat_first = L.tau_saturated;
+        if (turn || L.period % w) continue;
+        double vs = 0.0;
+        for (long i = L.series.n - w; i < L.series.n; i++) vs += L.series.speed[i];
+        vk[0] = vk[1];
+        vk[1] = vk[2];
+        vk[2] = vs / (double)w;
+        if (L.period >= (long)CAL_PERIODS * w &&
+            fabs(vk[2] - vk[1]) <= CAL_STEADY * fabs(vk[2]) &&
+            fabs(vk[1] - vk[0]) <= CAL_STEADY * fabs(vk[2])) {
+            steady = 1;
+            break;
+        }
+    }
     if (rc < 0) {
         run_loop_free(&L);
         return -1;
     }
     const run_series *r = &L.series;
-    long n = r->n, w = (long)floor(T / L.tc + 0.5);
-    if (w < 1) w = 1;
+    long n = r->n;
     double vs = 0.0;
-    for (long i = n - 2 * w; i < n; i++) vs += r->speed[i];
+    long m = n < 2 * w ? n : 2 * w;
+    for (long i = n - m; i < n; i++) vs += r->speed[i];
     p->omega = omega;
-    p->v = vs / (double)(2 * w);
+    p->v = vs / (double)m;
+    p->steady = turn || steady;
     p->sat = (double)(L.tau_saturated - sat_first) / (double)(n - w > 0 ? n - w : 1);
+    /* the speed's time constant: the first gait-period mean at 63 % of the final speed */
+    for (long i = w; i <= n && !turn && p->v > 0.0; i += w) {
+        double a = 0.0;
+        for (long j = i - w; j < i; j++) a += r->speed[j];
+        if (a / (double)w >= 0.63 * p->v) { p->tau_v = r->t[i - 1]; break; }
+    }
     p->kappa = NAN;
     if (turn) {
-        /* heading means over periods 2 and 4, path length between their centres */
+        /* heading means over periods 2 and 6, path length between their centres */
         double h1 = 0.0, h2 = 0.0, s = 0.0;
         for (long i = w; i < 2 * w; i++) h1 += r->heading[i];
-        for (long i = 3 * w; i < 4 * w && i < n; i++) h2 += r->heading[i];
-        for (long i = w + w / 2 + 1; i <= 3 * w + w / 2 && i < n; i++)
+        for (long i = 5 * w; i < 6 * w && i < n; i++) h2 += r->heading[i];
+        for (long i = w + w / 2 + 1; i <= 5 * w + w / 2 && i < n; i++)
             s += hypot(r->com_x[i] - r->com_x[i - 1], r->com_y[i] - r->com_y[i - 1]);
         p->kappa = s > 0.0 ? (h2 - h1) / (double)w / s / GAMMA_CAL : NAN;
     }
@@ -225,8 +263,9 @@ int run_autotune(scn_scenario *s)
     }
 
     /* Speed model: the gait's speed at fixed omega, calibrated. */
-    double omega_max = s->gait.omega_max;
-    double omega_top = omega_max / OMEGA_HEADROOM;
+    int dwm = isnan(s->gait.omega_max);
+    double omega_lim = dwm ? OMEGA_MAX_DEFAULT : s->gait.omega_max;
+    double omega_top = omega_lim / OMEGA_HEADROOM;
     cal_point pts[8];
     int np = 0;
     char err[SCN_ERR_LEN - 32];
@@ -240,10 +279,19 @@ int run_autotune(scn_scenario *s)
         last_v_hi = hi.v;
         last_v_mid = mid.v;
         if (hi.sat <= SAT_MAX && hi.v >= mid.v && hi.v > 0.0) {
-            pts[0] = mid;
-            pts[1] = hi;
-            np = 2;
-            break;
+            /* and no collapse just above: the speed law's headroom */
+            cal_point over;
+            if (cal_run(s, OMEGA_OVER * omega_top, 0, &over, err, sizeof err))
+                return snprintf(s->infeasible, sizeof s->infeasible, "calibration: %s", err), -1;
+            last_v_mid = hi.v;
+            last_v_hi = over.v;
+            last_sat = over.sat;
+            if (over.sat <= SAT_MAX && over.v >= OVER_KEEP * hi.v) {
+                pts[0] = mid;
+                pts[1] = hi;
+                np = 2;
+                break;
+            }
         }
         omega_top *= 0.5; /* the wave saturates or collapses: a slower top gait */
     }
@@ -265,11 +313,17 @@ int run_autotune(scn_scenario *s)
     json_t *cal = json_object();
     json_object_set_new(d, "calibration", cal);
     json_object_set_new(cal, "omega_top", json_real(omega_top));
+    if (dwm) s->gait.omega_max = fmin(omega_lim, OMEGA_OVER * omega_top);
+    put_rule(g, "omega_max", s->gait.omega_max, dwm, "%.2f omega_top (omega_top = %.4g rad/s, the "
+             "top gait frequency: the joints do not saturate, and the speed does not fall at "
+             "%.2f omega_top; above it the wave collapses and the speed law would stall there)",
+             OMEGA_OVER, omega_top, OMEGA_OVER);
     json_object_set_new(cal, "top_speed", json_real(v_top));
     json_object_set_new(cal, "top_speed_rule",
-                        json_string("the gait's speed at omega_top = omega_max / 1.25 (or "
-                                    "lower while the joints saturate or the wave collapses), "
-                                    "measured in a short run of the loop"));
+                        json_string("the gait's steady speed at omega_top = omega_max / 1.25 "
+                                    "(halved while the joints saturate or the speed falls "
+                                    "with frequency up to 1.15 omega_top), measured in a run "
+                                    "of the loop"));
     json_object_set_new(cal, "propulsion_ratio", json_real(slip));
     if (!(slip >= SLIP_MIN))
         return fail(s, "mu_n / mu_t = %.3g is too small to propel: the robot advances at %.1f "
@@ -303,6 +357,8 @@ int run_autotune(scn_scenario *s)
         json_object_set_new(e, "omega", json_real(pts[i].omega));
         json_object_set_new(e, "speed", json_real(pts[i].v));
         json_object_set_new(e, "saturated_fraction", json_real(pts[i].sat));
+        json_object_set_new(e, "time_constant", json_real(pts[i].tau_v));
+        json_object_set_new(e, "steady", json_boolean(pts[i].steady));
         json_array_append_new(arr, e);
     }
     json_object_set_new(cal, "speed_points", arr);
@@ -315,13 +371,24 @@ int run_autotune(scn_scenario *s)
     put_rule(g, "k_omega", s->gains.k_omega, dw, "loop gain G = k_omega omega0 dv/domega = "
              "%.2f with dv/domega = %.4g m/rad at omega0", LOOP_GAIN, slope);
     int di = isnan(s->gains.ki_omega);
-    if (di) s->gains.ki_omega = 2.0 * s->gains.k_omega / T0;
-    put_rule(g, "ki_omega", s->gains.ki_omega, di, "2 k_omega / T0: integral time half a gait "
-             "period T0 = 2 pi / omega0 = %.4g s (the speed ripples at the gait frequency)", T0);
+    /* the speed's time constant at the calibration point nearest omega0 */
+    double tau_v = NAN, best = INFINITY;
+    for (int i = 0; i < np; i++)
+        if (fabs(pts[i].omega - s->gait.omega0) < best) {
+            best = fabs(pts[i].omega - s->gait.omega0);
+            tau_v = pts[i].tau_v;
+        }
+    if (!(tau_v > 0.0)) tau_v = 0.0;
+    json_object_set_new(cal, "speed_time_constant", json_real(tau_v));
+    double t_i = 0.5 * T0;
+    if (di) s->gains.ki_omega = s->gains.k_omega / t_i;
+    put_rule(g, "ki_omega", s->gains.ki_omega, di, "k_omega / T_i, integral time T_i = T0 / 2 = "
+             "%.4g s: half a gait period (the speed ripples at the gait frequency; the open-loop "
+             "speed's time constant, calibrated, is tau_v = %.4g s)", t_i, tau_v);
     int df = isnan(s->estimation.heading_filter_tc);
-    if (df) s->estimation.heading_filter_tc = 0.25 * T0;
+    if (df) s->estimation.heading_filter_tc = 0.5 * T0;
     put_rule(g, "heading_filter_tc", s->estimation.heading_filter_tc, df,
-             "T0 / 4: the heading's gait ripple attenuated, the turn's lag a quarter period (T0 / 2 overshoots a 90 deg turn by 20 deg)");
+             "T0 / 2: the heading's gait ripple kept out of the bias (T0 / 4 costs 15 %% of the gait's speed, T0 a 28 deg overshoot of a 90 deg turn)");
     int dr = isnan(s->gait.start_ramp);
     if (dr) s->gait.start_ramp = 0.0;
     put_rule(g, "start_ramp", s->gait.start_ramp, dr,

@@ -9,7 +9,7 @@
  *   omega0 from a speed model v(omega) the function calibrates by short runs of the
  *   closed loop in this process, k_omega = 1 / (omega0 dv/domega), ki_omega =
  *   2 k_omega / T0 (T0 = 2 pi / omega0), k_gamma = 1.5 / (kappa L) (kappa: path curvature
- *   per rad of bias, calibrated; L = 2 l N), heading filter T0 / 4, no start ramp,
+ *   per rad of bias, calibrated; L = 2 l N), heading filter T0 / 2, no start ramp,
  *   speed_cmd_max = the feasible top speed v_top.
  * The analytic part (kd, kp, the ground's demand) is also computed for every other
  * preset, to name the likely cause when a run cannot follow (run_follow_check). */

@@ -55,7 +55,7 @@ void run_fill_defaults(scn_scenario *s)
     sc_config c;
     sc_config_default(&c, (uint8_t)s->robot.links);
     s->gait.omega_min = nan_or(s->gait.omega_min, c.omega_min);
-    s->gait.omega_max = nan_or(s->gait.omega_max, c.omega_max);
+    if (strcmp(s->preset, "auto") != 0) s->gait.omega_max = nan_or(s->gait.omega_max, c.omega_max);
     s->gait.gamma_max = nan_or(s->gait.gamma_max, c.gamma_max);
     s->gait.phi_max = nan_or(s->gait.phi_max, c.phi_max);
     s->gait.stop_ramp = nan_or(s->gait.stop_ramp, c.stop_ramp);
@@ -73,6 +73,7 @@ void run_fill_defaults(scn_scenario *s)
     }
     /* Preset auto: the settings derived from the robot (docs/tuning.md). */
     if (strcmp(s->preset, "auto") == 0 && !s->derived) run_autotune(s);
+    s->gait.omega_max = nan_or(s->gait.omega_max, c.omega_max);
     s->gait.start_ramp = nan_or(s->gait.start_ramp, c.start_ramp);
     s->gains.ki_omega = nan_or(s->gains.ki_omega, c.ki_omega);
     s->estimation.heading_filter_tc =
@@ -131,7 +132,7 @@ static int series_reserve(run_series *r, long cap)
 {
     if (cap <= r->cap) return 0;
     double **cols[] = {&r->t, &r->heading, &r->heading_cmd, &r->speed, &r->speed_cmd,
-                       &r->com_x, &r->com_y};
+                       &r->com_x, &r->com_y, &r->omega};
     for (size_t i = 0; i < sizeof cols / sizeof cols[0]; i++) {
         double *p = realloc(*cols[i], (size_t)cap * sizeof(double));
         if (!p) return -1;
@@ -157,6 +158,7 @@ static void series_free(run_series *r)
     free(r->speed_cmd);
     free(r->com_x);
     free(r->com_y);
+    free(r->omega);
     memset(r, 0, sizeof *r);
 }
 
@@ -349,6 +351,7 @@ static int record(run_loop *L)
         r->speed_cmd[r->n] = L->speed_cmd;
         r->com_x[r->n] = com[0];
         r->com_y[r->n] = com[1];
+        r->omega[r->n] = (double)L->out.omega_c;
         r->n++;
     }
 

@@ -69,6 +69,7 @@ typedef struct {
 typedef struct {
     long n, cap;
     double *t, *heading, *heading_cmd, *speed, *speed_cmd, *com_x, *com_y;
+    double *omega;           /* the controller's gait frequency omega_c, rad/s    */
 } run_series;
 
 struct run_loop {

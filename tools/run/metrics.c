@@ -77,6 +77,16 @@ json_t *run_metrics(const run_loop *L)
     }
     centred_mean(r->heading, n, w, hav);
     centred_mean(r->speed, n, w, vav);
+    /* The heading's gait-period mean after settling, on the gait's own period there
+     * (the mean omega_c after settling: the speed law moves it off omega0). */
+    double *hav2 = malloc((size_t)n * sizeof *hav2);
+    double wsum = 0.0;
+    long wcnt = 0;
+    for (long i = 0; i < n; i++)
+        if (r->t[i] >= t_set && r->omega[i] > 0.0) { wsum += r->omega[i]; wcnt++; }
+    long w2 = wcnt ? (long)floor(2.0 * 3.14159265358979323846 / (wsum / wcnt) / L->tc + 0.5) : w;
+    if (w2 < 1) w2 = 1;
+    if (hav2) centred_mean(r->heading, n, w2, hav2);
     path[0] = 0.0;
     for (long i = 1; i < n; i++)
         path[i] = path[i - 1] + hypot(r->com_x[i] - r->com_x[i - 1], r->com_y[i] - r->com_y[i - 1]);
@@ -100,8 +110,9 @@ json_t *run_metrics(const run_loop *L)
             sum += e;
             sum2 += e * e;
             if (fabs(e) > maxabs) maxabs = fabs(e);
-            double ea = fabs(run_wrap_pi(hav[i] - r->heading_cmd[i]));
-            if (ea > mean_maxabs) mean_maxabs = ea;
+            /* where the whole window fits (the last half period's mean is partial) */
+            double ea = fabs(run_wrap_pi((hav2 ? hav2[i] : hav[i]) - r->heading_cmd[i]));
+            if (ea > mean_maxabs && i - w2 / 2 >= 0 && i + w2 / 2 < n) mean_maxabs = ea;
             cnt++;
         }
     }
@@ -206,6 +217,7 @@ json_t *run_metrics(const run_loop *L)
     json_object_set_new(m, "periods", json_integer(L->period));
     free(path);
     free(hav);
+    free(hav2);
     free(vav);
     return m;
 }
