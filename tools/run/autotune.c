@@ -408,7 +408,7 @@ int run_autotune(scn_scenario *s)
                         "per rad): it cannot steer", GAMMA_CAL, pt.kappa);
         s->gains.k_gamma = TURN_TC_PER_L / (pt.kappa * f.body_length);
         put_rule(g, "k_gamma", s->gains.k_gamma, 1, "a turn of one body length: heading "
-                 "distance constant 1 / (kappa k_gamma) = L / %.0f with kappa = %.4g /m per "
+                 "distance constant 1 / (kappa k_gamma) = L / %.2g with kappa = %.4g /m per "
                  "rad of bias (calibrated) and L = %.4g m", TURN_TC_PER_L, pt.kappa,
                  f.body_length);
     } else {
