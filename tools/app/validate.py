@@ -210,9 +210,11 @@ def main():
         print(f"  N {r['links']}, m {r['mass']} kg, 2l {r['link_length']} m, mu_n {r['mu_n']}, "
               f"mu_n/mu_t {r['ratio']}, v/top {r['speed_frac']}, tau/demand {r['tau_factor']}, "
               f"{round(1 / r['period'])} Hz: {r['reason']}")
-        key = ("top speed" if "top speed" in r["reason"] else
-               "torque limit" if "torque limit" in r["reason"] else
-               "propel" if "propel" in r["reason"] else "other")
+        key = ("command above the top speed" if "top speed" in r["reason"] else
+               "ground's demand above the torque limit" if "ground's demand" in r["reason"] else
+               "joints saturate" if "saturate at every" in r["reason"] else
+               "wave collapses" if "collapses" in r["reason"] else
+               "mu_n/mu_t too small to propel" if "propel" in r["reason"] else "other")
         causes[key] = causes.get(key, 0) + 1
     feas = [r for r in results if r["status"] != "infeasible"]
     npass = sum(r["status"] == "pass" for r in feas)

@@ -270,6 +270,7 @@ int run_autotune(scn_scenario *s)
     int np = 0;
     char err[SCN_ERR_LEN - 32];
     double last_sat = NAN, last_v_hi = NAN, last_v_mid = NAN;
+    double best_v = -INFINITY, best_w = NAN; /* the fastest steady gait seen */
     for (int attempt = 0; attempt < 5; attempt++) {
         cal_point hi, mid;
         if (cal_run(s, omega_top, 0, &hi, err, sizeof err) ||
@@ -278,6 +279,8 @@ int run_autotune(scn_scenario *s)
         last_sat = hi.sat;
         last_v_hi = hi.v;
         last_v_mid = mid.v;
+        if (hi.sat <= SAT_MAX && hi.v > best_v) { best_v = hi.v; best_w = hi.omega; }
+        if (mid.sat <= SAT_MAX && mid.v > best_v) { best_v = mid.v; best_w = mid.omega; }
         if (hi.sat <= SAT_MAX && hi.v >= mid.v && hi.v > 0.0) {
             /* and no collapse just above: the speed law's headroom */
             cal_point over;
@@ -295,18 +298,22 @@ int run_autotune(scn_scenario *s)
         }
         omega_top *= 0.5; /* the wave saturates or collapses: a slower top gait */
     }
-    if (np == 0 && last_sat <= SAT_MAX)
+    double best_slip = best_v / (best_w / fabs(s->gait.beta) * s->robot.link_length);
+    if (np == 0 && !(best_slip >= SLIP_MIN))
         return fail(s, "mu_n / mu_t = %.3g is too small to propel a %d-link body at the gait's "
-                    "amplitude %.3g deg: the joints track without saturating, but the gait gives "
-                    "%.3g m/s at %.3g rad/s and %.3g m/s at half that", s->friction.mu_n /
+                    "amplitude %.3g deg: at no gait frequency tried does it advance at %.0f %% of "
+                    "its body wave's speed (best %.3g m/s at %.3g rad/s)", s->friction.mu_n /
                     fmax(s->friction.mu_t, 1e-12), s->robot.links, s->gait.alpha * 180.0 / AT_PI,
-                    last_v_hi, 2.0 * omega_top, last_v_mid);
+                    100.0 * SLIP_MIN, isfinite(best_v) ? best_v : 0.0, best_w);
+    if (np == 0 && last_sat > SAT_MAX)
+        return fail(s, "the joints saturate at every gait frequency tried (at the lowest, %.3g "
+                    "rad/s: %.1f %% of periods saturated): the torque limit %.3g N m is too low "
+                    "for this robot", 2.0 * omega_top, 100.0 * last_sat, tau_max);
     if (np == 0)
-        return fail(s, "the joints saturate or the wave collapses at every gait frequency "
-                    "tried (at the lowest, %.3g rad/s: %.1f %% of periods saturated, speed "
-                    "%.3g m/s against %.3g at half the frequency): the torque limit %.3g N m "
-                    "is too low for this robot", 2.0 * omega_top, 100.0 * last_sat, last_v_hi,
-                    last_v_mid, tau_max);
+        return fail(s, "the speed does not rise with the gait frequency at any top frequency "
+                    "tried (at the lowest, %.3g m/s against %.3g m/s at the frequency below): "
+                    "the body wave collapses (the torque limit %.3g N m or the joints' stiffness "
+                    "are too low for this robot)", last_v_hi, last_v_mid, tau_max);
     double v_top = pts[1].v;
     double wave_speed = omega_top / fabs(s->gait.beta) * s->robot.link_length;
     double slip = v_top / wave_speed;
