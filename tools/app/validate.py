@@ -17,7 +17,7 @@ Criteria per point (after settling):
   chatter: periods with a saturated torque <= SAT_FRACTION
 A point the auto preset refuses is infeasible; its reason is listed.
 
-  tools/app/validate.py [--subset] [--jobs J] [--out FILE]
+  tools/app/validate.py [--subset] [--jobs J] [--out FILE] [--dir DIR]
 Prints the table of failures, the infeasible points with their causes and the pass
 rate of the feasible points; exit 0 when every feasible point passes (and, with
 --subset, when the subset's infeasible points are refused for the expected reason).
@@ -41,6 +41,7 @@ TURN_BODY_LENGTHS = 2.0    # the issue's criterion
 SAT_FRACTION = 0.01        # the criterion (no chatter)
 POINTS_PER_CELL = 4
 SEED = 10
+REUSE = False
 
 LINKS = [3, 4, 6, 8, 10, 12, 16, 24]
 HEADINGS = [0, 45, 90, 180]
@@ -120,9 +121,15 @@ def scenario(p, speed, duration=None, settle=None):
 
 def run(s, d, name):
     path = os.path.join(d, name + ".json")
+    out = os.path.join(d, name)
+    summ = os.path.join(out, "summary.json")
+    if REUSE and os.path.exists(summ) and os.path.exists(path):
+        with open(path) as f:
+            if json.load(f) == s:  # the same scenario ran to the end before: reuse it
+                with open(summ) as g:
+                    return json.load(g), None
     with open(path, "w") as f:
         json.dump(s, f)
-    out = os.path.join(d, name)
     r = subprocess.run([RUN, path, "--out", out, "--quiet"], capture_output=True, text=True)
     if r.returncode != 0:
         return None, r.stderr.strip()
@@ -177,12 +184,17 @@ def main():
     ap.add_argument("--subset", action="store_true", help="the few points of make test")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--out", help="write every point's result to this JSON file")
+    ap.add_argument("--dir", help="work folder (default: a new temporary one); the runs of an "
+                    "interrupted grid found there with the same scenario are reused")
     a = ap.parse_args()
+    global REUSE
+    REUSE = a.dir is not None
     if not os.access(RUN, os.X_OK):
         print(f"{RUN} not built", file=sys.stderr)
         return 1
     pts = SUBSET if a.subset else grid()
-    d = tempfile.mkdtemp(prefix="validate_")
+    d = a.dir or tempfile.mkdtemp(prefix="validate_")
+    os.makedirs(d, exist_ok=True)
     with ThreadPoolExecutor(max_workers=a.jobs) as ex:
         results = list(ex.map(lambda ip: evaluate(ip[0], ip[1], d), enumerate(pts)))
     if a.out:
