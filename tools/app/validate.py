@@ -56,7 +56,9 @@ def lhs(rng, n):
     return v
 
 
-def grid():
+def grid(thin=None):
+    """The grid's points; thin (links, k): robots of at least that many links keep only the
+    first k points of each cell (every cell still sampled, fewer points where runs are long)."""
     rng = random.Random(SEED)
     pts = []
     for n in LINKS:
@@ -67,6 +69,8 @@ def grid():
                 ratios = RATIOS[:]
                 rng.shuffle(ratios)
                 for i in range(k):
+                    if thin and n >= thin[0] and i >= thin[1]:
+                        continue
                     pts.append({
                         "links": n, "heading_deg": hd, "period": tc,
                         "mass": round(0.05 * (1.0 / 0.05) ** mass[i], 4),
@@ -184,6 +188,8 @@ def main():
     ap.add_argument("--subset", action="store_true", help="the few points of make test")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--out", help="write every point's result to this JSON file")
+    ap.add_argument("--thin", metavar="N:K", help="robots of N links or more: only the first K "
+                    "points of each cell")
     ap.add_argument("--dir", help="work folder (default: a new temporary one); the runs of an "
                     "interrupted grid found there with the same scenario are reused")
     a = ap.parse_args()
@@ -192,7 +198,8 @@ def main():
     if not os.access(RUN, os.X_OK):
         print(f"{RUN} not built", file=sys.stderr)
         return 1
-    pts = SUBSET if a.subset else grid()
+    thin = tuple(int(x) for x in a.thin.split(":")) if a.thin else None
+    pts = SUBSET if a.subset else grid(thin)
     d = a.dir or tempfile.mkdtemp(prefix="validate_")
     os.makedirs(d, exist_ok=True)
     with ThreadPoolExecutor(max_workers=a.jobs) as ex:
