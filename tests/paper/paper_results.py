@@ -2,7 +2,8 @@
 """The paper's heading and velocity results (section V.A-B) as checks on snake-run.
 
 Runs the shipped scenarios with build/bin/snake-run and checks summary.json's metrics
-(definitions in docs/paper-results.md).  The `tuned` scenarios must give the paper's
+(definitions in docs/paper-results.md), after checking each run's metrics against the same
+figures recomputed from its log.csv by tests/paper/recompute.py.  The `tuned` scenarios must give the paper's
 figures; the `paper` scenarios (the paper's printed values) must show what
 docs/paper-results.md explains: at the 2 ms control period the paper's kd makes the
 joint torques chatter, at 1 ms they do not.  Prints the table of figures it measured.
@@ -13,6 +14,9 @@ import os
 import subprocess
 import sys
 import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import recompute  # noqa: E402  the independent reference for metrics.c
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 RUN = os.path.join(ROOT, "build", "bin", "snake-run")
@@ -45,7 +49,14 @@ def run(scenario, out, extra=()):
         print(r.stderr, file=sys.stderr)
         raise SystemExit(f"snake-run {scenario} failed with exit {r.returncode}")
     with open(os.path.join(out, "summary.json")) as f:
-        return json.load(f)
+        summary = json.load(f)
+    # metrics.c against the figures recomputed from log.csv (tests/paper/recompute.py)
+    bad = recompute.compare(summary, os.path.join(out, "log.csv"))
+    name = os.path.basename(out)
+    check(not bad, f"{name}: summary.json's metrics equal the ones recomputed from log.csv"
+          + "".join(f"\n     {k}: log.csv gives {x}, summary.json {y} (tolerance {t:g})"
+                    for k, x, y, t in bad))
+    return summary
 
 
 def main():

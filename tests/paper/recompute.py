@@ -1,0 +1,174 @@
+"""Independent recomputation of a run's paper figures from its log.csv.
+
+The reference for tools/run/metrics.c: written from the definitions in
+docs/paper-results.md ("How the figures are measured"), in Python, reading only the logged
+plant truth (link angles theta_i, centre of mass com_x, com_y, one row per control period)
+and the scenario's command schedule from summary.json.  Nothing here calls the project's code.
+
+  heading  theta_bar = mean of the theta_i (continuous); error theta_bar - theta_d.
+  speed    v_t = centre-of-mass velocity along theta_bar; the velocity is the central
+           difference of the logged centre of mass (one-sided at the ends), since the log
+           holds positions only.
+  means    over the centred window of round(2 pi / omega0 / Tc) samples, shorter at the ends.
+
+compare(summary, log_path) returns a list of (name, ours, theirs, tolerance) that differ.
+"""
+import csv
+import math
+
+# Tolerances of the comparison, from what the log loses against the in-memory series:
+# - log.csv prints 9 significant digits: angles to ~1e-9 rad, far below 1e-6 deg;
+HEADING_TOL_DEG = 1e-5
+# - the speed is a central difference of positions printed to 9 digits (~1e-9 m over 2 Tc:
+#   ~3e-7 m/s of noise) whose truncation error is (Tc^2 / 6) |v'''|, with the gait's
+#   ~2 rad/s and 0.02 m/s ripple ~1e-7 m/s: the mean after settling within 1e-5 m/s,
+SPEED_TOL = 1e-5
+#   which is 1e-5 / 0.14 = 0.007 % of the command: compared to 0.01 percentage points;
+ERR_PCT_TOL = 0.01
+# - threshold crossings of the window means move by at most one sample when the rounding
+#   moves a mean across the threshold: times within two control periods.
+TIME_PERIODS = 2.0
+# - distances: the path length to a crossing, within two periods of travel (< 1 mm).
+DIST_TOL = 1e-3
+
+
+def read_log(path):
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    n_links = sum(1 for k in rows[0] if k.startswith("theta"))
+    t = [float(r["t"]) for r in rows]
+    th = [[float(r[f"theta{i}"]) for i in range(1, n_links + 1)] for r in rows]
+    cx = [float(r["com_x"]) for r in rows]
+    cy = [float(r["com_y"]) for r in rows]
+    return t, th, cx, cy
+
+
+def window_mean(x, w):
+    half = w // 2
+    n = len(x)
+    pre = [0.0]
+    for v in x:
+        pre.append(pre[-1] + v)
+    out = []
+    for i in range(n):
+        lo, hi = max(0, i - half), min(n - 1, i + half)
+        out.append((pre[hi + 1] - pre[lo]) / (hi - lo + 1))
+    return out
+
+
+def command_at(schedule, t):
+    """The schedule entry in force at time t (entries sorted by t)."""
+    cur = schedule[0]
+    for e in schedule:
+        if e["t"] <= t + 1e-12:
+            cur = e
+    return cur
+
+
+def figures(summary, log_path):
+    st = summary["settings"]
+    tc = st["timing"]["control_period"]
+    omega0 = st["gait"]["omega0"]
+    tol = math.radians(st["analysis"]["heading_tol_deg"])
+    schedule = st["commands"]["schedule"]
+    t_seg = schedule[-1]["t"]
+    t_set = max(st["analysis"]["settle_time"], t_seg)
+    t, th, cx, cy = read_log(log_path)
+    n = len(t)
+    hb = [sum(a) / len(a) for a in th]
+    hcmd = [math.radians(command_at(schedule, ti)["heading_deg"]) for ti in t]
+    vcmd = [command_at(schedule, ti)["speed"] for ti in t]
+    vx, vy = [], []
+    for i in range(n):
+        a, b = max(0, i - 1), min(n - 1, i + 1)
+        vx.append((cx[b] - cx[a]) / (t[b] - t[a]))
+        vy.append((cy[b] - cy[a]) / (t[b] - t[a]))
+    v = [vx[i] * math.cos(hb[i]) + vy[i] * math.sin(hb[i]) for i in range(n)]
+    w = max(1, int(math.floor(2 * math.pi / omega0 / tc + 0.5)))
+    hav, vav = window_mean(hb, w), window_mean(v, w)
+    path = [0.0]
+    for i in range(1, n):
+        path.append(path[-1] + math.hypot(cx[i] - cx[i - 1], cy[i] - cy[i - 1]))
+
+    f = {}
+    after = [i for i in range(n) if t[i] >= t_set]
+    errs = [hb[i] - hcmd[i] for i in after]
+    f["heading.err_max_abs_deg"] = math.degrees(max(abs(e) for e in errs))
+    f["heading.err_mean_deg"] = math.degrees(sum(errs) / len(errs))
+    f["heading.err_rms_deg"] = math.degrees(math.sqrt(sum(e * e for e in errs) / len(errs)))
+    f["heading.min_deg"] = math.degrees(min(hb))
+    f["heading.max_deg"] = math.degrees(max(hb))
+    seg = [i for i in range(n) if t[i] >= t_seg]
+    i0 = seg[0]
+    inside = [abs(hav[i] - hcmd[i]) <= tol for i in seg]
+    reach = next((seg[k] for k, ok in enumerate(inside) if ok), None)
+    settle = None
+    for k in range(len(seg) - 1, -1, -1):
+        if not inside[k]:
+            break
+        settle = seg[k]
+    f["heading.reach_time"] = None if reach is None else t[reach] - t_seg
+    f["heading.reach_distance"] = None if reach is None else path[reach] - path[i0]
+    f["heading.settle_time"] = None if settle is None else t[settle] - t_seg
+    f["heading.settle_distance"] = None if settle is None else path[settle] - path[i0]
+    turn = "none"
+    for x in hav:
+        if abs(x - hav[0]) > tol:
+            turn = "left" if x > hav[0] else "right"
+            break
+    f["heading.turn"] = turn
+    hc = hcmd[-1]
+    step = hc - hav[i0]
+    f["heading.rise_time"] = None
+    if abs(step) > tol:
+        c10 = next((t[i] for i in seg if (hav[i] - hav[i0]) / step >= 0.1), None)
+        c90 = next((t[i] for i in seg if (hav[i] - hav[i0]) / step >= 0.9), None)
+        f["heading.rise_time"] = None if c10 is None or c90 is None else c90 - c10
+    vc = vcmd[-1]
+    vmean = sum(v[i] for i in after) / len(after)
+    f["speed.mean"] = vmean
+    f["speed.err_pct"] = 100.0 * (vmean - vc) / vc if vc > 0 else None
+    v0 = 0.0 if i0 == 0 else vav[i0]
+    if vc != v0:
+        c10 = next((t[i] for i in seg if (vav[i] - v0) / (vc - v0) >= 0.1), None)
+        c90 = next((t[i] for i in seg if (vav[i] - v0) / (vc - v0) >= 0.9), None)
+    else:
+        c10 = c90 = None
+    f["speed.t10"] = None if c10 is None else c10 - t_seg
+    f["speed.t90"] = None if c90 is None else c90 - t_seg
+    f["speed.rise_time"] = None if c10 is None or c90 is None else c90 - c10
+    dx, dy = cx[-1] - cx[0], cy[-1] - cy[0]
+    f["motion.progress_along_cmd"] = dx * math.cos(hc) + dy * math.sin(hc)
+    f["motion.displacement"] = math.hypot(dx, dy)
+    f["motion.path_length"] = path[-1]
+    f["motion.forward_speed_mean"] = sum(v) / n
+    return f, tc
+
+
+def tolerance(name, tc):
+    if name.endswith("_deg"):
+        return HEADING_TOL_DEG
+    if name.endswith("err_pct"):
+        return ERR_PCT_TOL
+    if name.endswith("_time") or name.endswith(".t10") or name.endswith(".t90"):
+        return TIME_PERIODS * tc * (2 if name.endswith("rise_time") else 1)
+    if name.endswith("_distance") or name.startswith("motion."):
+        return DIST_TOL
+    return SPEED_TOL
+
+
+def compare(summary, log_path):
+    """(name, recomputed, summary's, tolerance) for every figure that disagrees."""
+    ours, tc = figures(summary, log_path)
+    bad = []
+    for name, x in ours.items():
+        sec, key = name.split(".")
+        y = summary["metrics"][sec].get(key, "missing")
+        if isinstance(x, str) or x is None or y is None or y == "missing":
+            if x != y:
+                bad.append((name, x, y, 0))
+            continue
+        tol = tolerance(name, tc)
+        if not abs(x - y) <= tol:
+            bad.append((name, x, y, tol))
+    return bad
