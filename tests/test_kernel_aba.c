@@ -155,6 +155,98 @@ static void test_friction_direction(void **st)
     sk_model_free(m);
 }
 
+/* Ground friction at random states against eq. 3 written out here, apart from the kernel:
+ * each link centre's velocity from the chain's kinematics (header of snake/kernel.h, libm
+ * sine and cosine), split along e_t = (cos th, sin th) and e_n = (-sin th, cos th), and
+ * f = -m g [mu_t sgn_eps(v_t) e_t + mu_n sgn_eps(v_n) e_n] (Coulomb) or
+ * f = -[c_t v_t e_t + c_n v_n e_n] (viscous), no moment.  Random angles, rates and
+ * velocities, a third of them slow (|v| ~ v_eps, where sgn_eps is steep).  Tolerance: the
+ * kernel's sine and cosine differ from libm's by a few ulps; through sgn_eps's slope
+ * 1/v_eps = 1e3 s/m that moves a 0.5 N force by well under 1e-11 N. */
+#define FRIC_REF_TOL 1e-10
+#define FRIC_REF_STATES 500
+
+static void friction_reference(const sk_model *m, const double *q, const double *qd, double *f)
+{
+    const int n = m->n;
+    double px = qd[0], py = qd[1]; /* velocity of the rear end of link i */
+    for (int i = 0; i < n; i++) {
+        const double th = q[2 + i], w = qd[2 + i], l = m->half_len[i];
+        const double ct = cos(th), st = sin(th);
+        const double vx = px - l * st * w, vy = py + l * ct * w; /* centre */
+        const double vt = vx * ct + vy * st, vn = -vx * st + vy * ct;
+        double ft, fn;
+        if (m->friction == SK_FRICTION_COULOMB) {
+            const double e2 = m->v_eps * m->v_eps, mg = m->mass[i] * m->gravity;
+            ft = -m->mu_t[i] * mg * vt / sqrt(vt * vt + e2);
+            fn = -m->mu_n[i] * mg * vn / sqrt(vn * vn + e2);
+        } else {
+            ft = -m->c_t[i] * vt;
+            fn = -m->c_n[i] * vn;
+        }
+        f[3 * i] = 0.0;
+        f[3 * i + 1] = ft * ct - fn * st;
+        f[3 * i + 2] = ft * st + fn * ct;
+        px -= 2.0 * l * st * w; /* to the front end */
+        py += 2.0 * l * ct * w;
+    }
+}
+
+static void check_friction_reference(sk_friction mode, int n, uint64_t seed)
+{
+    uint64_t rng = seed;
+    sk_model *m = random_model(n, &rng);
+    m->friction = mode;
+    for (int i = 0; i < n; i++) {
+        m->c_t[i] = kt_uniform(&rng, 0.1, 1.0);
+        m->c_n[i] = kt_uniform(&rng, 1.0, 8.0);
+    }
+    char err[200];
+    assert_int_equal(sk_model_finish(m, err, sizeof err), 0);
+    sk_data *d = sk_data_new(m);
+    assert_non_null(d);
+    double *ref = malloc((size_t)(3 * n) * sizeof *ref);
+    assert_non_null(ref);
+    double worst = 0.0, fmax = 0.0;
+    for (int s = 0; s < FRIC_REF_STATES; s++) {
+        random_state(m, d, &rng);
+        if (s % 3 == 0) { /* slow: speeds of a few v_eps */
+            const double k = 3.0 * m->v_eps;
+            d->qd[0] *= k;
+            d->qd[1] *= k;
+            for (int i = 0; i < n; i++) d->qd[2 + i] *= k;
+        }
+        friction_reference(m, d->q, d->qd, ref);
+        for (int pass = 0; pass < 2; pass++) {
+            if (pass == 0) sk_friction_eval(m, d);
+            else sk_forward(m, d); /* the fused friction of the first pass */
+            for (int k = 0; k < 3 * n; k++) {
+                const double e = fabs(d->ffric[k] - ref[k]);
+                if (e > worst) worst = e;
+                if (fabs(ref[k]) > fmax) fmax = fabs(ref[k]);
+                if (!(e <= FRIC_REF_TOL))
+                    fail_msg("%s N=%d state %d %s: ffric[%d] = %.15g, eq. 3 gives %.15g",
+                             mode == SK_FRICTION_COULOMB ? "Coulomb" : "viscous", n, s,
+                             pass ? "sk_forward" : "sk_friction_eval", k, d->ffric[k], ref[k]);
+            }
+        }
+    }
+    printf("# friction %s N=%d: %d states, max |error| vs eq. 3 %.2e N (forces up to %.2f N)\n",
+           mode == SK_FRICTION_COULOMB ? "Coulomb" : "viscous", n, FRIC_REF_STATES, worst, fmax);
+    free(ref);
+    sk_data_free(d);
+    sk_model_free(m);
+}
+
+static void test_friction_reference(void **st)
+{
+    (void)st;
+    check_friction_reference(SK_FRICTION_COULOMB, 6, 21);
+    check_friction_reference(SK_FRICTION_COULOMB, 17, 22);
+    check_friction_reference(SK_FRICTION_VISCOUS, 6, 23);
+    check_friction_reference(SK_FRICTION_VISCOUS, 3, 24);
+}
+
 /* The kernel's inline sincos against libm: a few ulps of values of magnitude <= 1
  * (Cephes' polynomials are within about 1 ulp on [-pi/4, pi/4], the reduction adds
  * at most an ulp of the reduced angle). */
@@ -329,6 +421,7 @@ int main(void)
         cmocka_unit_test(test_aba_n2),         cmocka_unit_test(test_aba_n3),
         cmocka_unit_test(test_aba_n6),         cmocka_unit_test(test_aba_n17),
         cmocka_unit_test(test_aba_n64),        cmocka_unit_test(test_friction_direction),
+        cmocka_unit_test(test_friction_reference),
         cmocka_unit_test(test_model_checks),   cmocka_unit_test(test_sincos),
         cmocka_unit_test(test_sincos_pair),
         cmocka_unit_test(test_diagnostics),

@@ -2,9 +2,11 @@
  *   lcm-tool count URL SECONDS   counts the frames seen per identifier, checking each
  *                                frame's E2E CRC; prints "ID COUNT" lines, then
  *                                "crc_bad N" and "batches N"; ends after SECONDS of silence
- *   lcm-tool inject URL          waits for the controller's heartbeat and the plant's SYNC, then publishes one
- *                                frame of every defect among valid NAV_CMD frames (the
- *                                sequence and the expected counts are in test_reject.sh) */
+ *   lcm-tool inject URL FRAMES   waits for the controller's heartbeat and the plant's SYNC,
+ *                                then publishes the frames of the file FRAMES as they are,
+ *                                one per line "ID DLC BYTE..." in hex, 2 ms apart
+ *                                (test_reject.sh writes them with its own CRC and counters,
+ *                                apart from the codec) */
 #include <poll.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -55,22 +57,11 @@ static void publish(lcm_t *l, const sw_frame *f)
     nanosleep(&ts, NULL);
 }
 
-/* A NAV_CMD with a chosen counter (and the CRC recomputed for it). */
-static sw_frame nav(uint8_t ctr, float heading, float speed, uint8_t flags)
-{
-    sw_tx tx;
-    sw_tx_init(&tx);
-    sw_frame f;
-    sw_pack_nav_cmd(&tx, &f, heading, speed, flags);
-    f.data[1] = (uint8_t)((f.data[1] & 0xF0) | ctr);
-    f.data[0] = sw_frame_crc(&f);
-    return f;
-}
-
 int main(int argc, char **argv)
 {
-    if (argc < 3 || (strcmp(argv[1], "count") && strcmp(argv[1], "inject"))) {
-        fprintf(stderr, "usage: lcm-tool count URL SECONDS | lcm-tool inject URL\n");
+    if (argc < 3 || (strcmp(argv[1], "count") && strcmp(argv[1], "inject")) ||
+        (!strcmp(argv[1], "inject") && argc < 4)) {
+        fprintf(stderr, "usage: lcm-tool count URL SECONDS | lcm-tool inject URL FRAMES\n");
         return 2;
     }
     lcm_t *l = lcm_create(argv[2]);
@@ -97,28 +88,29 @@ int main(int argc, char **argv)
         fprintf(stderr, "lcm-tool: no %s on %s\n", seen_status ? "SYNC" : "CTRL_STATUS", argv[2]);
         return 1;
     }
-    sw_frame f;
-    publish(l, (f = nav(0, 0.5f, 0.1f, SW_NAV_FLAG_START), &f)); /* ok (first)          */
-    publish(l, (f = nav(1, 0.5f, 0.1f, 0), &f));                  /* ok                  */
-    publish(l, (f = nav(1, 0.5f, 0.1f, 0), &f));                  /* counter repeated    */
-    publish(l, (f = nav(9, 0.5f, 0.1f, 0), &f));                  /* counter out of window */
-    f = nav(6, 0.5f, 0.1f, 0);
-    f.dlc = 5;
-    f.data[0] = sw_frame_crc(&f);
-    publish(l, &f);                                               /* wrong length        */
-    f = nav(6, 0.5f, 0.1f, 0);
-    f.id = 0x555;
-    f.data[0] = sw_frame_crc(&f);
-    publish(l, &f);                                               /* unknown identifier  */
-    f = nav(6, 0.5f, 0.1f, 0);
-    f.data[0] ^= 0x5A;
-    publish(l, &f);                                               /* bad CRC             */
-    f = nav(6, 0.5f, 0.1f, 0);
-    f.data[4] = 0x10; f.data[5] = 0x4E;                           /* 19984: 2.0 m/s > 1  */
-    f.data[0] = sw_frame_crc(&f);
-    publish(l, &f);                                               /* out of range        */
-    /* ok: heading 0.6; no rejected frame moved the sequence, so 2 follows 1 */
-    publish(l, (f = nav(2, 0.6f, 0.1f, 0), &f));
+    FILE *in = fopen(argv[3], "r");
+    if (!in) {
+        fprintf(stderr, "lcm-tool: cannot open %s\n", argv[3]);
+        return 1;
+    }
+    char line[256];
+    int lineno = 0;
+    while (fgets(line, sizeof line, in)) {
+        lineno++;
+        unsigned id, dlc, b[8] = {0};
+        int got = sscanf(line, "%x %u %x %x %x %x %x %x %x %x", &id, &dlc, &b[0], &b[1], &b[2],
+                         &b[3], &b[4], &b[5], &b[6], &b[7]);
+        if (got < 2 || id > 0x7FF || dlc > 8 || got != 2 + (int)dlc) {
+            fprintf(stderr, "lcm-tool: %s:%d: want \"ID DLC BYTE...\" (hex id, DLC bytes)\n",
+                    argv[3], lineno);
+            fclose(in);
+            return 1;
+        }
+        sw_frame f = { .id = (uint16_t)id, .dlc = (uint8_t)dlc };
+        for (unsigned k = 0; k < dlc; k++) f.data[k] = (uint8_t)b[k];
+        publish(l, &f);
+    }
+    fclose(in);
     lcm_destroy(l);
     return 0;
 }
