@@ -228,6 +228,47 @@ static void test_watchdog_off_holds(void **state)
     assert_true(tau[4] == 0.0);
 }
 
+/* Every joint gets its own torque, through the controller's frames, the joint nodes'
+ * receive path and sp_nodes_apply (what the plant drives), for chains of 2 to the most
+ * links the controller takes: distinct values (sign and size differ per joint), so a
+ * dropped, swapped or zeroed joint shows.  Joint index 3 (the first joint of the second
+ * torque frame) is asserted by name as well. */
+static void test_every_joint_torque(void **state)
+{
+    (void)state;
+    const int sizes[] = { 2, 4, 5, 6, 7, 10, SC_MAX_LINKS };
+    for (size_t c = 0; c < sizeof sizes / sizeof sizes[0]; c++) {
+        const int n_links = sizes[c], nj = n_links - 1;
+        sp_nodes s;
+        sp_nodes_init(&s, n_links, 50);
+        sc_port p;
+        sc_port_init(&p, n_links, 0);
+        sc_output o;
+        memset(&o, 0, sizeof o);
+        for (int j = 0; j < nj; j++) o.tau[j] = (j % 2 ? -1.0f : 1.0f) * 0.01f * (float)(j + 1);
+        sc_input in;
+        memset(&in, 0, sizeof in);
+        sw_frame f[SC_PORT_MAX_TX];
+        for (long k = 1; k <= 3; k++) { /* three periods: each applies that period's torques */
+            for (int j = 0; j < nj; j++) o.tau[j] *= -1.0f;
+            int n = sc_port_output(&p, &o, &in, (uint16_t)k, false, f);
+            for (int i = 0; i < n; i++) assert_int_equal(sp_nodes_rx(&s, &f[i]), SW_OK);
+            assert_true(sp_nodes_complete(&s, k, false));
+            double tau[SW_MAX_JOINTS];
+            for (int j = 0; j < SW_MAX_JOINTS; j++) tau[j] = 99.0;
+            sp_nodes_apply(&s, tau);
+            for (int j = 0; j < nj; j++) {
+                if (fabs(tau[j] - (double)o.tau[j]) > HALF(SW_RES_TORQUE))
+                    fail_msg("%d links, period %ld: joint %d drives %.5f N m, commanded %.5f",
+                             n_links, k, j, tau[j], (double)o.tau[j]);
+            }
+            if (nj > 3) assert_float_equal(tau[3], (double)o.tau[3], HALF(SW_RES_TORQUE));
+            for (int j = nj; j < SW_MAX_JOINTS; j++) assert_true(tau[j] == 99.0); /* untouched */
+            assert_false(sp_nodes_complete(&s, k, false)); /* taken */
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -237,6 +278,7 @@ int main(void)
         cmocka_unit_test(test_complete_and_hold),
         cmocka_unit_test(test_watchdog_stops_stale_torque),
         cmocka_unit_test(test_watchdog_off_holds),
+        cmocka_unit_test(test_every_joint_torque),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -67,8 +67,13 @@ static int to_plant(void *self, const sc_output *out, int nj, long period, doubl
         snprintf(err, errlen, "in-memory bus: period %ld: torque or status frames missing", period);
         return -1;
     }
-    for (int j = 0; j < nj; j++) tau[j] = m->nodes.tau[j];
-    sp_nodes_take(&m->nodes);
+    if (nj != m->nodes.n_joints) {
+        snprintf(err, errlen, "in-memory bus: %d joints asked, the nodes drive %d", nj,
+                 m->nodes.n_joints);
+        return -1;
+    }
+    /* what the joint nodes drive, as on a bus run (sp_nodes_apply: torque, hold, watchdog) */
+    sp_nodes_apply(&m->nodes, tau);
     return 0;
 }
 
