@@ -1,7 +1,9 @@
 /* sequence.c: the fixed input sequence (see sequence.h).  A toy joint plant (each
- * joint a damped inertia driven by its torque), a yaw turning steadily through
- * +-180 deg, the clock wrapping, a stale joint, a NaN, sparse commands, a stop and a
- * restart: every branch of sc_step runs.  No libm, no stdio: the same code runs on
+ * joint a damped inertia driven by its torque).  First phase, the P laws: a yaw turning
+ * steadily through +-180 deg, the clock wrapping, a stale joint, a NaN, sparse commands,
+ * a stop and a restart.  Second phase (seq_run_pi), the PI laws on both loops with
+ * filters, ramps, binding limits, a stop, a restart and a command timeout: every law and
+ * mode of sc_step runs.  No libm, no stdio: the same code runs on
  * the MCU and on the host. */
 #include "sequence.h"
 #include "snakectl/sc_math.h"
@@ -52,6 +54,105 @@ static uint32_t fnv(uint32_t h, uint32_t w)
     return h;
 }
 
+/* One output line "k=NNNN m=M f=FF tau=XXXXXXXX ..." for period k. */
+static void emit_line(uint32_t k, const sc_output *out, seq_emit_fn emit, void *ctx)
+{
+    char line[128];
+    char *p = line;
+    p = put_str(p, "k=");
+    p = put_dec4(p, k);
+    p = put_str(p, " m=");
+    *p++ = (char)('0' + (int)out->mode);
+    p = put_str(p, " f=");
+    p = put_hex(p, out->faults, 2);
+    p = put_str(p, " tau=");
+    for (int j = 0; j < SEQ_NJ; j++) {
+        p = put_hex(p, float_bits(out->tau[j]), 8);
+        *p++ = j + 1 < SEQ_NJ ? ' ' : '\n';
+    }
+    *p = '\0';
+    emit(line, ctx);
+}
+
+/* The second phase, periods SEQ_STEPS .. SEQ_STEPS + SEQ_PI_STEPS - 1: the PI laws on both
+ * loops with the filters on, a start ramp, limits that bind, and both ways out of RUNNING.
+ * A toy body closes the outer loops: the heading turns at -SEQ_TURN gamma_c (a positive
+ * bias turns right) and the speed follows SEQ_GAIT omega_c with time constant SEQ_VTC.
+ * Its inputs: a heading command of 2.5 rad from a yaw of 0 (the bias saturates at
+ * gamma_max, the heading integrator clamps), then back to 0.2 rad; speed commands of 0.12,
+ * 0.6 (clipped to speed_cmd_max and beyond what omega_max allows: the speed integrator
+ * clamps) and 0.05 m/s (it unwinds); tau_max low enough to saturate; IDLE before the
+ * first start, a stop request ramping down over stop_ramp, a restart (start released and
+ * pressed, ramping up over start_ramp) and, at the end, commands that stop coming
+ * (command timeout, safe stop). */
+#define SEQ_PI_STEPS 1500
+#define SEQ_TURN 2.0f  /* heading rate per rad of gait bias, 1/s */
+#define SEQ_GAIT 0.02f /* m/s of speed per rad/s of gait frequency */
+#define SEQ_VTC 0.3f   /* s */
+
+static int seq_run_pi(sc_ctrl *c, uint32_t *crc, seq_emit_fn emit, void *ctx)
+{
+    sc_config cfg;
+    sc_config_default(&cfg, SEQ_N);
+    cfg.heading_law = SC_LAW_PI;
+    cfg.speed_law = SC_LAW_PI;
+    cfg.k_gamma = 0.3f;
+    cfg.ki_gamma = 0.4f;
+    cfg.k_omega = 6.0f;
+    cfg.ki_omega = 3.0f;
+    cfg.omega_max = 3.0f * SC_PI; /* 0.19 m/s at most through the toy body */
+    cfg.gamma_max = 0.35f;
+    cfg.tau_max = 0.15f;
+    cfg.vel_filter_tc = 0.05f;
+    cfg.heading_filter_tc = 0.1f;
+    cfg.start_ramp = 0.25f;
+    cfg.stop_ramp = 0.15f;
+    cfg.speed_cmd_max = 0.25f;
+    if (sc_init(c, &cfg) != SC_OK) return 1;
+
+    float phi[SEQ_NJ] = {0}, rate[SEQ_NJ] = {0};
+    float yaw = 0.0f, yaw_rate = 0.0f, v = 0.0f;
+    sc_input in = {0};
+    sc_output out;
+    const float dt = cfg.period;
+    for (uint32_t i = 0; i < SEQ_PI_STEPS; i++) {
+        const uint32_t k = SEQ_STEPS + i;
+        in.t_us = 0x10000000u + i * 2000u;
+        in.joints_fresh = 0x1fu;
+        for (int j = 0; j < SEQ_NJ; j++) { in.phi[j] = phi[j]; in.phi_rate[j] = rate[j]; }
+        float sy, cy;
+        sc_sincosf(yaw, &sy, &cy);
+        in.imu_yaw = sc_wrap_pi(yaw);
+        in.imu_rate = yaw_rate;
+        in.vel[0] = v * cy;
+        in.vel[1] = v * sy;
+        in.fresh = SC_IN_IMU | SC_IN_VEL;
+        if (i % 25u == 0u && i < 1200u) { /* navigation at 20 Hz, silent from 2.4 s */
+            in.fresh |= SC_IN_CMD;
+            in.heading_cmd = i < 500u ? 2.5f : 0.2f;
+            in.speed_cmd = i < 300u ? 0.12f : (i < 700u ? 0.6f : 0.05f);
+        }
+        in.stop = (i >= 900u && i < 905u);
+        /* IDLE until start at 0.12 s; released after the stop, pressed again */
+        in.start = i >= 60u && !(i >= 1000u && i < 1020u);
+
+        sc_step(c, &in, &out);
+
+        for (int j = 0; j < SEQ_NJ; j++) {
+            *crc = fnv(*crc, float_bits(out.tau[j]));
+            rate[j] += dt * (out.tau[j] - SEQ_B * rate[j]) / SEQ_J;
+            phi[j] += dt * rate[j];
+        }
+        *crc = fnv(*crc, float_bits(out.gamma_c));
+        *crc = fnv(*crc, float_bits(out.omega_c));
+        yaw_rate = -SEQ_TURN * out.gamma_c;
+        yaw += dt * yaw_rate;
+        v += dt * (SEQ_GAIT * out.omega_c - v) / SEQ_VTC;
+        if (k % SEQ_EMIT_EVERY == 0u) emit_line(k, &out, emit, ctx);
+    }
+    return 0;
+}
+
 int seq_run(sc_ctrl *c, seq_emit_fn emit, void *ctx)
 {
     sc_config cfg;
@@ -63,7 +164,7 @@ int seq_run(sc_ctrl *c, seq_emit_fn emit, void *ctx)
     sc_input in = {0};
     sc_output out;
     uint32_t crc = 2166136261u;
-    char line[128];
+    char line[32];
     const float dt = cfg.period;
 
     for (uint32_t k = 0; k < SEQ_STEPS; k++) {
@@ -97,23 +198,9 @@ int seq_run(sc_ctrl *c, seq_emit_fn emit, void *ctx)
             rate[j] += dt * (out.tau[j] - SEQ_B * rate[j]) / SEQ_J;
             phi[j] += dt * rate[j];
         }
-        if (k % SEQ_EMIT_EVERY == 0u) {
-            char *p = line;
-            p = put_str(p, "k=");
-            p = put_dec4(p, k);
-            p = put_str(p, " m=");
-            *p++ = (char)('0' + (int)out.mode);
-            p = put_str(p, " f=");
-            p = put_hex(p, out.faults, 2);
-            p = put_str(p, " tau=");
-            for (int j = 0; j < SEQ_NJ; j++) {
-                p = put_hex(p, float_bits(out.tau[j]), 8);
-                *p++ = j + 1 < SEQ_NJ ? ' ' : '\n';
-            }
-            *p = '\0';
-            emit(line, ctx);
-        }
+        if (k % SEQ_EMIT_EVERY == 0u) emit_line(k, &out, emit, ctx);
     }
+    if (seq_run_pi(c, &crc, emit, ctx)) return 1;
     char *p = put_str(line, "crc=");
     p = put_hex(p, crc, 8);
     *p++ = '\n';

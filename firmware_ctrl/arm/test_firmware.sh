@@ -3,10 +3,12 @@
 #  1. the Cortex-M4F library and test image build, and check.sh passes (sizes within
 #     target, no heap/printf/double symbols, stack of sc_step reported);
 #  2. the symbol check does catch a bad object (a double multiply and a malloc);
-#  3. when qemu-system-arm is installed: the image runs on mps2-an386 (Cortex-M4) and
-#     its output (torque bit patterns and a checksum over every torque of the 2000
-#     periods) equals the host build's for the same input sequence.
-# Exit 0 pass, 77 skip (no arm-none-eabi-gcc), anything else fails.
+#  3. the image runs on qemu-system-arm's mps2-an386 (Cortex-M4) and its output (torque
+#     bit patterns and a checksum over every torque, gait bias and frequency of the 3500
+#     periods of sequence.c: P laws, then PI laws on both loops with ramps, binding limits,
+#     stop, restart and command timeout) equals the host build's for the same sequence.
+# Exit 0 pass, 77 skip (no arm-none-eabi-gcc, or no qemu-system-arm: the comparison, this
+# test's point, cannot run), anything else fails.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 if ! command -v arm-none-eabi-gcc >/dev/null; then
@@ -29,10 +31,16 @@ fi
 echo "symbol check catches a bad object: ok"
 
 if ! command -v qemu-system-arm >/dev/null; then
-  echo "qemu-system-arm not installed: image not run (scripts/deps.sh installs it)"
-  exit 0
+  echo "skip: qemu-system-arm not installed: image not run (scripts/deps.sh installs it)"
+  exit 77
 fi
 build/arm/seq-host > "$tmp/host.txt"
+# every period of both phases reported: 2000/50 + 1500/50 lines and the checksum
+want_lines=71
+[ "$(wc -l < "$tmp/host.txt")" -eq $want_lines ] || { echo "FAIL: seq-host printed $(wc -l < "$tmp/host.txt") lines, want $want_lines"; exit 1; }
+for m in 0 1 2; do
+  grep -q " m=$m " "$tmp/host.txt" || { echo "FAIL: the sequence never reports mode $m"; exit 1; }
+done
 # semihosting SYS_WRITE0 output goes to qemu's stderr; SYS_EXIT gives its exit status
 timeout 60 qemu-system-arm -M mps2-an386 -cpu cortex-m4 -nographic -monitor none \
   -serial none -semihosting-config enable=on,target=native \
