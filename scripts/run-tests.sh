@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Runs every test given on the command line and ends with one line "N passed, N failed".
-#  - cmocka binaries run with TAP output; each "ok"/"not ok" line is one test case.
-#    A binary that exits non-zero without reporting a failing case counts as one failure.
+#  - cmocka binaries run with TAP output; each "ok"/"not ok" line is one test case, and a
+#    case cmocka skipped ("not ok N # SKIP", from skip()) is a skip, not a failure.
+#    A binary that exits non-zero without reporting a failing case counts as one failure,
+#    and so does a binary that is missing.
 #  - scripts (*.sh, *.py) are one test each: exit 0 passes, 77 is skipped, anything else fails.
 # Output of each test goes to build/test-logs/<name>.log; failures are printed in full.
 set -u
@@ -20,6 +22,9 @@ for t in "$@"; do
   start=$(date +%s%N)
   case "$t" in
     *.sh|*.py)
+      if [ ! -x "$t" ]; then
+        fail=$((fail+1)); failed+=("$name"); echo "FAIL $name: missing or not executable"; continue
+      fi
       "./$t" >"$log" 2>&1; rc=$?
       ms=$(( ($(date +%s%N) - start) / 1000000 )); el="$((ms/1000)).$(( (ms%1000)/100 ))"
       if [ $rc -eq 0 ]; then pass=$((pass+1)); echo "PASS $name (${el}s)"
@@ -27,13 +32,19 @@ for t in "$@"; do
       else fail=$((fail+1)); failed+=("$name"); echo "FAIL $name (exit $rc)"; sed 's/^/    /' "$log" | tail -n 40; fi
       ;;
     *)
+      if [ ! -x "$t" ]; then
+        fail=$((fail+1)); failed+=("$name"); echo "FAIL $name: missing (not built)"; continue
+      fi
       CMOCKA_MESSAGE_OUTPUT=TAP "$t" >"$log" 2>&1; rc=$?
       ms=$(( ($(date +%s%N) - start) / 1000000 )); el="$((ms/1000)).$(( (ms%1000)/100 ))"
-      ok=$(grep -cE '^ok [0-9]+' "$log"); nok=$(grep -cE '^not ok [0-9]+' "$log")
+      ok=$(grep -cE '^ok [0-9]+' "$log")
+      sk=$(grep -cE '^not ok [0-9]+ # SKIP' "$log")
+      nok=$(( $(grep -cE '^not ok [0-9]+' "$log") - sk ))
       if [ $rc -ne 0 ] && [ "$nok" -eq 0 ]; then nok=1; fi
-      pass=$((pass+ok)); fail=$((fail+nok))
-      if [ "$nok" -gt 0 ]; then failed+=("$name"); echo "FAIL $name: $ok ok, $nok failed (exit $rc)"; sed 's/^/    /' "$log" | tail -n 60
-      else echo "PASS $name: $ok cases (${el}s)"; fi
+      pass=$((pass+ok)); fail=$((fail+nok)); skip=$((skip+sk))
+      sknote=""; [ "$sk" -gt 0 ] && sknote=", $sk skipped: $(grep -E '^not ok [0-9]+ # SKIP' "$log" | sed 's/.*# SKIP //' | tr '\n' ' ')"
+      if [ "$nok" -gt 0 ]; then failed+=("$name"); echo "FAIL $name: $ok ok, $nok failed$sknote (exit $rc)"; sed 's/^/    /' "$log" | tail -n 60
+      else echo "PASS $name: $ok cases$sknote (${el}s)"; fi
       ;;
   esac
 done

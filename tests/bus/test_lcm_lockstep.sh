@@ -20,7 +20,7 @@ echo "ok: lockstep over LCM: $SCN: $rows lines, identical to the in-process log"
 
 # More scenarios, other laws and commands (the PI laws keep integrator state): identical too.
 for extra in ${EXTRA_SCNS-scenarios/tuned_velocity_014_pi.json scenarios/paper_heading_0.json}; do
-  [ -f "$extra" ] || continue
+  [ -f "$extra" ] || fail "missing scenario $extra (EXTRA_SCNS)"
   d="$WORK/$(basename "$extra" .json)"
   $BIN/snake-run "$extra" --duration 20 --out "$d/inproc" --quiet || fail "snake-run $extra"
   $BIN/snake-ctrl --bus "$BUS" --lockstep "$extra" --duration 20 --quiet &

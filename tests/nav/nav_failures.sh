@@ -5,7 +5,7 @@
 set -u
 cd "$(dirname "$0")/../.."
 RUN=build/bin/snake-run
-[ -x $RUN ] || { echo "snake-run not built"; exit 77; }
+[ -x $RUN ] || { echo "FAIL: snake-run not built (make all)"; exit 1; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 field() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['nav'][sys.argv[2]])" "$@"; }

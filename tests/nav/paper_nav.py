@@ -49,8 +49,8 @@ def check_mission(name, s):
 
 def main():
     if not os.access(RUN, os.X_OK):
-        print("snake-run not built")
-        return 77
+        print("FAIL: snake-run not built (make all)")
+        return 1
     with tempfile.TemporaryDirectory() as tmp:
         free = check_mission("paper_nav", run("paper_nav.json", os.path.join(tmp, "a")))
         assert free["obstacles_true"] == [] and free["obstacles_est"] == []

@@ -4,7 +4,7 @@
 set -u
 cd "$(dirname "$0")/../.."
 NAV=build/bin/snake-nav
-[ -x $NAV ] || { echo "snake-nav not built"; exit 77; }
+[ -x $NAV ] || { echo "FAIL: snake-nav not built (make all)"; exit 1; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 $NAV --help | grep -q "Usage: snake-nav" || fail "--help"
