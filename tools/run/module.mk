@@ -20,6 +20,8 @@ $(TESTBIN)/test_scenario_loop: $(call objs,tests/test_scenario_loop.c) $$(RUN_LI
 $(TESTBIN)/test_scenario_loop: LDLIBS += $(RUN_LDLIBS) $(CMOCKA_LIBS)
 $(call objs,tests/test_scenario_loop.c): CPPFLAGS += $(RUN_CPPFLAGS) $(CMOCKA_CFLAGS)
 TESTS += $(TESTBIN)/test_scenario_loop
+# metrics.c against figures recomputed from log.csv (tests/paper/recompute.py)
+SCRIPT_TESTS += tests/paper/test_metrics.py
 
 # snake-run's wall time per scenario (make bench), against build/bench/snake-run-printf
 # (tools/app/module.mk): the same program with log.csv formatted by snprintf.
