@@ -32,12 +32,18 @@
 #define EULER_ORDER_TOL 0.2
 
 /* Serpentine locomotion needs anisotropic friction (paper section II): under the paper's
- * gait (PD eq. 9 tracking eq. 7, 1 ms control period) for 5 s, the centre of mass of
- * the paper's robot moves forward (toward the head, +x) by 0.16 m with mu_n > mu_t;
- * with equal coefficients it stays within a few cm, and with mu_t > mu_n it goes
- * backward.  The thresholds leave room for the start-up transient. */
-#define GAIT_FORWARD_MIN 0.10  /* m in 5 s with mu_t = 0.05, mu_n = 0.5 (measured 0.16) */
-#define GAIT_ISOTROPIC_MAX 0.05 /* m in 5 s with mu_t = mu_n = 0.5 (measured -0.03) */
+ * gait (PD eq. 9 tracking eq. 7, 1 ms control period) for 5 s, the centre of mass of the
+ * paper's robot moves forward (toward the head, +x) with mu_n > mu_t, stays within a few
+ * cm with equal coefficients and goes backward with mu_t > mu_n.  Each advance is checked
+ * on both sides against its measured value (RK4 at the default step: 0.157, -0.029 and
+ * -0.072 m): within 15 % (a different integrator or step moves it by far less, see
+ * docs/kernel-step.md; a wrong friction term by far more), the equal case within
+ * +-0.02 m of its small measured drift. */
+#define GAIT_FORWARD 0.157      /* m in 5 s with mu_t = 0.05, mu_n = 0.5 */
+#define GAIT_ISOTROPIC -0.029   /* m in 5 s with mu_t = mu_n = 0.5       */
+#define GAIT_REVERSE -0.072     /* m in 5 s with mu_t = 0.5, mu_n = 0.05 */
+#define GAIT_REL_TOL 0.15
+#define GAIT_ISO_ABS_TOL 0.02
 
 static void shaped_state(const sk_model *m, sk_data *d, uint64_t seed)
 {
@@ -368,9 +374,9 @@ static void test_anisotropy_propels(void **st)
                  rev = gait_advance(0.5, 0.05);
     printf("# gait, 5 s: CoM advance %.3f m (mu_n > mu_t), %.3f m (equal), %.3f m (mu_t > mu_n)\n",
            fwd, iso, rev);
-    assert_true(fwd >= GAIT_FORWARD_MIN);
-    assert_true(fabs(iso) <= GAIT_ISOTROPIC_MAX);
-    assert_true(rev < 0.0);
+    assert_true(fabs(fwd / GAIT_FORWARD - 1.0) <= GAIT_REL_TOL);
+    assert_true(fabs(iso - GAIT_ISOTROPIC) <= GAIT_ISO_ABS_TOL);
+    assert_true(fabs(rev / GAIT_REVERSE - 1.0) <= GAIT_REL_TOL);
 }
 
 int main(void)

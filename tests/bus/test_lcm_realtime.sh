@@ -55,16 +55,39 @@ for r in rep["frames"]:
     print(f'{"ok" if ok else "BAD"}: {r["name"]}: {got:.1f} frames/s, report {r["frames_per_s"]:g}')
 sys.exit(1 if bad else 0)
 PY
-# The loop closed in real time: the controller ran (mode 1 at the end) and the robot crawled
-# forward.  0.05 m/s is a third of the commanded speed: far below any working gait, far
-# above a robot that only shivers.
-/usr/bin/python3 - "$WORK/sim/log.csv" "$DURATION" <<'PY' || fail "the real-time loop did not move the robot"
-import csv, sys
-rows = list(csv.DictReader(open(sys.argv[1])))
-dur = float(sys.argv[2])
-dx = float(rows[-1]["com_x"]) - float(rows[0]["com_x"])
-mode = rows[-1]["mode"]
-print(f"robot: centre of mass moved {dx:.3f} m in {dur:g} s, final mode {mode}")
-sys.exit(0 if dx > 0.05 * dur and mode == "1" else 1)
+# The loop closed in real time and moved the robot as the same scenario does in lockstep.
+# Reference: snake-run in one process (lockstep, no timing), whose centre-of-mass
+# displacement is itself checked against the value measured for this scenario (10 s:
+# (0.408, -0.005) m; 60 s, `make soak`: (2.320, -0.510) m) within 0.05 m (10 s) or 0.15 m
+# (60 s): a plant or controller change that alters the gait's progress shows there.  The
+# real-time run holds torques between commands and sees stale periods on a loaded host,
+# and this scenario's gains chatter at 2 ms (docs/paper-results.md), so its progress
+# varies from run to run: measured 1.4 to 2.4 times the reference's distance (10 s, four
+# runs on the loaded 2-core host).  Bounds: 0.5 to 3 times the reference's distance.
+$BIN/snake-run "$SCN" --duration "$DURATION" --out "$WORK/ref" --quiet || fail "snake-run reference"
+/usr/bin/python3 - "$WORK/sim/log.csv" "$WORK/ref/log.csv" "$DURATION" <<'PY' || fail "the real-time loop did not move the robot as in lockstep"
+import csv, math, sys
+def disp(path):
+    rows = list(csv.DictReader(open(path)))
+    return (float(rows[-1]["com_x"]) - float(rows[0]["com_x"]),
+            float(rows[-1]["com_y"]) - float(rows[0]["com_y"]), rows[-1]["mode"])
+dur = float(sys.argv[3])
+MEASURED = {10.0: ((0.408, -0.005), 0.05), 60.0: ((2.320, -0.510), 0.15)}
+RATIO_MIN, RATIO_MAX = 0.5, 3.0
+rx, ry, _ = disp(sys.argv[2])
+x, y, mode = disp(sys.argv[1])
+bad = 0
+if dur in MEASURED:
+    (mx, my), tol = MEASURED[dur]
+    e = math.hypot(rx - mx, ry - my)
+    print(f'{"ok" if e <= tol else "BAD"}: lockstep reference moved ({rx:.3f}, {ry:.3f}) m in {dur:g} s, '
+          f'measured ({mx}, {my}) m, off by {e:.3f} m (tolerance {tol} m)')
+    bad += e > tol
+ratio = math.hypot(x, y) / math.hypot(rx, ry)
+ok = RATIO_MIN <= ratio <= RATIO_MAX and mode == "1"
+print(f'{"ok" if ok else "BAD"}: real time moved ({x:.3f}, {y:.3f}) m, {ratio:.2f} times the '
+      f'reference\'s distance (bounds {RATIO_MIN} .. {RATIO_MAX}); final mode {mode}')
+bad += not ok
+sys.exit(1 if bad else 0)
 PY
 echo "ok: ${DURATION} s in real time over LCM, no frame lost"
