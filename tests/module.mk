@@ -2,3 +2,4 @@
 # their own describe themselves here.
 include tests/vm/vm.mk
 SCRIPT_TESTS += tests/install/test_install.sh
+include tests/mutate/mutate.mk

@@ -278,6 +278,11 @@ def worker_run(tree, jobs, results, timeout):
         with open(p) as f:
             original = f.read()
         lines = original.split("\n")
+        with open(os.path.join(ROOT, path)) as f:
+            if f.read().split("\n")[no - 1] != lines[no - 1]:  # --ref: the source differs there
+                results.append((mod, path, no, desc, "stillborn"))
+                log(f"  not applied {path}:{no}: the line differs in this tree")
+                continue
         lines[no - 1] = new
         with open(p, "w") as f:
             f.write("\n".join(lines))
