@@ -2,7 +2,7 @@
 """Mutation testing: put one bug at a time into a scratch copy of the tree, build it, run the
 tests named for the mutated code, and count the mutants the tests kill.
 
-  mutate.py known              the six mutations of the issue table (KNOWN below): each must be
+  mutate.py known              the mutations of the issue table (KNOWN below): each must be
                                killed by the tests named for its feature; exit 1 if one survives
   mutate.py sample [--ref REF] regexp mutants of each module's sources (MODULES below), at most
                                MUTATE_MAX (default 40) per module sampled with seed MUTATE_SEED
@@ -56,7 +56,8 @@ MODULES = {
     "metrics": (["tools/run/metrics.c"], [T("test_scenario_loop"), "tests/paper/test_metrics.py"]),
 }
 
-# The issue's six mutations: (name, file, text, replacement, tests named for the feature).
+# The issue's six mutations (the joint-node one in both halves of the nodes) and one of the
+# navigation figures: (name, file, text, replacement, tests named for the feature).
 ARM_FREEZE = ("#if !defined(__arm__) /* frozen on the MCU only */\n"
               "        pi->integ = sc_clampf(integ, lo, hi);\n#endif")
 KNOWN = [
@@ -77,6 +78,9 @@ KNOWN = [
     ("metrics: speed.err_pct scaled by 0.1", "tools/run/metrics.c",
      "100.0 * (vmean - vc) / vc", "10.0 * (vmean - vc) / vc",
      ["tests/paper/test_metrics.py", "tests/paper/paper_results.py"]),
+    ("navigation: body clearance measured with the link's half-length across it",
+     "plant/src/range_sensor.c", "double ex = u - hl, ey = v - hw;",
+     "double ex = u - hl, ey = v - hl;", ["tests/nav/paper_nav.py"]),
     ("controller (MCU only): PI integrator frozen", "firmware_ctrl/src/sc_outer.c",
      "pi->integ = sc_clampf(integ, lo, hi);", ARM_FREEZE,
      ["firmware_ctrl/arm/test_firmware.sh"]),

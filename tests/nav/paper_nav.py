@@ -3,8 +3,13 @@
 both missions reach every waypoint in order; with the obstacle, every link's rectangle stays
 clear of the obstacle's true circle for the whole run; the summary reports the time at each
 waypoint, the path length, the smallest clearance, the obstacle's estimate against the truth,
-and the decision-state transitions; the same scenario gives the same bytes."""
+and the decision-state transitions; the same scenario gives the same bytes.  The clearance,
+path length and waypoint times of the summary are checked against the same figures recomputed
+from log.csv by tests/nav/recompute_nav.py (independent of the project's code)."""
 import json, os, subprocess, sys, tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import recompute_nav  # noqa: E402
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 RUN = os.path.join(ROOT, "build", "bin", "snake-run")
@@ -21,7 +26,11 @@ def run(scenario, out):
     if r.returncode != 0:
         sys.exit(f"FAIL {scenario}: snake-run exit {r.returncode}: {r.stderr.strip()}")
     with open(os.path.join(out, "summary.json")) as f:
-        return json.load(f)
+        summary = json.load(f)
+    bad = recompute_nav.compare(summary, os.path.join(out, "log.csv"))
+    assert not bad, f"{scenario}: summary.json against log.csv: " + "; ".join(
+        f"{k}: log.csv gives {x}, summary.json {y} (tolerance {t:g})" for k, x, y, t in bad)
+    return summary
 
 
 def check_mission(name, s):
