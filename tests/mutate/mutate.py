@@ -139,15 +139,25 @@ def build(tree, tests, timeout=900):
     return r.returncode == 0, r.stdout.decode(errors="replace")[-2000:]
 
 
-def run_tests(tree, tests, timeout):
-    """'killed' (a test failed or the time box ran out) or 'survived', and the runner's output."""
-    try:
-        r = subprocess.run(["scripts/run-tests.sh"] + tests, cwd=tree, stdout=subprocess.PIPE,
-                           stderr=subprocess.STDOUT, timeout=timeout, start_new_session=True)
-    except subprocess.TimeoutExpired as e:
-        return "killed", "timeout after %d s" % timeout + (e.stdout or b"").decode(errors="replace")
-    out = r.stdout.decode(errors="replace")
-    return ("killed" if r.returncode != 0 else "survived"), out
+def run_tests(tree, tests, timeout, fail_fast=False):
+    """'killed' (a test failed or the time box ran out) or 'survived', and the runner's output.
+    fail_fast: one test at a time, stopping at the first failure, and a cmocka binary stops at
+    its first failing case (CMOCKA_TEST_ABORT): a mutant is killed as soon as it is seen."""
+    groups = [[t] for t in tests] if fail_fast else [tests]
+    env = dict(os.environ, CMOCKA_TEST_ABORT="1") if fail_fast else None
+    deadline = time.time() + timeout
+    out = ""
+    for g in groups:
+        try:
+            r = subprocess.run(["scripts/run-tests.sh"] + g, cwd=tree, stdout=subprocess.PIPE,
+                               stderr=subprocess.STDOUT, timeout=max(1, deadline - time.time()),
+                               start_new_session=True, env=env)
+        except subprocess.TimeoutExpired as e:
+            return "killed", out + "timeout after %d s" % timeout + (e.stdout or b"").decode(errors="replace")
+        out += r.stdout.decode(errors="replace")
+        if r.returncode != 0:
+            return "killed", out
+    return "survived", out
 
 
 def apply(tree, path, old, new, nth=None):
@@ -296,7 +306,7 @@ def worker_run(tree, jobs, results, timeout):
             if not ok:
                 verdict = "stillborn"
             else:
-                verdict, _ = run_tests(tree, tests, timeout)
+                verdict, _ = run_tests(tree, tests, timeout, fail_fast=True)
         except subprocess.TimeoutExpired:
             verdict = "stillborn"
         finally:
