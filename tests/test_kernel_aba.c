@@ -405,6 +405,7 @@ static void test_model_checks(void **st)
     m->v_eps = 0.0;
     assert_int_equal(sk_model_finish(m, err, sizeof err), -1);
     assert_non_null(strstr(err, "v_eps"));
+    assert_null(strstr(err, "of link")); /* a model-wide parameter names no link */
     m->v_eps = 1e-3;
     m->n = 7;
     assert_int_equal(sk_model_finish(m, err, sizeof err), -1);
@@ -415,6 +416,39 @@ static void test_model_checks(void **st)
     sk_model_free(m);
 }
 
+/* sk_reset zeroes every state, input and output array over its whole length, the time,
+ * the step count and the warning, and restores the runaway limit (1e3, the header's default). */
+static void test_reset(void **st)
+{
+    (void)st;
+    for (int n = 2; n <= 9; n += 7) {
+        sk_model *m = sk_model_new(n);
+        sk_data *d = sk_data_new(m);
+        for (int k = 0; k < n + 2; k++) d->q[k] = d->qd[k] = d->qdd[k] = 1.0 + k;
+        for (int k = 0; k < n - 1; k++) d->tau[k] = 2.0;
+        for (int k = 0; k < 3 * n; k++) d->fext[k] = d->ffric[k] = 3.0;
+        d->t = 4.0;
+        d->step = 5;
+        d->runaway_speed = 6.0;
+        d->warn.code = SK_WARN_RUNAWAY;
+        d->warn.step = 7;
+        d->warn.link = 2;
+        sk_reset(m, d);
+        for (int k = 0; k < n + 2; k++)
+            assert_true(d->q[k] == 0.0 && d->qd[k] == 0.0 && d->qdd[k] == 0.0);
+        for (int k = 0; k < n - 1; k++) assert_true(d->tau[k] == 0.0);
+        for (int k = 0; k < 3 * n; k++) assert_true(d->fext[k] == 0.0 && d->ffric[k] == 0.0);
+        assert_true(d->t == 0.0);
+        assert_int_equal(d->step, 0);
+        assert_true(d->runaway_speed == 1e3);
+        assert_int_equal(d->warn.code, SK_OK);
+        assert_int_equal(d->warn.step, 0);
+        assert_int_equal(d->warn.link, 0);
+        sk_data_free(d);
+        sk_model_free(m);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -422,6 +456,7 @@ int main(void)
         cmocka_unit_test(test_aba_n6),         cmocka_unit_test(test_aba_n17),
         cmocka_unit_test(test_aba_n64),        cmocka_unit_test(test_friction_direction),
         cmocka_unit_test(test_friction_reference),
+        cmocka_unit_test(test_reset),
         cmocka_unit_test(test_model_checks),   cmocka_unit_test(test_sincos),
         cmocka_unit_test(test_sincos_pair),
         cmocka_unit_test(test_diagnostics),

@@ -176,12 +176,64 @@ static void test_counter_sequence(void **state)
         sw_pack_sync(&tx, &f, (uint16_t)i);
         assert_int_equal(f.data[1] & 0x0F, i % 16);
         assert_int_equal(sw_rx_accept(&rx, &f, J6, &m), SW_OK);
+        assert_int_equal(m.counter, i % 16); /* decoded from the frame's low nibble */
     }
     /* Each identifier has its own sequence. */
     sw_pack_imu(&tx, &f, 0, 0);
     assert_int_equal(f.data[1] & 0x0F, 0);
     assert_int_equal(sw_rx_accept(&rx, &f, J6, &m), SW_OK);
     assert_int_equal(rx.n.ok, 41);
+}
+
+/* Every identifier of the protocol has a counter slot of its own (sw_slot one-to-one onto
+ * 0 .. slots-1), and no other identifier has one; so frames of every identifier, interleaved
+ * with their own alive counters, are all accepted by one receiver. */
+static void test_slots_one_per_identifier(void **state)
+{
+    (void)state;
+    static int owner[0x800];
+    int n_ids = 0, top = -1;
+    for (int s = 0; s < 0x800; s++) owner[s] = -1;
+    for (unsigned id = 0; id < 0x800u; id++) {
+        const int fixed = id == SW_ID_NAV_CMD || id == SW_ID_SYNC || id == SW_ID_STATUS ||
+                          id == SW_ID_REJECTS || id == SW_ID_IMU || id == SW_ID_BODY_VEL ||
+                          id == SW_ID_TELEM;
+        const int torque = id >= SW_ID_TORQUE_BASE && id < SW_ID_TORQUE_BASE + SW_MAX_TORQUE_GROUPS;
+        const int joint = id >= SW_ID_JOINT_BASE && id < SW_ID_JOINT_BASE + SW_MAX_JOINTS;
+        const int s = sw_slot((uint16_t)id);
+        if (!(fixed || torque || joint)) {
+            if (s != -1) fail_msg("identifier 0x%03X has slot %d, want -1", id, s);
+            continue;
+        }
+        if (s < 0 || s >= 0x800) fail_msg("identifier 0x%03X: slot %d", id, s);
+        if (owner[s] >= 0) fail_msg("identifiers 0x%03X and 0x%03X share slot %d", owner[s], id, s);
+        owner[s] = (int)id;
+        n_ids++;
+        if (s > top) top = s;
+    }
+    assert_int_equal(n_ids, 7 + SW_MAX_TORQUE_GROUPS + SW_MAX_JOINTS);
+    assert_int_equal(top, n_ids - 1);
+    /* joints and torque groups interleaved, three rounds: counters 0, 1, 2 on each */
+    sw_tx tx;
+    sw_tx_init(&tx);
+    sw_rx rx;
+    sw_rx_init(&rx);
+    sw_frame f;
+    sw_msg m;
+    const float tau[3] = { 0.1f, 0.2f, 0.3f };
+    for (int round = 0; round < 3; round++) {
+        for (int j = 0; j < SW_MAX_JOINTS; j++) {
+            sw_pack_joint(&tx, &f, (uint8_t)j, 0.1f, 0.2f);
+            assert_int_equal(sw_rx_accept(&rx, &f, SW_MAX_JOINTS, &m), SW_OK);
+            assert_int_equal(m.counter, round);
+            if (j % SW_TORQUE_PER_FRAME == 0) {
+                sw_pack_torque(&tx, &f, (uint8_t)(j / SW_TORQUE_PER_FRAME), tau, 3);
+                assert_int_equal(sw_rx_accept(&rx, &f, SW_MAX_JOINTS, &m), SW_OK);
+                assert_int_equal(m.counter, round);
+            }
+        }
+    }
+    assert_int_equal(rx.n.ok, 3 * (SW_MAX_JOINTS + SW_MAX_TORQUE_GROUPS));
 }
 
 /* A valid frame modified by fn, then re-CRC'd when recrc. */
@@ -572,6 +624,7 @@ int main(void)
         cmocka_unit_test(test_roundtrip_every_frame),
         cmocka_unit_test(test_saturation_and_nan),
         cmocka_unit_test(test_counter_sequence),
+        cmocka_unit_test(test_slots_one_per_identifier),
         cmocka_unit_test(test_every_rejection_counted),
         cmocka_unit_test(test_counter_tolerates_loss),
         cmocka_unit_test(test_counter_tolerates_repetition_and_delay),

@@ -25,12 +25,16 @@ HEADING_TOL_DEG = 1e-5
 SPEED_TOL = 1e-5
 #   which is 1e-5 / 0.14 = 0.007 % of the command: compared to 0.01 percentage points;
 ERR_PCT_TOL = 0.01
-# - threshold crossings of the window means move by at most one sample when the rounding
-#   moves a mean across the threshold: times within two control periods.
-TIME_PERIODS = 2.0
-# - distances: the path length to a crossing, within two periods of travel (< 1 mm).
-DIST_TOL = 1e-3
-
+# - a threshold crossing of a window mean moves to another sample only when the 9-digit
+#   rounding moves that mean across the threshold (a 1e-9 rad or 1e-8 m/s coincidence): the
+#   same sample, to half a control period (a rise time, a difference of two: one period);
+TIME_PERIODS = 0.5
+# - distances along the path to a crossing: 1e-4 m (the path sums one rounded step of the
+#   centre of mass per period); the end-to-end displacement and progress: 1e-6 m (two
+#   logged positions); the mean forward speed over the run, a mean of central differences:
+#   1e-6 m/s; the speed's standard deviation after settling: 1e-5 m/s, as the mean.
+DIST_TOL = 1e-4
+DISP_TOL = 1e-6
 
 def read_log(path):
     with open(path) as f:
@@ -127,6 +131,8 @@ def figures(summary, log_path):
     vc = vcmd[-1]
     vmean = sum(v[i] for i in after) / len(after)
     f["speed.mean"] = vmean
+    f["speed.std"] = math.sqrt(max(sum(v[i] ** 2 for i in after) / len(after) - vmean ** 2, 0.0))
+    f["speed.window"] = w * tc
     f["speed.err_pct"] = 100.0 * (vmean - vc) / vc if vc > 0 else None
     v0 = 0.0 if i0 == 0 else vav[i0]
     if vc != v0:
@@ -152,8 +158,12 @@ def tolerance(name, tc):
         return ERR_PCT_TOL
     if name.endswith("_time") or name.endswith(".t10") or name.endswith(".t90"):
         return TIME_PERIODS * tc * (2 if name.endswith("rise_time") else 1)
-    if name.endswith("_distance") or name.startswith("motion."):
+    if name == "speed.window":
+        return 1e-9
+    if name.endswith("_distance") or name == "motion.path_length":
         return DIST_TOL
+    if name in ("motion.progress_along_cmd", "motion.displacement", "motion.forward_speed_mean"):
+        return DISP_TOL
     return SPEED_TOL
 
 
