@@ -321,11 +321,20 @@ def sample(ref=None):
     njobs = int(os.environ.get("MUTATE_JOBS", "2"))
     timeout = int(os.environ.get("MUTATE_TIMEOUT", "300"))
     only = [m for m in os.environ.get("MUTATE_MODULES", "").split() if m] or list(MODULES)
+    # MUTATE_ONLY=FILE: only the sampled mutants listed there, one "path:line: description"
+    # a line (the survivors list of an earlier run), e.g. to rerun them after new tests
+    only_file = os.environ.get("MUTATE_ONLY")
+    keep = None
+    if only_file:
+        with open(only_file) as f:
+            keep = {ln.strip().split("    |")[0].strip() for ln in f if ln.strip()}
     chosen = []
     for mod in only:
         allm = module_mutants(mod)
         rng = random.Random(f"{seed}:{mod}")
         pick = allm if len(allm) <= nmax else rng.sample(allm, nmax)
+        if keep is not None:
+            pick = [m for m in pick if f"{m[0]}:{m[1]}: {m[2]}" in keep]
         pick.sort(key=lambda m: (m[0], m[1], m[2]))
         log(f"{mod}: {len(allm)} mutants, {len(pick)} sampled (seed {seed})")
         chosen += [(mod, m) for m in pick]
