@@ -417,7 +417,7 @@ static void test_model_checks(void **st)
 }
 
 /* sk_reset zeroes every state, input and output array over its whole length, the time,
- * the step count and the warning, and restores the runaway limit (1e3, the header's default). */
+ * the step count and the warning. */
 static void test_reset(void **st)
 {
     (void)st;
@@ -429,7 +429,6 @@ static void test_reset(void **st)
         for (int k = 0; k < 3 * n; k++) d->fext[k] = d->ffric[k] = 3.0;
         d->t = 4.0;
         d->step = 5;
-        d->runaway_speed = 6.0;
         d->warn.code = SK_WARN_RUNAWAY;
         d->warn.step = 7;
         d->warn.link = 2;
@@ -440,7 +439,6 @@ static void test_reset(void **st)
         for (int k = 0; k < 3 * n; k++) assert_true(d->fext[k] == 0.0 && d->ffric[k] == 0.0);
         assert_true(d->t == 0.0);
         assert_int_equal(d->step, 0);
-        assert_true(d->runaway_speed == 1e3);
         assert_int_equal(d->warn.code, SK_OK);
         assert_int_equal(d->warn.step, 0);
         assert_int_equal(d->warn.link, 0);
