@@ -62,7 +62,8 @@ ARM_FREEZE = ("#if !defined(__arm__) /* frozen on the MCU only */\n"
               "        pi->integ = sc_clampf(integ, lo, hi);\n#endif")
 KNOWN = [
     ("friction: sign of the sideways slip at a non-zero link angle", "kernel/src/aba.c",
-     "const double vn = vcy * c - vcx * s;", "const double vn = vcy * c + vcx * s;",
+     "const double vn = vcy * c - vcx * s; /* across the link */",
+     "const double vn = vcy * c + vcx * s; /* across the link */",
      [T("test_kernel_aba"), T("test_kernel_motion")]),
     ("codec: CRC polynomial 0x1D -> 0x2F", "wire/src/sw_wire.c", "^ 0x1Du", "^ 0x2Fu",
      ["tests/bus/test_reject.sh"]),
