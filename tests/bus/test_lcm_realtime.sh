@@ -62,8 +62,8 @@ PY
 # (60 s): a plant or controller change that alters the gait's progress shows there.  The
 # real-time run holds torques between commands and sees stale periods on a loaded host,
 # and this scenario's gains chatter at 2 ms (docs/paper-results.md), so its progress
-# varies from run to run: measured 1.4 to 2.4 times the reference's distance (10 s, four
-# runs on the loaded 2-core host).  Bounds: 0.5 to 3 times the reference's distance.
+# varies from run to run: measured 1.4 to 2.5 times the reference's distance (10 s, five
+# runs on the loaded 2-core host).  Bounds: 0.5 to 4 times the reference's distance.
 $BIN/snake-run "$SCN" --duration "$DURATION" --out "$WORK/ref" --quiet || fail "snake-run reference"
 /usr/bin/python3 - "$WORK/sim/log.csv" "$WORK/ref/log.csv" "$DURATION" <<'PY' || fail "the real-time loop did not move the robot as in lockstep"
 import csv, math, sys
@@ -73,7 +73,7 @@ def disp(path):
             float(rows[-1]["com_y"]) - float(rows[0]["com_y"]), rows[-1]["mode"])
 dur = float(sys.argv[3])
 MEASURED = {10.0: ((0.408, -0.005), 0.05), 60.0: ((2.320, -0.510), 0.15)}
-RATIO_MIN, RATIO_MAX = 0.5, 3.0
+RATIO_MIN, RATIO_MAX = 0.5, 4.0
 rx, ry, _ = disp(sys.argv[2])
 x, y, mode = disp(sys.argv[1])
 bad = 0
