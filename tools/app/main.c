@@ -12,6 +12,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "cli.h"
 #include "dirs.h"
 #include "atomic_file.h"
 #include "budget.h"
@@ -30,6 +31,7 @@ static void on_signal(int sig)
 static void usage(FILE *f)
 {
     fputs("Usage: snake-run SCENARIO.json --out DIR [--duration S] [--quiet]\n"
+          "       snake-run --sweep SCENARIO --seeds K [--jobs J] [--out DIR]\n"
           "Runs a scenario in one process: the dynamics kernel as the plant, the controller\n"
           "library as the controller, at fixed steps (the same scenario gives the same bytes).\n"
           "Writes DIR/log.csv (a row per control period) and DIR/summary.json (metrics and\n"
@@ -39,12 +41,11 @@ static void usage(FILE *f)
           "Options:\n"
           "  -o, --out DIR        output folder (required)\n"
           "  -d, --duration S     simulated seconds, instead of the scenario's timing.duration\n"
-          "  -q, --quiet          print nothing on success\n"
           "      --sweep SCENARIO --seeds K [--jobs J]\n"
           "                       K cluttered fields of SCENARIO's obstacles.random on all\n"
           "                       cores (J workers); success rate, collisions, timeouts, time\n"
           "                       to goal; --out DIR gets DIR/sweep.json (docs/nav.md)\n"
-          "  -h, --help           this text\n"
+          CLI_COMMON_USAGE
           "\n"
           "Examples:\n"
           "  snake-run scenarios/tuned_heading_45.json --out out/tuned_heading_45\n"
@@ -82,19 +83,6 @@ static void print_mission(const json_t *nav)
     printf("\n");
 }
 
-static int usage_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-static int usage_error(const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    fputs("snake-run: ", stderr);
-    vfprintf(stderr, fmt, ap);
-    va_end(ap);
-    fputs("\n", stderr);
-    usage(stderr);
-    return 2;
-}
-
 /* mkdir -p */
 static double wall_seconds(void)
 {
@@ -108,8 +96,7 @@ int main(int argc, char **argv)
     static const struct option opts[] = {
         {"out", required_argument, NULL, 'o'},
         {"duration", required_argument, NULL, 'd'},
-        {"quiet", no_argument, NULL, 'q'},
-        {"help", no_argument, NULL, 'h'},
+        CLI_COMMON_OPTIONS,
         {"sweep", required_argument, NULL, 'S'},
         {"seeds", required_argument, NULL, 'K'},
         {"jobs", required_argument, NULL, 'J'},
@@ -120,39 +107,35 @@ int main(int argc, char **argv)
     const char *out_dir = NULL;
     double duration = NAN;
     int quiet = 0, c;
+    long jobs_l = 0;
+    cli_init("snake-run");
     opterr = 0;
-    while ((c = getopt_long(argc, argv, ":o:d:qh", opts, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, ":o:d:" CLI_SHORT, opts, NULL)) != -1) {
         switch (c) {
         case 'o': out_dir = optarg; break;
-        case 'd': {
-            char *end;
-            errno = 0;
-            duration = strtod(optarg, &end);
-            if (errno || end == optarg || *end || !(duration > 0.0) || duration > 1e6)
-                return usage_error("--duration: \"%s\" is not a number of seconds in (0, 1e6]",
-                                   optarg);
+        case 'd':
+            if (cli_seconds("--duration", optarg, 1e6, &duration)) return 2;
             break;
-        }
         case 'q': quiet = 1; break;
         case 'S': sweep = optarg; break;
         case 'K': seeds = optarg; break;
         case 'J':
-            jobs = atoi(optarg);
-            if (jobs < 1 || jobs > 256) return usage_error("--jobs: \"%s\" is not in 1..256", optarg);
+            if (cli_int("--jobs", optarg, 1, 256, &jobs_l)) return 2;
+            jobs = (int)jobs_l;
             break;
         case 'h': usage(stdout); return 0;
-        case ':': return usage_error("%s needs a value", argv[optind - 1]);
-        default: return usage_error("unknown option %s", argv[optind - 1]);
+        case CLI_OPT_VERSION: return cli_print_version();
+        default: return cli_getopt_error(c, argv);
         }
     }
     if (sweep || seeds) {
-        if (!sweep || !seeds) return usage_error("%s", "--sweep SCENARIO and --seeds K go together");
-        if (optind < argc) return usage_error("--sweep: unexpected argument %s", argv[optind]);
+        if (!sweep || !seeds) return cli_error("--sweep SCENARIO and --seeds K go together");
+        if (optind < argc) return cli_error("--sweep: unexpected argument %s", argv[optind]);
         return app_sweep(sweep, seeds, jobs, out_dir, quiet);
     }
-    if (optind >= argc) return usage_error("%s", "no scenario file given");
-    if (optind + 1 < argc) return usage_error("one scenario file only (extra: %s)", argv[optind + 1]);
-    if (!out_dir) return usage_error("%s", "--out DIR is required");
+    if (optind >= argc) return cli_error("no scenario file given");
+    if (optind + 1 < argc) return cli_error("one scenario file only (extra: %s)", argv[optind + 1]);
+    if (!out_dir) return cli_error("--out DIR is required");
     const char *path = argv[optind];
 
     char err[8192];

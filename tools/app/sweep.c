@@ -1,4 +1,5 @@
 /* sweep.c: cluttered-field sweeps on all cores (sweep.h). */
+#include "cli.h"
 #include "sweep.h"
 
 #include <errno.h>
@@ -150,13 +151,8 @@ static int sweep_abort(scn_scenario *s, result_msg *res, char *got)
 
 int app_sweep(const char *scenario, const char *seeds_arg, int jobs, const char *out, int quiet)
 {
-    char *end;
-    errno = 0;
-    long K = strtol(seeds_arg, &end, 10);
-    if (errno || end == seeds_arg || *end || K < 1 || K > MAX_SEEDS) {
-        fprintf(stderr, "snake-run: --seeds: \"%s\" is not a count in 1..%d\n", seeds_arg, MAX_SEEDS);
-        return 2;
-    }
+    long K;
+    if (cli_int("--seeds", seeds_arg, 1, MAX_SEEDS, &K)) return 2;
     static scn_scenario s;
     char err[SCN_ERR_LEN];
     if (scn_load_file(&s, scenario, app_sections, app_n_sections, err, sizeof err)) {
