@@ -1,5 +1,4 @@
 /* sweep.c: cluttered-field sweeps on all cores (sweep.h). */
-#include "cli.h"
 #include "sweep.h"
 
 #include <errno.h>
@@ -16,6 +15,7 @@
 
 #include <jansson.h>
 
+#include "cli.h"
 #include "dirs.h"
 #include "loop.h"
 #include "nav_run.h"

@@ -30,14 +30,20 @@ static void verror(const char *fmt, va_list ap)
     fputc('\n', stderr);
 }
 
+int cli_verror(const char *fmt, va_list ap)
+{
+    verror(fmt, ap);
+    fprintf(stderr, "Try '%s --help'.\n", prog_name);
+    return CLI_EXIT_USAGE;
+}
+
 int cli_error(const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    verror(fmt, ap);
+    const int rc = cli_verror(fmt, ap);
     va_end(ap);
-    fprintf(stderr, "Try '%s --help'.\n", prog_name);
-    return CLI_EXIT_USAGE;
+    return rc;
 }
 
 int cli_getopt_error(int c, char **argv)

@@ -11,6 +11,7 @@
 #define SNAKE_TOOLS_CLI_H
 
 #include <getopt.h>
+#include <stdarg.h>
 #include <stdio.h>
 
 #define CLI_EXIT_USAGE 2
@@ -35,6 +36,7 @@ int cli_print_version(void);
 
 /* Prints "<prog>: <message>" and "Try '<prog> --help'." on stderr; returns CLI_EXIT_USAGE. */
 int cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+int cli_verror(const char *fmt, va_list ap) __attribute__((format(printf, 1, 0)));
 /* The error for getopt_long's ':' (missing value) or '?' (unknown option); call it from
  * the switch's default with the returned character.  Needs opterr = 0 and an optstring
  * starting with ':'. */

@@ -29,6 +29,7 @@
 #include "lcmtypes/snake_status_t.h"
 #include "lcmtypes/snake_torque_cmd_t.h"
 #include "bus_link.h"
+#include "cli.h"
 #include "loop.h"
 #include "budget.h"
 #include "snakebus/sb_bus.h"
@@ -45,7 +46,7 @@ static void usage(FILE *f)
 {
     fputs("Usage: snake-ctrl --bus can:IFACE|lcm[:URL] --lockstep|--realtime SCENARIO.json\n"
           "                  [--duration S] [--timeout S] [--telemetry|--no-telemetry]\n"
-          "                  [--nav-lcm] [--typed] [--faults SPEC] [--summary FILE] [--quiet]\n"
+          "                  [--nav-lcm] [--typed] [--faults SPEC] [--out FILE] [--quiet]\n"
           "The snake robot's controller (the firmware library) behind a CAN bus or LCM.\n"
           "It takes its settings (gains, gait, control period) from the scenario and its\n"
           "commands from the bus (NAV_CMD frames; with --nav-lcm also snake.nav_cmd_t).\n"
@@ -66,9 +67,11 @@ static void usage(FILE *f)
           "                     stall=T:S, kill=T, seed=N (docs/faults.md)\n"
           "      --allow-overload  run a configuration above 70 % worst-case load of 1 Mbit/s\n"
           "                     CAN (snake-busload; refused with the figures otherwise)\n"
-          "  -s, --summary FILE write the run's figures as JSON (latency, misses, rejections)\n"
+          "  -o, --out FILE     write the run's figures as JSON (latency, misses, rejections);\n"
+          "                     -s, --summary FILE: the same\n"
           "  -q, --quiet        no summary line on stdout\n"
           "  -h, --help         this text\n"
+          "      --version      print the program's name and version\n"
           "\n"
           "Examples:\n"
           "  snake-ctrl --bus lcm --lockstep scenarios/paper_heading_45.json\n"
@@ -83,23 +86,14 @@ static int usage_error(const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    fputs("snake-ctrl: ", stderr);
-    vfprintf(stderr, fmt, ap);
+    const int rc = cli_verror(fmt, ap);
     va_end(ap);
-    fputc('\n', stderr);
-    usage(stderr);
-    return 2;
+    return rc;
 }
 
 static int parse_seconds(const char *opt, const char *s, double *out)
 {
-    char *end;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (errno || end == s || *end || !(v > 0) || v > 1e6)
-        return usage_error("%s: \"%s\" is not a number of seconds in (0, 1e6]", opt, s);
-    *out = v;
-    return 0;
+    return cli_seconds(opt, s, 1e6, out);
 }
 
 typedef struct {
@@ -366,7 +360,7 @@ int main(int argc, char **argv)
         { "realtime", no_argument, NULL, 'r' },     { "duration", required_argument, NULL, 'd' },
         { "timeout", required_argument, NULL, 't' }, { "telemetry", no_argument, NULL, 'T' },
         { "no-telemetry", no_argument, NULL, 'N' }, { "summary", required_argument, NULL, 's' },
-        { "quiet", no_argument, NULL, 'q' },        { "help", no_argument, NULL, 'h' },
+        { "out", required_argument, NULL, 'o' },    CLI_COMMON_OPTIONS,
         { "nav-lcm", no_argument, NULL, 'L' },     { "typed", no_argument, NULL, 'Y' },
         { "faults", required_argument, NULL, 'F' },
         { "allow-overload", no_argument, NULL, 'O' },
@@ -375,8 +369,9 @@ int main(int argc, char **argv)
     const char *spec = NULL, *summary_path = NULL, *faults = NULL;
     int mode = 0, telem = -1, quiet = 0, nav_lcm = 0, typed = 0, allow_overload = 0, c;
     double duration = NAN, timeout = 10.0;
+    cli_init("snake-ctrl");
     opterr = 0;
-    while ((c = getopt_long(argc, argv, ":b:lrd:t:s:qh", opts, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, ":b:lrd:t:s:o:" CLI_SHORT, opts, NULL)) != -1) {
         switch (c) {
         case 'b': spec = optarg; break;
         case 'l': mode = mode == 2 ? 3 : 1; break;
@@ -391,9 +386,10 @@ int main(int argc, char **argv)
         case 'Y': typed = 1; break;
         case 'F': faults = optarg; break;
         case 'O': allow_overload = 1; break;
+        case 'o': summary_path = optarg; break;
         case 'h': usage(stdout); return 0;
-        case ':': return usage_error("%s needs a value", argv[optind - 1]);
-        default: return usage_error("unknown option %s", argv[optind - 1]);
+        case CLI_OPT_VERSION: return cli_print_version();
+        default: return cli_getopt_error(c, argv);
         }
     }
     if (!spec) return usage_error("--bus SPEC is required");
