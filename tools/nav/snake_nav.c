@@ -17,6 +17,7 @@
 #include <jansson.h>
 #include <lcm/lcm.h>
 
+#include "cli.h"
 #include "dirs.h"
 #include "loop.h"
 #include "nav_proc.h"
@@ -49,6 +50,7 @@ static void usage(FILE *f)
           "                     it: a restarted snake-nav goes on where the last one was\n"
           "  -q, --quiet        no summary line on stdout\n"
           "  -h, --help         this text\n"
+          "      --version      print the program's name and version\n"
           "\n"
           "Examples:\n"
           "  snake-nav --bus lcm scenarios/paper_nav_obstacle.json --out out/nav\n"
@@ -64,12 +66,9 @@ static int usage_error(const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    fputs("snake-nav: ", stderr);
-    vfprintf(stderr, fmt, ap);
+    const int rc = cli_verror(fmt, ap);
     va_end(ap);
-    fputc('\n', stderr);
-    usage(stderr);
-    return 2;
+    return rc;
 }
 
 static double now_s(void)
@@ -102,25 +101,22 @@ int main(int argc, char **argv)
     int quiet = 0, c;
     static const struct option opts[] = {
         {"bus", required_argument, NULL, 'b'}, {"out", required_argument, NULL, 'o'},
-        {"timeout", required_argument, NULL, 't'}, {"quiet", no_argument, NULL, 'q'},
-        {"help", no_argument, NULL, 'h'}, {"state", required_argument, NULL, 'S'},
-        {NULL, 0, NULL, 0}};
-    while ((c = getopt_long(argc, argv, ":b:o:t:qh", opts, NULL)) != -1) {
+        {"timeout", required_argument, NULL, 't'}, {"state", required_argument, NULL, 'S'},
+        CLI_COMMON_OPTIONS, {NULL, 0, NULL, 0}};
+    cli_init("snake-nav");
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":b:o:t:" CLI_SHORT, opts, NULL)) != -1) {
         switch (c) {
         case 'b': bus = optarg; break;
         case 'o': out = optarg; break;
-        case 't': {
-            char *end;
-            timeout = strtod(optarg, &end);
-            if (end == optarg || *end || !(timeout > 0) || timeout > 1e6)
-                return usage_error("--timeout: \"%s\" is not a number of seconds in (0, 1e6]", optarg);
+        case 't':
+            if (cli_seconds("--timeout", optarg, 1e6, &timeout)) return 2;
             break;
-        }
         case 'q': quiet = 1; break;
         case 'S': state = optarg; break;
         case 'h': usage(stdout); return 0;
-        case ':': return usage_error("%s needs a value", argv[optind - 1]);
-        default: return usage_error("unknown option %s", argv[optind - 1]);
+        case CLI_OPT_VERSION: return cli_print_version();
+        default: return cli_getopt_error(c, argv);
         }
     }
     if (!bus)
