@@ -13,6 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "cli.h"
 #include "dirs.h"
 #include "runlog.h"
 
@@ -38,6 +39,7 @@ static void usage(FILE *f)
             "      --title TEXT   title over each plot (default: the scenario's name)\n"
             "  -q, --quiet        print nothing but errors\n"
             "  -h, --help         this help\n"
+            "      --version      print the program's name and version\n"
             "\n"
             "Examples:\n"
             "  snake-plot out/paper_heading_45/log.csv --out out/paper_heading_45\n"
@@ -49,14 +51,11 @@ static void usage(FILE *f)
 static int bad_usage(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 static int bad_usage(const char *fmt, ...)
 {
-    char msg[600];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
+    const int rc = cli_verror(fmt, ap);
     va_end(ap);
-    fprintf(stderr, "snake-plot: %s\n", msg);
-    usage(stderr);
-    return EXIT_USAGE;
+    return rc;
 }
 
 /* A string for a gnuplot single-quoted literal (quotes doubled). */
@@ -173,10 +172,12 @@ int main(int argc, char **argv)
     double from = NAN, to = NAN;
     static const struct option lo[] = {{"out", required_argument, 0, 'o'},   {"size", required_argument, 0, 's'},
                                        {"from", required_argument, 0, 'F'},  {"to", required_argument, 0, 'T'},
-                                       {"title", required_argument, 0, 'i'}, {"quiet", no_argument, 0, 'q'},
-                                       {"help", no_argument, 0, 'h'},        {0, 0, 0, 0}};
+                                       {"title", required_argument, 0, 'i'}, CLI_COMMON_OPTIONS,
+                                       {0, 0, 0, 0}};
     int c;
-    while ((c = getopt_long(argc, argv, "o:s:qh", lo, NULL)) != -1) {
+    cli_init("snake-plot");
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":o:s:" CLI_SHORT, lo, NULL)) != -1) {
         char *end;
         switch (c) {
         case 'o': out = optarg; break;
@@ -202,7 +203,8 @@ int main(int argc, char **argv)
         case 'i': title = optarg; break;
         case 'q': quiet = 1; break;
         case 'h': usage(stdout); return 0;
-        default: usage(stderr); return EXIT_USAGE;
+        case CLI_OPT_VERSION: return cli_print_version();
+        default: return cli_getopt_error(c, argv);
         }
     }
     if (optind != argc - 1)

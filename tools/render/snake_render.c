@@ -16,6 +16,7 @@
 
 #include <png.h>
 
+#include "cli.h"
 #include "dirs.h"
 #include "lcmlog.h"
 #include "pngout.h"
@@ -104,6 +105,7 @@ static void usage(FILE *f)
             "      --no-progress      never show progress\n"
             "  -q, --quiet            print nothing but errors\n"
             "  -h, --help             this help\n"
+            "      --version          print the program's name and version\n"
             "\n"
             "Layers:\n");
     for (int i = 0; i < NLAYERS; i++)
@@ -122,15 +124,11 @@ static void usage(FILE *f)
 static int bad_usage(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 static int bad_usage(const char *fmt, ...)
 {
-    fprintf(stderr, "snake-render: ");
-    char msg[600];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
+    const int rc = cli_verror(fmt, ap);
     va_end(ap);
-    fprintf(stderr, "%s\n", msg);
-    usage(stderr);
-    return EXIT_USAGE;
+    return rc;
 }
 
 static int parse_size(const char *s, int *w, int *h)
@@ -368,10 +366,12 @@ int main(int argc, char **argv)
         {"no-snapshot", no_argument, 0, O_NOSNAP}, {"no-frames", no_argument, 0, O_NOFRAMES},
         {"no-mp4", no_argument, 0, O_NOMP4},      {"threads", required_argument, 0, O_THREADS},
         {"level", required_argument, 0, O_LEVEL}, {"progress", no_argument, 0, O_PROGRESS},
-        {"no-progress", no_argument, 0, O_NOPROGRESS}, {"quiet", no_argument, 0, 'q'},
-        {"help", no_argument, 0, 'h'},            {0, 0, 0, 0}};
+        {"no-progress", no_argument, 0, O_NOPROGRESS}, CLI_COMMON_OPTIONS,
+                   {0, 0, 0, 0}};
     int c;
-    while ((c = getopt_long(argc, argv, "o:s:r:l:qh", lo, NULL)) != -1) {
+    cli_init("snake-render");
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":o:s:r:l:" CLI_SHORT, lo, NULL)) != -1) {
         switch (c) {
         case 'o': out = optarg; break;
         case 's':
@@ -446,7 +446,8 @@ int main(int argc, char **argv)
         case O_NOPROGRESS: progress = 0; break;
         case 'q': quiet = 1; break;
         case 'h': usage(stdout); return 0;
-        default: usage(stderr); return EXIT_USAGE;
+        case CLI_OPT_VERSION: return cli_print_version();
+        default: return cli_getopt_error(c, argv);
         }
     }
     if (optind != argc - 1)
