@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli.h"
 #include "snakewire/sw_busload.h"
 #include "snakewire/sw_wire.h"
 
@@ -17,8 +18,8 @@
 static void usage(FILE *out)
 {
     fprintf(out,
-            "usage: snake-busload [--rate HZ] [--links N] [--bitrate BPS] [--nav-hz HZ]\n"
-            "                     [--telemetry] [--json]\n"
+            "Usage: snake-busload [--rate HZ] [--links N] [--bitrate BPS] [--nav-hz HZ]\n"
+            "                     [--telemetry] [--json] [--quiet]\n"
             "Frames per second per frame type and worst-case bus load (bit stuffing)\n"
             "of the snake robot's CAN protocol.\n"
             "  --rate HZ       control rate (default 500, i.e. a 2 ms period)\n"
@@ -27,22 +28,22 @@ static void usage(FILE *out)
             "  --nav-hz HZ     navigation command rate on the bus (default 10; 0: none)\n"
             "  --telemetry     include the controller's lockstep telemetry frames\n"
             "  --json          one JSON object instead of the table\n"
+            "  -q, --quiet     print nothing: the exit status tells\n"
+            "  -h, --help      this text\n"
+            "  --version       print the program's name and version\n"
             "Exit status 0 when the load is within 70 %%, 1 when above, 2 on bad arguments.\n"
             "Examples:\n"
             "  snake-busload\n"
             "  snake-busload --rate 1000 --links 12 --bitrate 500000\n");
 }
 
+/* A number in [lo, hi] for option --opt; exits 2 with the one-line error. */
 static double num(const char *opt, const char *s, double lo, double hi)
 {
-    char *end;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (errno || *end || end == s || !(v >= lo && v <= hi)) {
-        fprintf(stderr, "snake-busload: --%s: '%s' is not a number in [%g, %g]\n", opt, s, lo, hi);
-        usage(stderr);
-        exit(2);
-    }
+    char flag[32];
+    double v;
+    snprintf(flag, sizeof flag, "--%s", opt);
+    if (cli_number(flag, s, lo, hi, &v)) exit(CLI_EXIT_USAGE);
     return v;
 }
 
@@ -54,26 +55,30 @@ int main(int argc, char **argv)
         { "rate", required_argument, 0, 'r' },   { "links", required_argument, 0, 'n' },
         { "bitrate", required_argument, 0, 'b' }, { "nav-hz", required_argument, 0, 'v' },
         { "telemetry", no_argument, 0, 't' },     { "json", no_argument, 0, 'j' },
-        { "help", no_argument, 0, 'h' },          { 0, 0, 0, 0 }
+        CLI_COMMON_OPTIONS,                        { 0, 0, 0, 0 }
     };
-    int c;
-    while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
+    int c, quiet = 0;
+    long links_l;
+    cli_init("snake-busload");
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":" CLI_SHORT, opts, NULL)) != -1) {
         switch (c) {
         case 'r': rate = num("rate", optarg, 1, 1e5); break;
-        case 'n': links = (int)num("links", optarg, 2, SW_MAX_JOINTS + 1); break;
+        case 'n':
+            if (cli_int("--links", optarg, 2, SW_MAX_JOINTS + 1, &links_l)) return CLI_EXIT_USAGE;
+            links = (int)links_l;
+            break;
         case 'b': bitrate = num("bitrate", optarg, 1e3, 1e6); break;
         case 'v': nav_hz = num("nav-hz", optarg, 0, 1e4); break;
         case 't': telemetry = 1; break;
         case 'j': json = 1; break;
+        case 'q': quiet = 1; break;
         case 'h': usage(stdout); return 0;
-        default: usage(stderr); return 2;
+        case CLI_OPT_VERSION: return cli_print_version();
+        default: return cli_getopt_error(c, argv);
         }
     }
-    if (optind != argc) {
-        fprintf(stderr, "snake-busload: unexpected argument '%s'\n", argv[optind]);
-        usage(stderr);
-        return 2;
-    }
+    if (optind != argc) return cli_error("unexpected argument '%s'", argv[optind]);
     int nj = links - 1;
     sw_busload_cfg cfg = { rate, links, bitrate, nav_hz, telemetry };
     sw_busload_report rep;
@@ -84,7 +89,9 @@ int main(int argc, char **argv)
     const sw_busload_row *rows = rep.rows;
     int nr = rep.n_rows;
     double total_fps = rep.frames_per_s, total_bps = rep.bits_per_s, load = rep.load;
-    if (json) {
+    if (quiet) {
+        /* the exit status only */
+    } else if (json) {
         printf("{\"rate\": %g, \"links\": %d, \"bitrate\": %g, \"frames\": [", rate, links, bitrate);
         for (int i = 0; i < nr; i++)
             printf("%s{\"name\": \"%s\", \"id\": %u, \"ids\": %d, \"dlc\": %d, \"frames_per_s\": %.6g, "

@@ -16,14 +16,18 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli.h"
 #include "snakewire/sw_wire.h"
 
 static void usage(FILE *f)
 {
-    fputs("usage: snake-canframe nav --heading RAD --speed M/S [--counter N] [--start] [--stop]\n"
-          "       snake-canframe decode [--links N] [FRAME ...]   (FRAME: ID#HEX; stdin if none)\n"
+    fputs("Usage: snake-canframe nav --heading RAD --speed M/S [--counter N] [--start] [--stop]\n"
+          "       snake-canframe decode [--links N] [--quiet] [FRAME ...]   (FRAME: ID#HEX; stdin if none)\n"
           "       snake-canframe dbc [--links N]     the DBC for an N-link robot (default 6)\n"
           "Makes NAV_CMD frames for cansend and decodes the snake robot's frames (docs/wire.md).\n"
+          "  -q, --quiet     decode: no totals line (the exit status tells)\n"
+          "  -h, --help      this text\n"
+          "  --version       print the program's name and version\n"
           "Examples:\n"
           "  cansend vcan0 $(snake-canframe nav --heading 1.0 --speed 0.1 --start)\n"
           "  candump -L vcan0 | snake-canframe decode\n"
@@ -31,17 +35,24 @@ static void usage(FILE *f)
           f);
 }
 
+/* A number in [lo, hi] for option --opt; exits 2 with the one-line error. */
 static double num(const char *opt, const char *s, double lo, double hi)
 {
-    char *end;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (errno || end == s || *end || !(v >= lo && v <= hi)) {
-        fprintf(stderr, "snake-canframe: --%s: '%s' is not a number in [%g, %g]\n", opt, s, lo, hi);
-        usage(stderr);
-        exit(2);
-    }
+    char flag[32];
+    double v;
+    snprintf(flag, sizeof flag, "--%s", opt);
+    if (cli_number(flag, s, lo, hi, &v)) exit(CLI_EXIT_USAGE);
     return v;
+}
+
+/* A whole number in [lo, hi] for option --opt; exits 2 with the one-line error. */
+static int whole(const char *opt, const char *s, long lo, long hi)
+{
+    char flag[32];
+    long v;
+    snprintf(flag, sizeof flag, "--%s", opt);
+    if (cli_int(flag, s, lo, hi, &v)) exit(CLI_EXIT_USAGE);
+    return (int)v;
 }
 
 static const char *verdict[] = { "ok", "unknown-id", "length", "crc", "counter", "range" };
@@ -210,38 +221,36 @@ static void print_dbc(int n_links)
 
 int main(int argc, char **argv)
 {
-    if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
-        usage(argc < 2 ? stderr : stdout);
-        return argc < 2 ? 2 : 0;
-    }
-    const char *cmd = argv[1];
     double heading = 0, speed = 0;
-    int counter = 0, start = 0, stop = 0, links = 6, have_h = 0, have_s = 0, c;
+    int counter = 0, start = 0, stop = 0, links = 6, have_h = 0, have_s = 0, quiet = 0, c;
     static const struct option opts[] = {
         { "heading", required_argument, 0, 'H' }, { "speed", required_argument, 0, 'S' },
         { "counter", required_argument, 0, 'c' }, { "start", no_argument, 0, 'a' },
         { "stop", no_argument, 0, 'z' },          { "links", required_argument, 0, 'n' },
-        { "help", no_argument, 0, 'h' },          { 0, 0, 0, 0 }
+        CLI_COMMON_OPTIONS,                        { 0, 0, 0, 0 }
     };
-    optind = 2;
-    while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
+    cli_init("snake-canframe");
+    opterr = 0;
+    /* the command (nav, decode, dbc) is the first argument that is not an option */
+    while ((c = getopt_long(argc, argv, ":" CLI_SHORT, opts, NULL)) != -1) {
         switch (c) {
         case 'H': heading = num("heading", optarg, -SW_MAX_HEADING, SW_MAX_HEADING); have_h = 1; break;
         case 'S': speed = num("speed", optarg, 0, SW_MAX_SPEED); have_s = 1; break;
-        case 'c': counter = (int)num("counter", optarg, 0, 15); break;
+        case 'c': counter = whole("counter", optarg, 0, 15); break;
         case 'a': start = 1; break;
         case 'z': stop = 1; break;
-        case 'n': links = (int)num("links", optarg, 2, SW_MAX_JOINTS + 1); break;
+        case 'n': links = whole("links", optarg, 2, SW_MAX_JOINTS + 1); break;
+        case 'q': quiet = 1; break;
         case 'h': usage(stdout); return 0;
-        default: usage(stderr); return 2;
+        case CLI_OPT_VERSION: return cli_print_version();
+        default: return cli_getopt_error(c, argv);
         }
     }
+    if (optind >= argc) return cli_error("no command given (nav, decode or dbc)");
+    const char *cmd = argv[optind++];
     if (!strcmp(cmd, "nav")) {
-        if (!have_h || !have_s || optind != argc) {
-            fprintf(stderr, "snake-canframe: nav needs --heading and --speed\n");
-            usage(stderr);
-            return 2;
-        }
+        if (!have_h || !have_s) return cli_error("nav needs --heading and --speed");
+        if (optind != argc) return cli_error("nav: unexpected argument '%s'", argv[optind]);
         sw_tx tx;
         sw_tx_init(&tx);
         tx.next[sw_slot(SW_ID_NAV_CMD)] = (uint8_t)counter;
@@ -254,18 +263,11 @@ int main(int argc, char **argv)
         return 0;
     }
     if (!strcmp(cmd, "dbc")) {
-        if (optind != argc) {
-            usage(stderr);
-            return 2;
-        }
+        if (optind != argc) return cli_error("dbc: unexpected argument '%s'", argv[optind]);
         print_dbc(links);
         return 0;
     }
-    if (strcmp(cmd, "decode")) {
-        fprintf(stderr, "snake-canframe: unknown command '%s'\n", cmd);
-        usage(stderr);
-        return 2;
-    }
+    if (strcmp(cmd, "decode")) return cli_error("unknown command '%s' (nav, decode or dbc)", cmd);
     sw_rx rx;
     sw_rx_init(&rx);
     unsigned long n[SW_NUM_RESULTS] = { 0 };
@@ -287,7 +289,8 @@ int main(int argc, char **argv)
             }
         }
     }
-    printf("frames: ok %lu, unknown-id %lu, length %lu, crc %lu, counter %lu, range %lu\n", n[0], n[1],
+    if (!quiet)
+        printf("frames: ok %lu, unknown-id %lu, length %lu, crc %lu, counter %lu, range %lu\n", n[0], n[1],
            n[2], n[3], n[4], n[5]);
     return n[1] + n[2] + n[3] + n[4] + n[5] ? 1 : 0;
 }
