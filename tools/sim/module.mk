@@ -18,7 +18,7 @@ PROGRAMS += $(BIN)/snake-sim
 SCRIPT_TESTS += tests/test_kernel_sim_cli.sh
 
 PROGRAMS += $(BIN)/snake-step-study
-$(call objs,tools/sim/step_study.c): CPPFLAGS += $(KERNEL_CPPFLAGS)
-$(BIN)/snake-step-study: $(call objs,tools/sim/step_study.c) $$(KERNEL_LIBS)
+$(call objs,tools/sim/step_study.c): CPPFLAGS += $(KERNEL_CPPFLAGS) $(TOOLS_COMMON_CPPFLAGS)
+$(BIN)/snake-step-study: $(call objs,tools/sim/step_study.c) $$(TOOLS_COMMON_LIBS) $$(KERNEL_LIBS)
 	$(link)
 $(BIN)/snake-step-study: LDLIBS += -lm

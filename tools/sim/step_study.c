@@ -5,12 +5,14 @@
  * (1 ms) and held.  For several steps and each integrator: error against RK4 at a
  * much finer step, and cost; then the energy of a free, frictionless chain.  The controller is written here on purpose, so the study
  * depends on the kernel alone. */
+#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
+#include "cli.h"
 #include "snake/kernel.h"
 
 #define PI 3.14159265358979323846
@@ -156,7 +158,8 @@ static void energy_study(void)
 static void usage(FILE *f)
 {
     fprintf(f,
-            "usage: snake-step-study [--duration S] [--veps V] [--control-period T] [--kd KD]\n"
+            "Usage: snake-step-study [--duration S] [--veps V] [--control-period T] [--kd KD]\n"
+            "                        [--quiet]\n"
             "Convergence study of the kernel's integrators on the paper's 6-link robot under\n"
             "the paper's gait (PD eq. 9 on eq. 7, torques held over a control period).\n"
             "Prints markdown tables: step, error against RK4 at (control period)/%d, cost;\n"
@@ -165,6 +168,9 @@ static void usage(FILE *f)
             "  --veps V      regularisation velocity scale, m/s (default: the model's)\n"
             "  --control-period T  seconds the PD torques are held (default 0.001)\n"
             "  --kd KD       derivative gain of eq. 9, N m s/rad (default the paper's 0.1)\n"
+            "  -q, --quiet   the tables only, without the lines that introduce them\n"
+            "  -h, --help    this text\n"
+            "  --version     print the program's name and version\n"
             "example: snake-step-study --duration 10\n",
             REF_SUBSTEPS);
 }
@@ -175,34 +181,33 @@ int main(int argc, char **argv)
     sk_model *m0 = sk_model_new(6);
     double v_eps = m0->v_eps;
     sk_model_free(m0);
-    for (int a = 1; a < argc; a++) {
-        if (!strcmp(argv[a], "--help") || !strcmp(argv[a], "-h")) {
-            usage(stdout);
-            return 0;
-        } else if (!strcmp(argv[a], "--duration") && a + 1 < argc) {
-            duration = strtod(argv[++a], NULL);
-        } else if (!strcmp(argv[a], "--kd") && a + 1 < argc) {
-            KD = strtod(argv[++a], NULL);
-        } else if (!strcmp(argv[a], "--control-period") && a + 1 < argc) {
-            CONTROL_PERIOD = strtod(argv[++a], NULL);
-        } else if (!strcmp(argv[a], "--veps") && a + 1 < argc) {
-            v_eps = strtod(argv[++a], NULL);
-        } else {
-            fprintf(stderr, "snake-step-study: bad argument '%s'\n", argv[a]);
-            usage(stderr);
-            return 2;
+    static const struct option opts[] = {
+        {"duration", required_argument, NULL, 'd'}, {"kd", required_argument, NULL, 'k'},
+        {"control-period", required_argument, NULL, 'c'}, {"veps", required_argument, NULL, 'v'},
+        CLI_COMMON_OPTIONS, {NULL, 0, NULL, 0},
+    };
+    int c, quiet = 0;
+    cli_init("snake-step-study");
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":" CLI_SHORT, opts, NULL)) != -1) {
+        int bad = 0;
+        switch (c) {
+        case 'd': bad = cli_number("--duration", optarg, 0.1, 1e5, &duration); break;
+        case 'k': bad = cli_number("--kd", optarg, 0.0, 1e3, &KD); break;
+        case 'c': bad = cli_number("--control-period", optarg, 1e-4, 0.01, &CONTROL_PERIOD); break;
+        case 'v': bad = cli_positive("--veps", optarg, 10.0, &v_eps); break;
+        case 'q': quiet = 1; break;
+        case 'h': usage(stdout); return 0;
+        case CLI_OPT_VERSION: return cli_print_version();
+        default: return cli_getopt_error(c, argv);
         }
+        if (bad) return CLI_EXIT_USAGE;
     }
-    if (!(duration >= 0.1) || !(v_eps > 0.0) || !(CONTROL_PERIOD >= 1e-4) ||
-        !(CONTROL_PERIOD <= 0.01) || !(KD >= 0.0)) {
-        fprintf(stderr, "snake-step-study: need --duration >= 0.1, --veps > 0, "
-                        "--control-period in [1e-4, 0.01], --kd >= 0\n");
-        usage(stderr);
-        return 2;
-    }
+    if (optind < argc) return cli_error("unexpected argument '%s'", argv[optind]);
     const long n = lround(duration / CONTROL_PERIOD);
     run_result ref = run(v_eps, duration, REF_SUBSTEPS, SK_RK4);
-    printf("Paper's robot and gait, %g s, control period %g ms, kd %g, v_eps = %g m/s; "
+    if (!quiet)
+        printf("Paper's robot and gait, %g s, control period %g ms, kd %g, v_eps = %g m/s; "
            "reference RK4 h = %.4g ms: centre of mass at the end (%.5f, %.5f) m, max link rate "
            "%.3g rad/s\n\n",
            duration, 1e3 * CONTROL_PERIOD, KD, v_eps, 1e3 * CONTROL_PERIOD / REF_SUBSTEPS,
@@ -224,10 +229,13 @@ int main(int argc, char **argv)
             free(r.th_log);
         }
     }
-    printf("\nEffect of the regularisation scale (RK4, h = control period/%d): distance travelled by the "
+    if (!quiet)
+        printf("\nEffect of the regularisation scale (RK4, h = control period/%d): distance travelled by the "
            "centre of mass, and the largest RK4 step of the list above whose angles stay "
            "within %g rad of it\n\n",
            REF_SUBSTEPS / 4, STABLE_ANGLE_TOL);
+    else
+        printf("\n");
     printf("| v_eps (m/s) | CoM displacement (m) | largest RK4 h within tolerance (ms) |\n|---|---|---|\n");
     const double veps_list[] = {1e-2, 3e-3, 1e-3, 3e-4, 1e-4};
     for (size_t v = 0; v < sizeof veps_list / sizeof veps_list[0]; v++) {
