@@ -42,6 +42,8 @@ struct sim_options {
     double dt;             /* --dt S (0: sk_default_dt)                    */
     sk_integrator integ;   /* --integrator rk4|euler                       */
     double duration;       /* --duration S (< 0: the mode's default)       */
+    const char *out;       /* --out PATH (--out-dir, deprecated): file or folder, as the mode writes */
+    int quiet;             /* -q, --quiet                                  */
     const sim_mode *mode;  /* selected mode                                */
     const char *arg;       /* the positional argument, when the mode takes one */
     /* the selected mode's options as given: name and value (NULL for flags) */
@@ -62,9 +64,11 @@ extern volatile sig_atomic_t sim_stop;
  * controller in safe stop resumes, docs/faults.md). */
 extern volatile sig_atomic_t sim_start_request;
 
-/* Parses argv.  0 ok, 1 --help printed, 2 usage error (message printed). */
+/* Parses argv.  0 ok, 1 --help or --version printed, 2 usage error (message printed). */
 int sim_parse(int argc, char **argv, sim_options *o);
 void sim_usage(FILE *f);
+/* "snake-sim: <message>" and "Try 'snake-sim --help'." on stderr; returns 2. */
+int sim_usage_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /* Value of a mode option, or NULL when not given. */
 const char *sim_mode_opt(const sim_options *o, const char *name);
 /* The model from the common options; NULL with a message in err. */

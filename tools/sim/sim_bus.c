@@ -37,11 +37,12 @@
 #include "snakectl/sc_host.h"
 #include "snakebus/sb_rt.h"
 #include "seams.h"
+#include "cli.h"
 #include "sim.h"
 
 static const sim_opt bus_opts[] = {
-    { "bus", 1 },      { "lockstep", 0 }, { "realtime", 0 }, { "out-dir", 1 },
-    { "timeout", 1 },  { "no-commands", 0 }, { "quiet", 0 }, { "pose", 0 },
+    { "bus", 1 },      { "lockstep", 0 }, { "realtime", 0 },
+    { "timeout", 1 },  { "no-commands", 0 }, { "pose", 0 },
     { "typed", 0 },    { "torque-timeout", 1 }, { "faults", 1 }, { "repeat", 1 },
     { "allow-overload", 0 }, { NULL, 0 },
 };
@@ -464,60 +465,23 @@ static int remote_nav_open(remote_nav *r, bus_link *b, const scn_scenario *s, ru
 
 static int run_bus(const sim_options *o)
 {
-    const char *spec = sim_mode_opt(o, "bus"), *out_dir = sim_mode_opt(o, "out-dir");
+    const char *spec = sim_mode_opt(o, "bus"), *out_dir = o->out;
     const char *tmo = sim_mode_opt(o, "timeout"), *wdo = sim_mode_opt(o, "torque-timeout");
     bool lockstep = sim_mode_opt(o, "lockstep") != NULL, rt = sim_mode_opt(o, "realtime") != NULL;
-    bool quiet = sim_mode_opt(o, "quiet") != NULL;
+    bool quiet = o->quiet;
     char serr[512];
-    if (sb_check_spec(spec, serr, sizeof serr)) {
-        fprintf(stderr, "snake-sim: %s\n", serr);
-        sim_usage(stderr);
-        return 2;
-    }
-    if (lockstep == rt) {
-        fprintf(stderr, "snake-sim: --bus needs exactly one of --lockstep, --realtime\n");
-        sim_usage(stderr);
-        return 2;
-    }
-    if (!o->arg) {
-        fprintf(stderr, "snake-sim: --bus needs a SCENARIO.json\n");
-        sim_usage(stderr);
-        return 2;
-    }
-    if (!out_dir) {
-        fprintf(stderr, "snake-sim: --bus needs --out-dir DIR (log.csv and summary.json go there)\n");
-        sim_usage(stderr);
-        return 2;
-    }
+    if (sb_check_spec(spec, serr, sizeof serr)) return sim_usage_error("%s", serr);
+    if (lockstep == rt) return sim_usage_error("--bus needs exactly one of --lockstep, --realtime");
+    if (!o->arg) return sim_usage_error("--bus needs a SCENARIO.json");
+    if (!out_dir || !*out_dir)
+        return sim_usage_error("--bus needs --out DIR (log.csv and summary.json go there)");
     double timeout = 10.0;
-    if (tmo) {
-        char *end;
-        timeout = strtod(tmo, &end);
-        if (*end || end == tmo || !(timeout > 0) || timeout > 1e6) {
-            fprintf(stderr, "snake-sim: --timeout: '%s' is not a number of seconds in (0, 1e6]\n", tmo);
-            return 2;
-        }
-    }
+    if (tmo && cli_seconds("--timeout", tmo, 1e6, &timeout)) return 2;
     const char *rpo = sim_mode_opt(o, "repeat");
     double repeat_s = (double)REPEAT_NS_DEFAULT * 1e-9;
-    if (rpo) {
-        char *end;
-        repeat_s = strtod(rpo, &end);
-        if (*end || end == rpo || !(repeat_s >= 0.001) || repeat_s > 1e6) {
-            fprintf(stderr, "snake-sim: --repeat: '%s' is not a number of seconds in [0.001, 1e6]\n", rpo);
-            return 2;
-        }
-    }
+    if (rpo && cli_number("--repeat", rpo, 0.001, 1e6, &repeat_s)) return 2; /* s */
     double wd_s = -1.0; /* < 0: SP_NODES_WATCHDOG_DEFAULT control periods */
-    if (wdo) {
-        char *end;
-        wd_s = strtod(wdo, &end);
-        if (*end || end == wdo || !(wd_s >= 0) || wd_s > 1e6) {
-            fprintf(stderr, "snake-sim: --torque-timeout: '%s' is not a number of seconds in "
-                    "[0, 1e6] (0: no watchdog)\n", wdo);
-            return 2;
-        }
-    }
+    if (wdo && cli_seconds0("--torque-timeout", wdo, 1e6, &wd_s)) return 2; /* 0: no watchdog */
     char err[1024];
     scn_scenario s;
     if (scn_load_file(&s, o->arg, app_sections, app_n_sections, err, sizeof err)) {
@@ -699,7 +663,7 @@ static int run_bus(const sim_options *o)
 const sim_mode sim_mode_bus = {
     "bus",
     bus_opts,
-    "  snake-sim --bus can:IFACE|lcm[:URL] --lockstep|--realtime SCENARIO.json --out-dir DIR\n"
+    "  snake-sim --bus can:IFACE|lcm[:URL] --lockstep|--realtime SCENARIO.json --out DIR\n"
     "            [--timeout S] [--no-commands] [--pose] [--typed] [--torque-timeout S]\n"
     "            [--faults SPEC] [--repeat S] [--allow-overload]\n"
     "            [--quiet] [--duration S]\n"
@@ -724,8 +688,8 @@ const sim_mode sim_mode_bus = {
     "      a configuration above 70 % worst-case load of 1 Mbit/s CAN (snake-busload) is\n"
     "      refused with the figures (exit 2) unless --allow-overload\n"
     "  examples:\n"
-    "      snake-sim --bus lcm --lockstep scenarios/paper_heading_45.json --out-dir out/ls\n"
-    "      snake-sim --bus can:vcan0 --realtime scenarios/paper_heading_45.json --out-dir out/rt \\\n"
+    "      snake-sim --bus lcm --lockstep scenarios/paper_heading_45.json --out out/ls\n"
+    "      snake-sim --bus can:vcan0 --realtime scenarios/paper_heading_45.json --out out/rt \\\n"
     "                --duration 10\n",
     run_bus,
     "SCENARIO.json",

@@ -15,6 +15,7 @@
 
 #include "atomic_file.h"
 #include "csv.h"
+#include "cli.h"
 #include "sim.h"
 
 #define OUT_DT_DEFAULT 1e-3 /* s: 1 kHz output unless --out-dt */
@@ -22,7 +23,6 @@
 
 static const sim_opt open_loop_opts[] = {
     {"open-loop", 1},
-    {"out", 1},
     {"out-dt", 1},
     {NULL, 0},
 };
@@ -157,24 +157,12 @@ static void write_row(FILE *f, const sk_model *m, const sk_data *d, double t)
 static int run_open_loop(const sim_options *o)
 {
     const char *in = sim_mode_opt(o, "open-loop");
-    const char *out = sim_mode_opt(o, "out");
+    const char *out = o->out;
     const char *out_dt_s = sim_mode_opt(o, "out-dt");
-    if (!out || !*out) {
-        fprintf(stderr, "snake-sim: --open-loop needs --out TRAJ.csv\n");
-        sim_usage(stderr);
-        return 2;
-    }
+    if (!out || !*out) return sim_usage_error("--open-loop needs --out TRAJ.csv");
     const double h = sim_step(o);
     double out_dt = OUT_DT_DEFAULT > h ? OUT_DT_DEFAULT : h;
-    if (out_dt_s) {
-        char *end;
-        out_dt = strtod(out_dt_s, &end);
-        if (*out_dt_s == '\0' || *end != '\0' || !(out_dt > 0.0) || !isfinite(out_dt)) {
-            fprintf(stderr, "snake-sim: --out-dt: '%s' is not a positive number\n", out_dt_s);
-            sim_usage(stderr);
-            return 2;
-        }
-    }
+    if (out_dt_s && cli_seconds("--out-dt", out_dt_s, 1e6, &out_dt)) return 2;
     const long every = lround(out_dt / h);
     if (every < 1 || fabs(every * h - out_dt) > 1e-9 * out_dt) {
         fprintf(stderr, "snake-sim: --out-dt %g is not a whole multiple of the step %g\n",

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli.h"
 #include "sim.h"
 
 volatile sig_atomic_t sim_stop = 0;
@@ -12,11 +13,13 @@ volatile sig_atomic_t sim_start_request = 0;
 
 void sim_usage(FILE *f)
 {
-    fprintf(f, "usage:\n");
+    fprintf(f, "Usage:\n");
     for (int k = 0; sim_modes[k]; k++)
         fprintf(f, "%s", sim_modes[k]->usage);
     fprintf(f,
             "common options (defaults: the paper's robot):\n"
+            "  -o, --out PATH         the output: TRAJ.csv (--open-loop) or a folder (--bus);\n"
+            "                         --out-dir DIR: the same (deprecated)\n"
             "  --links N              number of links, %d..%d (6)\n"
             "  --mu-t MU, --mu-n MU   Coulomb coefficients along / across a link (0.05, 0.5)\n"
             "  --mass KG              mass of every link (0.1)\n"
@@ -25,33 +28,22 @@ void sim_usage(FILE *f)
             "  --v-eps V              velocity scale of the regularised sign, m/s (0.001)\n"
             "  --dt S                 integration step (rk4 0.00025, euler 0.0000625)\n"
             "  --integrator NAME      rk4 | euler (semi-implicit) (rk4)\n"
-            "  --duration S           simulated time (mode's default)\n"
-            "  --help                 this text\n",
+            "  -d, --duration S       simulated time (mode's default)\n"
+            "  -q, --quiet            print nothing on success\n"
+            "  -h, --help             this text\n"
+            "      --version          print the program's name and version\n",
             SK_MIN_LINKS, SK_MAX_LINKS);
 }
 
-static int usage_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-static int usage_error(const char *fmt, ...)
+int sim_usage_error(const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    fprintf(stderr, "snake-sim: ");
-    vfprintf(stderr, fmt, ap);
+    const int rc = cli_verror(fmt, ap);
     va_end(ap);
-    fprintf(stderr, "\n");
-    sim_usage(stderr);
-    return 2;
+    return rc;
 }
-
-static int parse_num(const char *name, const char *v, double *out)
-{
-    char *end;
-    const double x = strtod(v, &end);
-    if (*v == '\0' || *end != '\0' || !isfinite(x))
-        return usage_error("--%s: '%s' is not a finite number", name, v);
-    *out = x;
-    return 0;
-}
+#define usage_error sim_usage_error
 
 /* Finds a mode option (any mode) by name. */
 static const sim_mode *find_mode_opt(const char *name, const sim_opt **opt)
@@ -63,6 +55,53 @@ static const sim_mode *find_mode_opt(const char *name, const sim_opt **opt)
                 return sim_modes[k];
             }
     return NULL;
+}
+
+/* The common options; getopt_long values from OPT_COMMON up are the modes' options,
+ * in the order of sim_modes. */
+enum { OPT_LINKS = 0x100, OPT_MU_T, OPT_MU_N, OPT_MASS, OPT_LENGTH, OPT_WIDTH, OPT_FRICTION,
+       OPT_V_EPS, OPT_DT, OPT_INTEGRATOR, OPT_OUT_DIR, OPT_MODE };
+static const struct option common_opts[] = {
+    {"links", required_argument, NULL, OPT_LINKS},
+    {"mu-t", required_argument, NULL, OPT_MU_T},
+    {"mu-n", required_argument, NULL, OPT_MU_N},
+    {"mass", required_argument, NULL, OPT_MASS},
+    {"length", required_argument, NULL, OPT_LENGTH},
+    {"width", required_argument, NULL, OPT_WIDTH},
+    {"friction", required_argument, NULL, OPT_FRICTION},
+    {"v-eps", required_argument, NULL, OPT_V_EPS},
+    {"dt", required_argument, NULL, OPT_DT},
+    {"integrator", required_argument, NULL, OPT_INTEGRATOR},
+    {"duration", required_argument, NULL, 'd'},
+    {"out", required_argument, NULL, 'o'},
+    {"out-dir", required_argument, NULL, OPT_OUT_DIR},
+    CLI_COMMON_OPTIONS,
+};
+#define N_COMMON (int)(sizeof common_opts / sizeof common_opts[0])
+#define MAX_OPTS (N_COMMON + SIM_MAX_MODE_OPTS + 1)
+
+/* The modes' options after the common ones; val OPT_MODE + k names mode_opt[k]. */
+static int build_options(struct option *opts, const sim_opt **mode_opt)
+{
+    int n = 0, k = 0;
+    for (; n < N_COMMON; n++) opts[n] = common_opts[n];
+    for (int m = 0; sim_modes[m]; m++)
+        for (const sim_opt *p = sim_modes[m]->opts; p->name; p++) {
+            if (k == SIM_MAX_MODE_OPTS) return -1;
+            mode_opt[k] = p;
+            opts[n++] = (struct option){p->name, p->has_value ? required_argument : no_argument,
+                                        NULL, OPT_MODE + k};
+            k++;
+        }
+    opts[n] = (struct option){NULL, 0, NULL, 0};
+    return 0;
+}
+
+static int parse_num(const char *name, const char *v, double *out)
+{
+    char flag[40];
+    snprintf(flag, sizeof flag, "--%s", name);
+    return cli_number(flag, v, -HUGE_VAL, HUGE_VAL, out);
 }
 
 int sim_parse(int argc, char **argv, sim_options *o)
@@ -78,55 +117,44 @@ int sim_parse(int argc, char **argv, sim_options *o)
     o->friction = SK_FRICTION_COULOMB;
     o->integ = SK_RK4;
     o->duration = -1.0;
-    for (int a = 1; a < argc; a++) {
-        const char *arg = argv[a];
-        if (!strcmp(arg, "--help") || !strcmp(arg, "-h")) {
-            sim_usage(stdout);
-            return 1;
-        }
-        if (strncmp(arg, "--", 2) != 0) {
-            if (o->arg) return usage_error("unexpected argument '%s'", arg);
-            o->arg = arg; /* checked against the mode below */
-            continue;
-        }
-        const char *name = arg + 2;
-        const sim_opt *mopt = NULL;
-        const sim_mode *mode = find_mode_opt(name, &mopt);
-        const int is_common =
-            !strcmp(name, "links") || !strcmp(name, "mu-t") || !strcmp(name, "mu-n") ||
-            !strcmp(name, "mass") || !strcmp(name, "length") || !strcmp(name, "width") ||
-            !strcmp(name, "friction") || !strcmp(name, "v-eps") || !strcmp(name, "dt") ||
-            !strcmp(name, "integrator") || !strcmp(name, "duration");
-        if (!is_common && !mode)
-            return usage_error("unknown option '%s'", arg);
-        const char *val = NULL;
-        if (is_common || mopt->has_value) {
-            if (a + 1 >= argc)
-                return usage_error("option '%s' needs a value", arg);
-            val = argv[++a];
-        }
-        if (mode) {
-            if (o->n_mode_opts == SIM_MAX_MODE_OPTS)
-                return usage_error("too many options");
-            o->mode_name[o->n_mode_opts] = name;
-            o->mode_value[o->n_mode_opts++] = val;
-            if (!strcmp(name, mode->select)) {
-                if (o->mode && o->mode != mode)
-                    return usage_error("--%s cannot be combined with --%s", name,
-                                       o->mode->select);
-                o->mode = mode;
-            }
-            continue;
-        }
+    cli_init("snake-sim");
+    struct option opts[MAX_OPTS];
+    const sim_opt *mode_opt[SIM_MAX_MODE_OPTS];
+    if (build_options(opts, mode_opt)) return usage_error("too many mode options");
+    opterr = 0;
+    int c;
+    while ((c = getopt_long(argc, argv, ":o:d:" CLI_SHORT, opts, NULL)) != -1) {
+        const char *val = optarg;
         double x = 0.0;
-        if (!strcmp(name, "integrator")) {
+        long n = 0;
+        switch (c) {
+        case 'h': sim_usage(stdout); return 1;
+        case CLI_OPT_VERSION: cli_print_version(); return 1;
+        case 'q': o->quiet = 1; break;
+        case 'o': o->out = val; break;
+        case OPT_OUT_DIR:
+            cli_warn_once("out-dir", "--out-dir is deprecated: use --out %s", val);
+            o->out = val;
+            break;
+        case 'd':
+            if (cli_seconds("--duration", val, 1e6, &o->duration)) return 2;
+            break;
+        case OPT_LINKS:
+            if (cli_int("--links", val, SK_MIN_LINKS, SK_MAX_LINKS, &n)) return 2;
+            o->links = (int)n;
+            break;
+        case OPT_DT:
+            if (cli_seconds("--dt", val, 0.1, &o->dt)) return 2;
+            break;
+        case OPT_INTEGRATOR:
             if (!strcmp(val, "rk4"))
                 o->integ = SK_RK4;
             else if (!strcmp(val, "euler"))
                 o->integ = SK_EULER;
             else
                 return usage_error("--integrator: '%s' is not rk4 or euler", val);
-        } else if (!strcmp(name, "friction")) {
+            break;
+        case OPT_FRICTION:
             if (!strcmp(val, "coulomb"))
                 o->friction = SK_FRICTION_COULOMB;
             else if (!strcmp(val, "viscous"))
@@ -135,43 +163,51 @@ int sim_parse(int argc, char **argv, sim_options *o)
                 o->friction = SK_FRICTION_NONE;
             else
                 return usage_error("--friction: '%s' is not coulomb, viscous or none", val);
-        } else if (parse_num(name, val, &x) != 0) {
-            return 2;
-        } else if (!strcmp(name, "links")) {
-            if (x != floor(x) || x < SK_MIN_LINKS || x > SK_MAX_LINKS)
-                return usage_error("--links: '%s' is not a whole number in 2..4096", val);
-            o->links = (int)x;
-        } else if (!strcmp(name, "dt")) {
-            if (!(x > 0.0) || x > 0.1)
-                return usage_error("--dt: '%s' must be positive and at most 0.1 s", val);
-            o->dt = x;
-        } else if (!strcmp(name, "duration")) {
-            if (!(x > 0.0) || x > 1e6)
-                return usage_error("--duration: '%s' must be positive (at most 1e6 s)", val);
-            o->duration = x;
-        } else if (!strcmp(name, "mu-t")) {
-            o->mu_t = x;
-        } else if (!strcmp(name, "mu-n")) {
-            o->mu_n = x;
-        } else if (!strcmp(name, "mass")) {
-            o->mass = x;
-        } else if (!strcmp(name, "length")) {
-            o->length = x;
-        } else if (!strcmp(name, "width")) {
-            o->width = x;
-        } else if (!strcmp(name, "v-eps")) {
-            o->v_eps = x;
+            break;
+        case OPT_MU_T: case OPT_MU_N: case OPT_MASS: case OPT_LENGTH: case OPT_WIDTH:
+        case OPT_V_EPS: {
+            /* ranges are the model's (sim_make_model names the option) */
+            const char *name = c == OPT_MU_T ? "mu-t" : c == OPT_MU_N ? "mu-n" : c == OPT_MASS ? "mass"
+                             : c == OPT_LENGTH ? "length" : c == OPT_WIDTH ? "width" : "v-eps";
+            if (parse_num(name, val, &x)) return 2;
+            double *dst = c == OPT_MU_T ? &o->mu_t : c == OPT_MU_N ? &o->mu_n : c == OPT_MASS ? &o->mass
+                        : c == OPT_LENGTH ? &o->length : c == OPT_WIDTH ? &o->width : &o->v_eps;
+            *dst = x;
+            break;
+        }
+        default:
+            if (c >= OPT_MODE && c < OPT_MODE + SIM_MAX_MODE_OPTS) {
+                const sim_opt *p = mode_opt[c - OPT_MODE], *q = NULL;
+                const sim_mode *mode = find_mode_opt(p->name, &q);
+                if (o->n_mode_opts == SIM_MAX_MODE_OPTS) return usage_error("too many options");
+                o->mode_name[o->n_mode_opts] = p->name;
+                o->mode_value[o->n_mode_opts++] = p->has_value ? val : NULL;
+                if (!strcmp(p->name, mode->select)) {
+                    if (o->mode && o->mode != mode)
+                        return usage_error("--%s cannot be combined with --%s", p->name,
+                                           o->mode->select);
+                    o->mode = mode;
+                }
+                break;
+            }
+            return cli_getopt_error(c, argv);
         }
     }
+    if (optind < argc) {
+        if (optind + 1 < argc) return usage_error("unexpected argument '%s'", argv[optind + 1]);
+        o->arg = argv[optind]; /* checked against the mode below */
+    }
     if (!o->mode)
-        return usage_error("no mode given (e.g. --open-loop TORQUES.csv)");
+        return usage_error("no mode given (--open-loop TORQUES.csv or --bus SPEC)");
     if (o->arg && !o->mode->arg_name)
         return usage_error("unexpected argument '%s'", o->arg);
     /* options of another mode than the selected one */
     for (int k = 0; k < o->n_mode_opts; k++) {
         const sim_opt *p = NULL;
-        if (find_mode_opt(o->mode_name[k], &p) != o->mode)
-            return usage_error("--%s does not apply to --%s", o->mode_name[k], o->mode->select);
+        const sim_mode *m = find_mode_opt(o->mode_name[k], &p);
+        if (m != o->mode)
+            return usage_error("--%s is an option of --%s: it does not apply to --%s",
+                               o->mode_name[k], m->select, o->mode->select);
     }
     return 0;
 }
