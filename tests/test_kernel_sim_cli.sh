@@ -44,18 +44,26 @@ expect_refusal "time going back" "order.csv:4: t = 0.1 does not increase" --open
 expect_refusal "no data rows" "norows.csv:1: no data rows" --open-loop "$T/norows.csv"
 expect_refusal "empty file" "empty.csv:1: empty file" --open-loop "$T/empty.csv"
 expect_refusal "last t too far" "far.csv: the torques' last t = 4.6e+15 s is beyond the 1e6 s" --open-loop "$T/far.csv"
-expect_refusal "N too small" "--links: '1' is not a whole number" --open-loop "$T/good.csv" --links 1
-expect_refusal "N too large" "--links: '5000' is not a whole number" --open-loop "$T/good.csv" --links 5000
+expect_refusal "N too small" "--links: 1 is not in 2..4096" --open-loop "$T/good.csv" --links 1
+expect_refusal "N too large" "--links: 5000 is not in 2..4096" --open-loop "$T/good.csv" --links 5000
 expect_refusal "N vs file" "good.csv:1: header has 5 torque columns, --links 4 needs 3" --open-loop "$T/good.csv" --links 4
 expect_refusal "non-positive mass" "mass of link 1 must be positive" --open-loop "$T/good.csv" --mass 0
 expect_refusal "negative mass" "mass of link 1 must be positive" --open-loop "$T/good.csv" --mass -0.1
-expect_refusal "zero step" "--dt: '0' must be positive" --open-loop "$T/good.csv" --dt 0
-expect_refusal "negative step" "--dt: '-1e-3' must be positive" --open-loop "$T/good.csv" --dt -1e-3
+expect_refusal "zero step" "--dt: 0 s is not a positive duration" --open-loop "$T/good.csv" --dt 0
+expect_refusal "negative step" "--dt: -1e-3 s is not a positive duration" --open-loop "$T/good.csv" --dt -1e-3
 expect_refusal "bad integrator" "--integrator: 'rk5' is not rk4 or euler" --open-loop "$T/good.csv" --integrator rk5
 expect_refusal "negative mu" "mu_n of link 1 must be finite and >= 0" --open-loop "$T/good.csv" --mu-n -1
-expect_refusal "unknown option" "unknown option '--frobnicate'" --open-loop "$T/good.csv" --frobnicate 3
+expect_refusal "unknown option" "unknown option --frobnicate" --open-loop "$T/good.csv" --frobnicate 3
 expect_refusal "out-dt not a multiple" "--out-dt 0.0003 is not a whole multiple" --open-loop "$T/good.csv" --out-dt 0.0003
-"$SIM" --links 6 > /dev/null 2>&1; [ $? -eq 2 ] || fail "no mode: expected exit 2"
+"$SIM" --links 6 > /dev/null 2> "$T/stderr"; [ $? -eq 2 ] || fail "no mode: expected exit 2"
+# an argument error: one line naming it and one pointing to --help
+[ "$(wc -l < "$T/stderr")" -eq 2 ] && grep -q "^snake-sim: no mode given" "$T/stderr" &&
+  [ "$(sed -n 2p "$T/stderr")" = "Try 'snake-sim --help'." ] || fail "no mode: stderr: $(cat "$T/stderr")"
+# --out names the output of both modes; --out-dt belongs to --open-loop only
+"$SIM" --bus lcm --lockstep scenarios/paper_heading_45.json --out "$T/b" --out-dt 1 2> "$T/stderr"
+[ $? -eq 2 ] && grep -qF -- "--out-dt is an option of --open-loop: it does not apply to --bus" "$T/stderr" ||
+  fail "--out-dt with --bus: $(cat "$T/stderr")"
+echo "ok: --out-dt with --bus: $(head -n 1 "$T/stderr")"
 "$SIM" --help | grep -q "snake-sim --open-loop" || fail "--help lacks usage"
 
 # Runaway: an absurd torque makes the state blow up: reported with step and link, exit 1, no output.

@@ -22,12 +22,15 @@ expect_exit() {
 expect_exit 0 "--help" -- "$RUN" --help
 grep -q "^Usage: snake-run" "$tmp/out" && grep -q "Examples:" "$tmp/out" && ok "--help has usage and examples" || fail "--help text"
 expect_exit 2 "no arguments" -- "$RUN"
-grep -q "Usage:" "$tmp/err" && ok "usage printed on a usage error" || fail "no usage on stderr"
+[ "$(wc -l <"$tmp/err")" -eq 2 ] && [ "$(sed -n 2p "$tmp/err")" = "Try 'snake-run --help'." ] &&
+  ok "a usage error is one line and a pointer to --help" || fail "usage error: $(head -3 "$tmp/err")"
 expect_exit 2 "unknown option" -- "$RUN" scenarios/tuned_heading_0.json --out "$tmp/o" --fast
 expect_exit 2 "missing --out" -- "$RUN" scenarios/tuned_heading_0.json
 expect_exit 2 "--out without a value" -- "$RUN" scenarios/tuned_heading_0.json --out
 expect_exit 2 "bad --duration" -- "$RUN" scenarios/tuned_heading_0.json --out "$tmp/o" --duration 5s
 expect_exit 2 "negative --duration" -- "$RUN" scenarios/tuned_heading_0.json --out "$tmp/o" --duration -1
+expect_exit 2 "zero --duration" -- "$RUN" scenarios/tuned_heading_0.json --out "$tmp/o" --duration 0
+grep -qx "snake-run: --duration: 0 s is not a positive duration" "$tmp/err" && ok "--duration 0 names the range" || fail "--duration 0: $(head -1 "$tmp/err")"
 expect_exit 2 "two scenario files" -- "$RUN" scenarios/tuned_heading_0.json scenarios/tuned_heading_45.json --out "$tmp/o"
 [ ! -e "$tmp/o" ] && ok "usage errors create nothing" || fail "usage error created $tmp/o"
 

@@ -18,7 +18,7 @@ for r in $(seq "$REPS"); do
   $BIN/snake-ctrl --bus "$BUS" --lockstep "$SCN" --duration "$SIM_S" --quiet &
   cp=$!
   t0=$(now)
-  $BIN/snake-sim --bus "$BUS" --lockstep "$SCN" --duration "$SIM_S" --out-dir "$WORK/lcm" --quiet || fail "snake-sim"
+  $BIN/snake-sim --bus "$BUS" --lockstep "$SCN" --duration "$SIM_S" --out "$WORK/lcm" --quiet || fail "snake-sim"
   t1=$(now); wait $cp || fail "snake-ctrl"
   lcm+=($(( t1 - t0 )))
 done

@@ -16,20 +16,24 @@ expect() { # want_rc pattern cmd...
 for p in snake-ctrl snake-busload snake-canframe; do expect 0 "xample" $BIN/$p --help; done
 expect 0 "snake-sim --bus" $BIN/snake-sim --help
 expect 2 "exactly one of --lockstep, --realtime" $BIN/snake-ctrl --bus lcm "$SCN"
-expect 2 "exactly one of --lockstep, --realtime" $BIN/snake-sim --bus lcm --lockstep --realtime "$SCN" --out-dir "$WORK/x"
+expect 2 "exactly one of --lockstep, --realtime" $BIN/snake-sim --bus lcm --lockstep --realtime "$SCN" --out "$WORK/x"
 expect 2 "are allowed" $BIN/snake-ctrl --bus lcm:udpm://10.1.2.3:7667?ttl=0 --lockstep "$SCN"
-expect 2 "are allowed" $BIN/snake-sim --bus lcm:udpm://239.255.76.67:7667?ttl=3 --lockstep "$SCN" --out-dir "$WORK/x"
+expect 2 "are allowed" $BIN/snake-sim --bus lcm:udpm://239.255.76.67:7667?ttl=3 --lockstep "$SCN" --out "$WORK/x"
 expect 2 "expected can:IFACE" $BIN/snake-ctrl --bus vcan0 --lockstep "$SCN"
 expect 2 "no scenario" $BIN/snake-ctrl --bus lcm --lockstep
-expect 2 "needs a SCENARIO" $BIN/snake-sim --bus lcm --lockstep --out-dir "$WORK/x"
-expect 2 "needs --out-dir" $BIN/snake-sim --bus lcm --lockstep "$SCN"
+expect 2 "needs a SCENARIO" $BIN/snake-sim --bus lcm --lockstep --out "$WORK/x"
+expect 2 "needs --out DIR" $BIN/snake-sim --bus lcm --lockstep "$SCN"
+# --out-dir: the deprecated name of --out, still working, said once on stderr
+out=$($BIN/snake-sim --bus lcm:memq:// --lockstep "$SCN" --out-dir "$WORK/dep" --out-dir "$WORK/dep" --timeout 0.2 --duration 0.01 2>&1 >/dev/null)
+[ "$(echo "$out" | grep -c -- '--out-dir is deprecated: use --out')" -eq 1 ] || fail "--out-dir warning: $out"
+echo "ok: --out-dir deprecated, said once"
 expect 2 "nosuch.json" $BIN/snake-ctrl --bus lcm --lockstep "$WORK/nosuch.json"
 printf '{ "preset": "paper", "timing": { "durtion": 5 } }\n' > "$WORK/bad.json"
-expect 2 "durtion" $BIN/snake-sim --bus lcm --lockstep "$WORK/bad.json" --out-dir "$WORK/x"
+expect 2 "durtion" $BIN/snake-sim --bus lcm --lockstep "$WORK/bad.json" --out "$WORK/x"
 expect 2 "seconds" $BIN/snake-ctrl --bus lcm --lockstep "$SCN" --timeout -1
-expect 2 "torque-timeout" $BIN/snake-sim --bus lcm --realtime "$SCN" --out-dir "$WORK/x" --torque-timeout -1
+expect 2 "torque-timeout" $BIN/snake-sim --bus lcm --realtime "$SCN" --out "$WORK/x" --torque-timeout -1
 expect 1 "ip link add dev snkbogus0 type vcan && ip link set up snkbogus0" $BIN/snake-ctrl --bus can:snkbogus0 --lockstep "$SCN"
-expect 1 "ip link add dev snkbogus0 type vcan && ip link set up snkbogus0" $BIN/snake-sim --bus can:snkbogus0 --realtime "$SCN" --out-dir "$WORK/x"
+expect 1 "ip link add dev snkbogus0 type vcan && ip link set up snkbogus0" $BIN/snake-sim --bus can:snkbogus0 --realtime "$SCN" --out "$WORK/x"
 [ ! -e "$WORK/x/log.csv" ] || fail "a failed start left $WORK/x/log.csv"
 expect 2 "not a number" $BIN/snake-busload --rate fast
 expect 1 "OVER THE LIMIT" $BIN/snake-busload --rate 1000

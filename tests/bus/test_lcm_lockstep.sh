@@ -8,7 +8,7 @@ need "$SCN" $BIN/snake-run $BIN/snake-sim $BIN/snake-ctrl $BIN/snake-busload
 $BIN/snake-run "$SCN" --out "$WORK/inproc" --quiet || fail "snake-run"
 $BIN/snake-ctrl --bus "$BUS" --lockstep "$SCN" --summary "$WORK/ctrl.json" --quiet &
 PIDS+=($!)
-$BIN/snake-sim --bus "$BUS" --lockstep "$SCN" --out-dir "$WORK/lcm" --quiet || fail "snake-sim"
+$BIN/snake-sim --bus "$BUS" --lockstep "$SCN" --out "$WORK/lcm" --quiet || fail "snake-sim"
 wait "${PIDS[0]}" || fail "snake-ctrl exited $?"
 PIDS=()
 
@@ -25,7 +25,7 @@ for extra in ${EXTRA_SCNS-scenarios/tuned_velocity_014_pi.json scenarios/paper_h
   $BIN/snake-run "$extra" --duration 20 --out "$d/inproc" --quiet || fail "snake-run $extra"
   $BIN/snake-ctrl --bus "$BUS" --lockstep "$extra" --duration 20 --quiet &
   cp=$!; PIDS+=($cp)
-  $BIN/snake-sim --bus "$BUS" --lockstep "$extra" --duration 20 --out-dir "$d/lcm" --quiet || fail "snake-sim $extra"
+  $BIN/snake-sim --bus "$BUS" --lockstep "$extra" --duration 20 --out "$d/lcm" --quiet || fail "snake-sim $extra"
   wait "$cp" || fail "snake-ctrl $extra"
   cmp "$d/inproc/log.csv" "$d/lcm/log.csv" || fail "logs differ for $extra"
   echo "ok: lockstep over LCM: $extra (20 s): identical to the in-process log"

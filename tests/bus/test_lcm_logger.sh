@@ -14,7 +14,7 @@ PIDS+=($LOGGER)
 sleep 0.5 # the logger subscribes before the run starts
 $BIN/snake-ctrl --bus "$BUS" --lockstep "$SCN" --duration 4 --typed --summary "$WORK/ctrl.json" --quiet &
 PIDS+=($!)
-$BIN/snake-sim --bus "$BUS" --lockstep "$SCN" --duration 4 --pose --typed --out-dir "$WORK/sim" --quiet \
+$BIN/snake-sim --bus "$BUS" --lockstep "$SCN" --duration 4 --pose --typed --out "$WORK/sim" --quiet \
   || fail "snake-sim exited $?"
 wait "${PIDS[1]}" || fail "snake-ctrl exited $?"
 sleep 0.5

@@ -21,7 +21,7 @@ SCN="$WORK/scenario.json"
 
 $BIN/snake-ctrl --bus "$BUS" --realtime "$SCN" --duration "$DURATION" --summary "$WORK/ctrl.json" &
 PIDS+=($!)
-$BIN/snake-sim --bus "$BUS" --realtime "$SCN" --duration "$DURATION" --out-dir "$WORK/sim" \
+$BIN/snake-sim --bus "$BUS" --realtime "$SCN" --duration "$DURATION" --out "$WORK/sim" \
   || fail "snake-sim exited $?"
 wait "${PIDS[0]}" || fail "snake-ctrl exited $?"
 PIDS=()

@@ -49,7 +49,7 @@ PIDS+=($!)
 $TB/lcm-tool inject "$URL" "$WORK/frames.txt" &
 PIDS+=($!)
 # --no-commands: the injector is the only sender of NAV_CMD frames
-$BIN/snake-sim --bus "$BUS" --lockstep "$SCN" --duration 20 --no-commands --out-dir "$WORK/sim" \
+$BIN/snake-sim --bus "$BUS" --lockstep "$SCN" --duration 20 --no-commands --out "$WORK/sim" \
   --quiet || fail "snake-sim exited $?"
 wait "${PIDS[0]}" || fail "snake-ctrl exited $?"
 wait "${PIDS[1]}" || fail "lcm-tool inject exited $?"

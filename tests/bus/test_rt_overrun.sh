@@ -14,7 +14,7 @@ $BIN/snake-ctrl --bus "$BUS" --realtime "$SCN" --duration $DURATION --summary "$
 ctrl=$!; PIDS+=($ctrl)
 # --no-commands: the controller idles, so the plant is quiet while its torques go stale
 $BIN/snake-sim --bus "$BUS" --realtime "$SCN" --duration $DURATION --no-commands \
-  --out-dir "$WORK/sim" --quiet &
+  --out "$WORK/sim" --quiet &
 sim=$!; PIDS+=($sim)
 sleep $STOP_AT
 kill -STOP $ctrl

@@ -35,7 +35,7 @@ waitfor() { # pid seconds -> its exit status, or 255 when still running
 
 $BIN/snake-ctrl --bus "$BUS" --lockstep "$SCN" --duration 600 --quiet &
 ctrl=$!; PIDS+=($ctrl)
-$BIN/snake-sim --bus "$BUS" --lockstep "$SCN" --duration 600 --out-dir "$WORK/ls" --quiet &
+$BIN/snake-sim --bus "$BUS" --lockstep "$SCN" --duration 600 --out "$WORK/ls" --quiet &
 sim=$!; PIDS+=($sim)
 sleep 1.5
 kill -TERM "$sim"
@@ -48,7 +48,7 @@ echo "ok: lockstep: SIGTERM to snake-sim: exit 130, what ran written, marked int
 
 $BIN/snake-ctrl --bus "$BUS" --realtime "$SCN" --duration 600 --summary "$WORK/ctrl.json" --quiet &
 ctrl=$!; PIDS=($ctrl)
-$BIN/snake-sim --bus "$BUS" --realtime "$SCN" --duration 600 --out-dir "$WORK/rt" --quiet &
+$BIN/snake-sim --bus "$BUS" --realtime "$SCN" --duration 600 --out "$WORK/rt" --quiet &
 sim=$!; PIDS+=($sim)
 sleep 1.5
 kill -INT "$ctrl"

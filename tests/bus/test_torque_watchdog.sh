@@ -25,7 +25,7 @@ $BIN/snake-ctrl --bus "$BUS" --realtime "$SCN" --duration $DURATION --quiet &
 ctrl=$!; PIDS+=($ctrl)
 # SIM_ARGS: more snake-sim options (--torque-timeout 0, no watchdog, makes this test fail)
 # shellcheck disable=SC2086
-$BIN/snake-sim --bus "$BUS" --realtime "$SCN" --duration $DURATION --out-dir "$WORK/sim" --quiet ${SIM_ARGS:-} &
+$BIN/snake-sim --bus "$BUS" --realtime "$SCN" --duration $DURATION --out "$WORK/sim" --quiet ${SIM_ARGS:-} &
 sim=$!; PIDS+=($sim)
 sleep $STOP_AT
 kill -STOP $ctrl

@@ -25,7 +25,7 @@ LOGGER=$!; PIDS+=($LOGGER)
 sleep 0.5 # the logger subscribes before the run starts
 $BIN/snake-ctrl --bus "lcm:$URL" --lockstep "$SCN" --duration 3 --quiet &
 CTRL=$!; PIDS+=($CTRL)
-$BIN/snake-sim --bus "lcm:$URL" --lockstep "$SCN" --duration 3 --pose --out-dir "$WORK/sim" --quiet \
+$BIN/snake-sim --bus "lcm:$URL" --lockstep "$SCN" --duration 3 --pose --out "$WORK/sim" --quiet \
   || fail "snake-sim exited $?"
 wait "$CTRL" || fail "snake-ctrl exited $?"
 sleep 0.5

@@ -54,7 +54,7 @@ $BIN/snake-ctrl --bus "$BUS" --lockstep "$SCN" --summary "$WORK/ctrl.json" --qui
 PIDS+=($!)
 $BIN/snake-nav --bus "$BUS" "$SCN" --out "$WORK/nav" --quiet &
 PIDS+=($!)
-$BIN/snake-sim --bus "$BUS" --lockstep "$SCN" --out-dir "$WORK/lcm" --quiet || fail "snake-sim exited $?"
+$BIN/snake-sim --bus "$BUS" --lockstep "$SCN" --out "$WORK/lcm" --quiet || fail "snake-sim exited $?"
 wait "${PIDS[0]}" || fail "snake-ctrl exited $?"
 wait "${PIDS[1]}" || fail "snake-nav exited $?"
 PIDS=()

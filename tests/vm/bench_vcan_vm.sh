@@ -29,7 +29,7 @@ inner() {
     vt_pids="$vt_pids $!"
     cp=$!
     t2=$(now_ms)
-    $BIN/snake-sim --bus "can:$CAN_IF" --lockstep "$SCN" --duration "$SIM_S" --out-dir "$OUT/can" \
+    $BIN/snake-sim --bus "can:$CAN_IF" --lockstep "$SCN" --duration "$SIM_S" --out "$OUT/can" \
       --quiet || fail "snake-sim"
     t3=$(now_ms)
     wait $cp || fail "snake-ctrl"

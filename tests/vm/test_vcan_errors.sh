@@ -30,7 +30,7 @@ inner() {
     $BIN/snake-ctrl --bus can:nosuch7 --lockstep "$SCN"
   grep -q nosuch7 "$OUT/err.txt" || fail "the message does not name the interface"
   one_line_error "snake-sim, no such interface" "ip link add dev" \
-    $BIN/snake-sim --bus can:nosuch7 --lockstep "$SCN" --out-dir "$OUT/none"
+    $BIN/snake-sim --bus can:nosuch7 --lockstep "$SCN" --out "$OUT/none"
   [ ! -e "$OUT/none/log.csv" ] || fail "snake-sim wrote a log although the bus did not open"
 
   # A second interface of our own, down (the test's own $CAN_IF stays up for the rest).
@@ -47,7 +47,7 @@ inner() {
   vt_pids="$vt_pids $!"
   ctrl_pid=$!
   $BIN/snake-sim --bus "can:$CAN_IF" --realtime "$SCN" --duration 60 --no-commands \
-    --out-dir "$OUT/rt" > "$OUT/sim.out" 2>&1 &
+    --out "$OUT/rt" > "$OUT/sim.out" 2>&1 &
   vt_pids="$vt_pids $!"
   sim_pid=$!
   sleep 2
@@ -75,7 +75,7 @@ host_check() {
     $BIN/snake-ctrl --bus can:vcan0 --lockstep "$SCN"
   grep -q "AF_CAN" "$OUT/err.txt" || fail "the message does not say AF_CAN is missing"
   one_line_error "snake-sim on this host (no AF_CAN)" "make test-vm" \
-    $BIN/snake-sim --bus can:vcan0 --lockstep "$SCN" --out-dir "$OUT/none"
+    $BIN/snake-sim --bus can:vcan0 --lockstep "$SCN" --out "$OUT/none"
 }
 
 vcan_test_main "$@"

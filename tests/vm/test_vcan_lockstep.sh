@@ -24,7 +24,7 @@ inner() {
   vt_pids="$vt_pids $!"
   ctrl_pid=$!
   $BIN/snake-sim --bus "can:$CAN_IF" --lockstep "$SCN" --duration "$DURATION" \
-    --out-dir "$OUT/run" --quiet || { kill "$ctrl_pid" 2>/dev/null; fail "snake-sim exited $?"; }
+    --out "$OUT/run" --quiet || { kill "$ctrl_pid" 2>/dev/null; fail "snake-sim exited $?"; }
   wait "$ctrl_pid" || fail "snake-ctrl exited $?"
   t1=$(now_ms)
   stop_candump

@@ -82,7 +82,7 @@ inner() {
   start_waiter 080 $C_AFTER
   w_c=$waiter_pid
   $BIN/snake-sim --bus "can:$CAN_IF" --lockstep "$SCN" --duration "$DURATION" --no-commands \
-    --out-dir "$OUT/run" --quiet &
+    --out "$OUT/run" --quiet &
   vt_pids="$vt_pids $!"
   sim_pid=$!
   wait "$w_b" || fail "the plant did not run $B_AFTER periods"

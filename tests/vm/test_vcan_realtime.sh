@@ -37,7 +37,7 @@ inner() {
   ctrl_pid=$!
   # shellcheck disable=SC2086
   $BIN/snake-sim --bus "can:$CAN_IF" --realtime "$SCN" --duration "$DURATION" $cmds \
-    --out-dir "$OUT/run" || { kill "$ctrl_pid" 2>/dev/null; fail "snake-sim exited $?"; }
+    --out "$OUT/run" || { kill "$ctrl_pid" 2>/dev/null; fail "snake-sim exited $?"; }
   wait "$ctrl_pid" || fail "snake-ctrl exited $?"
   stop_candump
   count_ids "$OUT/bus.log" > "$OUT/counts.txt"
