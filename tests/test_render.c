@@ -591,8 +591,13 @@ static void test_usage(void **state)
     const char *a2[] = {renderer(), "x.csv", "--out", "o", "--size", "12", NULL};
     assert_int_equal(run(a2, errf), 2);
     char *m = read_text(errf);
-    assert_non_null(strstr(m, "--size"));
-    assert_non_null(strstr(m, "Usage:"));
+    /* one line naming the flag and the value, then the pointer to --help */
+    assert_non_null(strstr(m, "snake-render: --size"));
+    assert_non_null(strstr(m, "'12'"));
+    assert_null(strstr(m, "Usage:"));
+    char *nl = strchr(m, '\n');
+    assert_non_null(nl);
+    assert_string_equal(nl + 1, "Try 'snake-render --help'.\n");
     free(m);
     const char *a3[] = {renderer(), "x.csv", NULL};
     assert_int_equal(run(a3, errf), 2);

@@ -30,7 +30,7 @@ echo "ok: --out-dir deprecated, said once"
 expect 2 "nosuch.json" $BIN/snake-ctrl --bus lcm --lockstep "$WORK/nosuch.json"
 printf '{ "preset": "paper", "timing": { "durtion": 5 } }\n' > "$WORK/bad.json"
 expect 2 "durtion" $BIN/snake-sim --bus lcm --lockstep "$WORK/bad.json" --out "$WORK/x"
-expect 2 "seconds" $BIN/snake-ctrl --bus lcm --lockstep "$SCN" --timeout -1
+expect 2 "--timeout: -1 s is not a positive duration" $BIN/snake-ctrl --bus lcm --lockstep "$SCN" --timeout -1
 expect 2 "torque-timeout" $BIN/snake-sim --bus lcm --realtime "$SCN" --out "$WORK/x" --torque-timeout -1
 expect 1 "ip link add dev snkbogus0 type vcan && ip link set up snkbogus0" $BIN/snake-ctrl --bus can:snkbogus0 --lockstep "$SCN"
 expect 1 "ip link add dev snkbogus0 type vcan && ip link set up snkbogus0" $BIN/snake-sim --bus can:snkbogus0 --realtime "$SCN" --out "$WORK/x"

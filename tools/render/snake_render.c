@@ -407,7 +407,7 @@ int main(int argc, char **argv)
             break;
         case 'l':
             if (parse_layers(optarg, &fo.layers))
-                return bad_usage("--layers: unknown layer in '%s' (see the list below)", optarg);
+                return bad_usage("--layers: unknown layer in '%s' (--help lists them)", optarg);
             break;
         case O_VIEW: {
             double *v = fo.view;
