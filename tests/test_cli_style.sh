@@ -78,6 +78,14 @@ run "$BIN/snake-canframe" -q decode 010#8D10E803E803
 [ $rc -eq 0 ] && ! grep -q "^frames:" "$T/out" || fail "snake-canframe -q decode: exit $rc, $(cat "$T/out")"
 echo "ok: -q with valid arguments (snake-busload, snake-run, snake-canframe)"
 
+# A value given to a flag, and an abbreviation of more than one option, are named as such.
+run "$BIN/snake-run" --quiet=1
+[ $rc -eq 2 ] && [ "$(sed -n 1p "$T/err")" = "snake-run: --quiet takes no value" ] || fail "--quiet=1: $(head -1 "$T/err")"
+run "$BIN/snake-sim" --out-d x
+[ $rc -eq 2 ] && [ "$(sed -n 1p "$T/err")" = "snake-sim: --out-d is ambiguous (--out-dir, --out-dt)" ] ||
+  fail "--out-d: $(head -1 "$T/err")"
+echo "ok: --quiet=1 and --out-d named"
+
 # A value out of range names the flag, the value and the range.
 run "$BIN/snake-run" scenarios/paper_heading_45.json --out "$T/o" --duration 0
 [ $rc -eq 2 ] && [ "$(sed -n 1p "$T/err")" = "snake-run: --duration: 0 s is not a positive duration" ] ||

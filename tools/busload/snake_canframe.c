@@ -243,7 +243,7 @@ int main(int argc, char **argv)
         case 'q': quiet = 1; break;
         case 'h': usage(stdout); return 0;
         case CLI_OPT_VERSION: return cli_print_version();
-        default: return cli_getopt_error(c, argv);
+        default: return cli_getopt_error(c, argv, opts);
         }
     }
     if (optind >= argc) return cli_error("no command given (nav, decode or dbc)");

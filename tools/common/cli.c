@@ -46,7 +46,7 @@ int cli_error(const char *fmt, ...)
     return rc;
 }
 
-int cli_getopt_error(int c, char **argv)
+int cli_getopt_error(int c, char **argv, const struct option *opts)
 {
     /* getopt_long has advanced optind past a long option; a short one is in optopt. */
     const char *arg = optind > 0 ? argv[optind - 1] : "";
@@ -54,7 +54,22 @@ int cli_getopt_error(int c, char **argv)
         if (optopt && strncmp(arg, "--", 2) != 0) return cli_error("-%c needs a value", optopt);
         return cli_error("%s needs a value", arg);
     }
+    const char *eq = strchr(arg, '=');
+    if (optopt && !strncmp(arg, "--", 2) && eq) /* --flag=VALUE for a flag without one */
+        return cli_error("%.*s takes no value", (int)(eq - arg), arg);
     if (optopt) return cli_error("unknown option -%c", optopt);
+    if (opts && !strncmp(arg, "--", 2)) { /* an abbreviation of more than one option? */
+        const char *name = arg + 2;
+        const size_t len = eq ? (size_t)(eq - name) : strlen(name);
+        char which[200] = "";
+        int n = 0;
+        for (const struct option *o = opts; o->name; o++)
+            if (len && !strncmp(o->name, name, len)) {
+                size_t w = strlen(which);
+                snprintf(which + w, sizeof which - w, "%s--%s", n++ ? ", " : "", o->name);
+            }
+        if (n > 1) return cli_error("%.*s is ambiguous (%s)", (int)len + 2, arg, which);
+    }
     return cli_error("unknown option %s", arg);
 }
 

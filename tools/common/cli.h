@@ -37,10 +37,11 @@ int cli_print_version(void);
 /* Prints "<prog>: <message>" and "Try '<prog> --help'." on stderr; returns CLI_EXIT_USAGE. */
 int cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 int cli_verror(const char *fmt, va_list ap) __attribute__((format(printf, 1, 0)));
-/* The error for getopt_long's ':' (missing value) or '?' (unknown option); call it from
- * the switch's default with the returned character.  Needs opterr = 0 and an optstring
+/* The error for getopt_long's ':' (missing value) or '?' (unknown or ambiguous option, a
+ * value given to a flag); call it from the switch's default with the returned character
+ * and the option table (NULL: no check for ambiguity).  Needs opterr = 0 and an optstring
  * starting with ':'. */
-int cli_getopt_error(int c, char **argv);
+int cli_getopt_error(int c, char **argv, const struct option *opts);
 /* A warning "<prog>: <message>" on stderr, at most once per key (e.g. a deprecated flag). */
 void cli_warn_once(const char *key, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 

@@ -389,7 +389,7 @@ int main(int argc, char **argv)
         case 'o': summary_path = optarg; break;
         case 'h': usage(stdout); return 0;
         case CLI_OPT_VERSION: return cli_print_version();
-        default: return cli_getopt_error(c, argv);
+        default: return cli_getopt_error(c, argv, opts);
         }
     }
     if (!spec) return usage_error("--bus SPEC is required");

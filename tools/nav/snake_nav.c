@@ -116,7 +116,7 @@ int main(int argc, char **argv)
         case 'S': state = optarg; break;
         case 'h': usage(stdout); return 0;
         case CLI_OPT_VERSION: return cli_print_version();
-        default: return cli_getopt_error(c, argv);
+        default: return cli_getopt_error(c, argv, opts);
         }
     }
     if (!bus)

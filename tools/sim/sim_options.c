@@ -190,7 +190,7 @@ int sim_parse(int argc, char **argv, sim_options *o)
                 }
                 break;
             }
-            return cli_getopt_error(c, argv);
+            return cli_getopt_error(c, argv, opts);
         }
     }
     if (optind < argc) {
