@@ -14,7 +14,7 @@ STALL=${STALL:-1}
 need "$SCN" $BIN/snake-sim $BIN/snake-ctrl
 $BIN/snake-ctrl --bus "$BUS" --realtime "$SCN" --duration "$DURATION" --summary "$WORK/ctrl.json" --quiet &
 cp=$!; PIDS+=($cp)
-$BIN/snake-sim --bus "$BUS" --realtime "$SCN" --duration "$DURATION" --out-dir "$WORK/sim" --quiet &
+$BIN/snake-sim --bus "$BUS" --realtime "$SCN" --duration "$DURATION" --out "$WORK/sim" --quiet &
 sp=$!; PIDS+=($sp)
 sleep 2.5
 kill -STOP $cp

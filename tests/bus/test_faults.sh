@@ -28,7 +28,7 @@ run() {
     --summary "$WORK/$name.ctrl.json" --quiet 2> "$WORK/$name.ctrl.err" &
   local cp=$!; PIDS+=($cp)
   $BIN/snake-sim --bus "$BUS" --$mode "$scn" --duration "$dur" ${sf:+--faults "$sf"} --repeat 0.005 \
-    --out-dir "$WORK/$name" --quiet 2> "$WORK/$name.sim.err" || fail "$name: snake-sim exited $?: $(cat "$WORK/$name.sim.err")"
+    --out "$WORK/$name" --quiet 2> "$WORK/$name.sim.err" || fail "$name: snake-sim exited $?: $(cat "$WORK/$name.sim.err")"
   wait $cp || fail "$name: snake-ctrl exited $?: $(cat "$WORK/$name.ctrl.err")"
   PIDS=()
 }
@@ -83,7 +83,7 @@ if [ -n "${SOAK:-}" ]; then
   cp=$!; PIDS+=($cp)
   $BIN/snake-nav --bus "$BUS" "$NAV" --quiet &
   np=$!; PIDS+=($np)
-  $BIN/snake-sim --bus "$BUS" --lockstep "$NAV" --repeat 0.005 --out-dir "$WORK/nav" --quiet || fail "nav at 1 % loss: snake-sim exited $?"
+  $BIN/snake-sim --bus "$BUS" --lockstep "$NAV" --repeat 0.005 --out "$WORK/nav" --quiet || fail "nav at 1 % loss: snake-sim exited $?"
   wait $cp; wait $np; PIDS=()
   [ "$(json "$WORK/nav/summary.json" 'd["completed"]')" = True ] || fail "nav at 1 % loss: incomplete"
   echo "ok: soak: the navigation mission at 1 % loss (controller side) completes"

@@ -17,7 +17,7 @@ $BIN/snake-ctrl --bus "$BUS" --lockstep "$SCN" --quiet &
 PIDS+=($!)
 $BIN/snake-nav --bus "$BUS" "$SCN" --state "$ST" --quiet &
 np=$!; PIDS+=($np)
-$BIN/snake-sim --bus "$BUS" --lockstep "$SCN" --out-dir "$WORK/lcm" --quiet &
+$BIN/snake-sim --bus "$BUS" --lockstep "$SCN" --out "$WORK/lcm" --quiet &
 sp=$!; PIDS+=($sp)
 for _ in $(seq 600); do
   [ -f "$ST" ] && [ "$(json "$ST" 'd["waypoint"]')" -ge 1 ] && break

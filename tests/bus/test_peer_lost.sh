@@ -20,7 +20,7 @@ notmp() { ! ls "$1" | grep -q '\.tmp' || fail "$2: temporary files left: $(ls "$
 # 1. the controller dies
 $BIN/snake-ctrl --bus "$BUS" --lockstep "$SCN" --quiet &
 cp=$!; PIDS+=($cp)
-$BIN/snake-sim --bus "$BUS" --lockstep "$SCN" --out-dir "$WORK/c" --timeout $TMO --quiet 2> "$WORK/c.err" &
+$BIN/snake-sim --bus "$BUS" --lockstep "$SCN" --out "$WORK/c" --timeout $TMO --quiet 2> "$WORK/c.err" &
 sp=$!; PIDS+=($sp)
 sleep 1.5; kill -KILL $cp
 t0=$(date +%s.%N)
@@ -37,7 +37,7 @@ PIDS=()
 # 2. the plant dies
 $BIN/snake-ctrl --bus "$BUS" --lockstep "$SCN" --timeout $TMO --summary "$WORK/ctrl2.json" --quiet 2> "$WORK/c2.err" &
 cp=$!; PIDS+=($cp)
-$BIN/snake-sim --bus "$BUS" --lockstep "$SCN" --out-dir "$WORK/p" --quiet &
+$BIN/snake-sim --bus "$BUS" --lockstep "$SCN" --out "$WORK/p" --quiet &
 sp=$!; PIDS+=($sp)
 sleep 1.5; kill -KILL $sp
 wait $cp; rc=$?
@@ -50,7 +50,7 @@ PIDS=()
 # 3. the plant's terminal closes
 $BIN/snake-ctrl --bus "$BUS" --lockstep "$SCN" --quiet &
 cp=$!; PIDS+=($cp)
-$BIN/snake-sim --bus "$BUS" --lockstep "$SCN" --out-dir "$WORK/h" --quiet &
+$BIN/snake-sim --bus "$BUS" --lockstep "$SCN" --out "$WORK/h" --quiet &
 sp=$!; PIDS+=($sp)
 sleep 1.5; kill -HUP $sp
 wait $sp; rc=$?
@@ -67,7 +67,7 @@ $BIN/snake-ctrl --bus "$BUS" --lockstep "$NAV" --timeout $TMO --summary "$WORK/c
 cp=$!; PIDS+=($cp)
 $BIN/snake-nav --bus "$BUS" "$NAV" --quiet &
 np=$!; PIDS+=($np)
-$BIN/snake-sim --bus "$BUS" --lockstep "$NAV" --out-dir "$WORK/n" --timeout $TMO --quiet 2> "$WORK/n.err" &
+$BIN/snake-sim --bus "$BUS" --lockstep "$NAV" --out "$WORK/n" --timeout $TMO --quiet 2> "$WORK/n.err" &
 sp=$!; PIDS+=($sp)
 sleep 3; kill -KILL $np
 wait $sp; rc=$?

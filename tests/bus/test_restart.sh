@@ -26,7 +26,7 @@ for r in csv.DictReader(open(sys.argv[1])):
 DUR=12
 $BIN/snake-ctrl --bus "$BUS" --lockstep "$SCN" --duration $DUR --quiet &
 cp=$!; PIDS+=($cp)
-$BIN/snake-sim --bus "$BUS" --lockstep "$SCN" --duration $DUR --out-dir "$WORK/ls" --quiet &
+$BIN/snake-sim --bus "$BUS" --lockstep "$SCN" --duration $DUR --out "$WORK/ls" --quiet &
 sp=$!; PIDS+=($sp)
 sleep 1; kill -KILL $cp; sleep "$GAP"
 $BIN/snake-ctrl --bus "$BUS" --lockstep "$SCN" --duration $DUR --summary "$WORK/ls_ctrl2.json" --quiet &
@@ -57,7 +57,7 @@ SCN="$WORK/scenario.json"
 DUR=7
 $BIN/snake-ctrl --bus "$BUS" --realtime "$SCN" --duration $DUR --quiet &
 cp=$!; PIDS+=($cp)
-$BIN/snake-sim --bus "$BUS" --realtime "$SCN" --duration $DUR --out-dir "$WORK/rt" --quiet &
+$BIN/snake-sim --bus "$BUS" --realtime "$SCN" --duration $DUR --out "$WORK/rt" --quiet &
 sp=$!; PIDS+=($sp)
 sleep 2; kill -KILL $cp; sleep "$GAP"
 $BIN/snake-ctrl --bus "$BUS" --realtime "$SCN" --duration $DUR --quiet &
@@ -90,7 +90,7 @@ echo "ok: 2: real time: controller killed and restarted: it rejoins"
 # 3. safe stop, then a new start request
 $BIN/snake-ctrl --bus "$BUS" --realtime "$SCN" --duration $DUR --quiet &
 cp=$!; PIDS+=($cp)
-$BIN/snake-sim --bus "$BUS" --realtime "$SCN" --duration $DUR --out-dir "$WORK/ss" --quiet &
+$BIN/snake-sim --bus "$BUS" --realtime "$SCN" --duration $DUR --out "$WORK/ss" --quiet &
 sp=$!; PIDS+=($sp)
 sleep 1.5; kill -STOP $cp; sleep 1; kill -CONT $cp
 sleep 2.5; kill -USR1 $sp

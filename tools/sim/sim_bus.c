@@ -534,9 +534,8 @@ static int run_bus(const sim_options *o)
     const char *faults = sim_mode_opt(o, "faults");
     sb_fault_spec fs;
     if (faults && sb_fault_parse(faults, &fs, err, sizeof err)) {
-        fprintf(stderr, "snake-sim: %s\n", err);
         scn_free(&s);
-        return 2;
+        return sim_usage_error("%s", err);
     }
     b.bus = sb_open(spec, err, sizeof err);
     if (b.bus && faults) b.bus = sb_fault(b.bus, faults, err, sizeof err);
