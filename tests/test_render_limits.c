@@ -226,8 +226,9 @@ static void refused(const char *dir, const char *const extra[], const char *expe
     int st = run_limited(argv, errf);
     char *msg = read_text(errf), *nl = strchr(msg, '\n');
     int outputs = count_outputs(out);
-    /* option errors are followed by the usage; input errors are one line */
-    int one_line = nl && (strncmp(expect, "--", 2) == 0 || nl[1] == 0);
+    /* input errors are one line; option errors one line and the pointer to --help */
+    int one_line = nl && (nl[1] == 0 || (strncmp(expect, "--", 2) == 0 &&
+                                         strcmp(nl + 1, "Try 'snake-render --help'.\n") == 0));
     if (st != 2 || !strstr(msg, expect) || !one_line || outputs) {
         print_error("%s %s: exit %d, %d images, stderr '%.200s'; expected exit 2, no image and '%s'\n", dir,
                     extra[0] ? extra[0] : "", st, outputs, msg, expect);
