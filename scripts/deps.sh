@@ -16,11 +16,13 @@ PACKAGES=(
   ffmpeg                              # MP4 from rendered frames
   can-utils python3-can python3-venv  # tools on the CAN bus; venv for cantools
   python3-dev                         # Python.h for the Python package's C extension (python/)
-  gcc-arm-none-eabi libnewlib-arm-none-eabi   # firmware build for Cortex-M4F
+  gcc-arm-none-eabi libnewlib-arm-none-eabi   # firmware builds for Cortex-M0+, M3, M4F, M7
+  gcc-riscv64-unknown-elf picolibc-riscv64-unknown-elf # firmware build for RV32IMAC
   qemu-system-x86 busybox-static cpio iproute2 xz-utils # the vcan VM
   libmujoco-dev                       # side-by-side benchmark
   valgrind cppcheck clang             # checks
-  qemu-system-arm                     # runs the controller's Cortex-M4F test image (mps2-an386)
+  qemu-system-arm                     # runs the Cortex-M images (microbit, mps2-an385/-an386/-an500)
+  qemu-system-misc                    # runs the RV32IMAC images (virt)
 )
 
 missing=()

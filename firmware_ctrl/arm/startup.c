@@ -1,10 +1,11 @@
-/* startup.c: reset and vector table of the controller's Cortex-M4F test image.
- * Enables the FPU, copies .data, zeroes .bss, runs main, then reports the result
+/* startup.c: reset and vector table of the controller's Cortex-M images (M0+, M3, M4F,
+ * M7).  Enables the FPU when the code is built for one (__ARM_FP; an FPU-less core has
+ * no CPACR to write), copies .data, zeroes .bss, runs main, then reports the result
  * through semihosting (SYS_EXIT), which qemu and debug probes understand; on a
  * board without a debugger the BKPT faults and the core parks in the handler. */
 #include <stdint.h>
 
-/* Linker-script symbols (cortex_m4f.ld): only their addresses mean something. */
+/* Linker-script symbols (cortex_m4f.ld, microbit.ld): only their addresses mean something. */
 extern uint32_t _sidata[], _sdata[], _edata[], _sbss[], _ebss[], _estack[];
 int main(void);
 void Reset_Handler(void);
@@ -38,7 +39,7 @@ void Default_Handler(void)
     }
 }
 
-/* Semihosting call: r0 = operation, r1 = argument, BKPT 0xAB (ARMv7-M). */
+/* Semihosting call: r0 = operation, r1 = argument, BKPT 0xAB (ARMv6-M and ARMv7-M). */
 static int semihost(int op, const void *arg)
 {
     register int r0 __asm__("r0") = op;
@@ -62,10 +63,12 @@ void sc_semihost_exit(int status)
 
 void Reset_Handler(void)
 {
+#if defined(__ARM_FP)
     /* FPU on first (CPACR: full access to CP10 and CP11): compiled code may use it. */
     volatile uint32_t *const cpacr = (volatile uint32_t *)0xE000ED88u;
     *cpacr |= 0xFu << 20;
     __asm__ volatile("dsb\n\tisb" ::: "memory");
+#endif
 
     /* Word counts from the addresses: the symbols are distinct objects to C. */
     const uintptr_t n_data = ((uintptr_t)_edata - (uintptr_t)_sdata) / 4u;

@@ -45,6 +45,7 @@ def module_of(path):
     if path.startswith('build/gen/lcmtypes/'): return 'lcmtypes'
     if path.startswith('build/obj/'): path = path[len('build/obj/'):]
     if path.startswith('pic/'): path = path[len('pic/'):]
+    if path.startswith('mcu/'): path = path.split('/', 2)[-1]  # build/obj/mcu/<target>/...
     best = None
     for m in allow:
         if path == m or path.startswith(m + '/'):
@@ -89,7 +90,7 @@ for line in open(db):
     if not mm: continue
     if re.search(r'(^|\s)[A-Za-z_]+\s*[+:?]?=', mm.group(2)): continue
     t = mm.group(1)
-    if not (t.endswith(('.a', '.elf')) or '.so.' in t or t.startswith(('build/bin/', 'build/bench/', 'build/tests/', 'build/arm/'))): continue
+    if not (t.endswith(('.a', '.elf')) or '.so.' in t or t.startswith(('build/bin/', 'build/bench/', 'build/tests/', 'build/mcu/'))): continue
     rules.setdefault(t, set()).update(mm.group(2).split('|')[0].split())
 lib_mod = {}
 for t, pre in rules.items():
