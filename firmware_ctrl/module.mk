@@ -41,3 +41,15 @@ SCRIPT_TESTS += tests/firmware/test_misra.sh
 .PHONY: misra
 misra:
 	@firmware_ctrl/misra/misra.sh
+
+# The layout check (sc_init, SC_ERR_LAYOUT): test_ctrl_layout (above) is compiled with the
+# library's SC_MAX_LINKS; the same source with another one must be refused.
+SC_LAYOUT_OTHER_LINKS := 8
+$(OBJDIR)/tests/test_ctrl_layout_mismatch.o: tests/test_ctrl_layout.c
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(SC_CPPFLAGS) $(CMOCKA_CFLAGS) -DSC_MAX_LINKS=$(SC_LAYOUT_OTHER_LINKS) \
+	  -DEXPECT_MISMATCH $(CFLAGS) -c $< -o $@
+$(TESTBIN)/test_ctrl_layout_mismatch: $(OBJDIR)/tests/test_ctrl_layout_mismatch.o $$(SC_LIBS)
+	$(link)
+$(TESTBIN)/test_ctrl_layout_mismatch: LDLIBS += $(CMOCKA_LIBS) $(LDLIBS_M)
+TESTS += $(TESTBIN)/test_ctrl_layout_mismatch

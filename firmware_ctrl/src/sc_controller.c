@@ -103,8 +103,13 @@ static sc_status check_config(const sc_config *g)
     return SC_OK;
 }
 
-sc_status sc_init(sc_ctrl *c, const sc_config *cfg)
+sc_status sc_init_layout(sc_ctrl *c, const sc_config *cfg, uint32_t links_ctrl,
+                         uint32_t in_out, uint32_t cfg_size)
 {
+    /* the caller's structs must be the library's: checked before anything is written */
+    if (links_ctrl != SC_LAYOUT_LINKS_CTRL || in_out != SC_LAYOUT_IN_OUT ||
+        cfg_size != (uint32_t)sizeof(sc_config))
+        return SC_ERR_LAYOUT;
     if (!c || !cfg) return SC_ERR_ARG;
     const sc_status st = check_config(cfg);
     if (st != SC_OK) return st;

@@ -271,8 +271,10 @@ int run_loop_init(run_loop *L, const scn_scenario *s, const run_link *link,
     if (st != SC_OK) {
         snprintf(err, errlen, "%s: the controller refused the settings (sc_init status %d: %s)",
                  s->path, (int)st,
-                 st == SC_ERR_LINKS ? "link count" : st == SC_ERR_RANGE ? "a value out of range"
-                                                                         : "argument");
+                 st == SC_ERR_LINKS    ? "link count"
+                 : st == SC_ERR_RANGE  ? "a value out of range"
+                 : st == SC_ERR_LAYOUT ? "built with another SC_MAX_LINKS or layout than the library"
+                                       : "argument");
         run_loop_free(L);
         return -1;
     }

@@ -98,14 +98,30 @@ void sc_config_default(sc_config *cfg, uint8_t n_links);
  * Its fields are defined in sc_ctrl.h from the module structs; treat them as private. */
 typedef struct sc_ctrl sc_ctrl;
 
-/* Validates cfg (NaN, negative gains or periods, N beyond SC_MAX_LINKS are refused)
- * and starts the instance in SC_MODE_IDLE.  Nothing is changed on error. */
-sc_status sc_init(sc_ctrl *c, const sc_config *cfg);
+/* sc_init (below, inline): validates cfg (NaN, negative gains or periods, N beyond
+ * SC_MAX_LINKS are refused) and starts the instance in SC_MODE_IDLE.  Nothing is changed
+ * on error.  It passes the caller's view of the layout (SC_MAX_LINKS and the sizes of
+ * sc_ctrl, sc_input, sc_output, sc_config, as compiled into the caller) to
+ * sc_init_layout, which compares it with the library's own and returns SC_ERR_LAYOUT,
+ * touching nothing, when they differ: a program built with another SC_MAX_LINKS than
+ * the library is refused instead of running on misread structs. */
+sc_status sc_init_layout(sc_ctrl *c, const sc_config *cfg, uint32_t links_ctrl,
+                         uint32_t in_out, uint32_t cfg_size);
+/* The words sc_init passes: (SC_MAX_LINKS << 16 | sizeof(sc_ctrl)),
+ * (sizeof(sc_input) << 16 | sizeof(sc_output)), sizeof(sc_config). */
+#define SC_LAYOUT_LINKS_CTRL ((uint32_t)SC_MAX_LINKS << 16 | (uint32_t)sizeof(sc_ctrl))
+#define SC_LAYOUT_IN_OUT ((uint32_t)sizeof(sc_input) << 16 | (uint32_t)sizeof(sc_output))
 /* Back to the state right after sc_init, keeping the configuration. */
 void sc_reset(sc_ctrl *c);
 /* One control period. */
 void sc_step(sc_ctrl *c, const sc_input *in, sc_output *out);
 
 #include "sc_ctrl.h" /* struct sc_ctrl, from the module headers */
+
+static inline sc_status sc_init(sc_ctrl *c, const sc_config *cfg)
+{
+    return sc_init_layout(c, cfg, SC_LAYOUT_LINKS_CTRL, SC_LAYOUT_IN_OUT,
+                          (uint32_t)sizeof(sc_config));
+}
 
 #endif

@@ -10,7 +10,9 @@ typedef enum {
     SC_OK = 0,
     SC_ERR_ARG = 1,    /* NULL pointer                          */
     SC_ERR_RANGE = 2,  /* a parameter out of range, NaN or Inf  */
-    SC_ERR_LINKS = 3   /* link count beyond SC_MAX_LINKS or < 2 */
+    SC_ERR_LINKS = 3,  /* link count beyond SC_MAX_LINKS or < 2 */
+    SC_ERR_LAYOUT = 4  /* the caller was compiled with another SC_MAX_LINKS or struct
+                          layout than the library (controller.h, sc_init)        */
 } sc_status;
 
 /* Outer-layer law: the paper's proportional law, or PI with anti-windup. */
