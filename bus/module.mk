@@ -1,12 +1,12 @@
 # bus/: the host transports that carry wire/'s frames between processes: an in-memory pair,
-# LCM (udpm on the host, memq in the process) and SocketCAN, behind one interface, plus the
+# LCM (udpm on the host, memq in the process), SocketCAN and serial-line CAN (slcan), behind one interface, plus the
 # real-time pacing helpers.  Uses wire/ and lcmtypes/ (the LCM frame batch).
 BUS_CPPFLAGS = -Ibus/include $(WIRE_CPPFLAGS)
 BUS_LIB  := $(LIB)/libsnakebus.a
 BUS_LIBS = $(BUS_LIB) $(LCMTYPES_LIBS) $(WIRE_LIBS)
 BUS_LDLIBS = $(LCM_LIBS)
-BUS_SRCS := bus/src/sb_rt.c bus/src/sb_bus.c bus/src/sb_open.c bus/src/sb_can.c bus/src/sb_lcm.c \
-            bus/src/sb_fault.c
+BUS_SRCS := bus/src/sb_rt.c bus/src/sb_bus.c bus/src/sb_open.c bus/src/sb_can.c bus/src/sb_slcan.c \
+            bus/src/sb_lcm.c bus/src/sb_fault.c
 
 $(call objs,$(BUS_SRCS)): CPPFLAGS += $(BUS_CPPFLAGS) -Ibus/src $(LCMTYPES_CPPFLAGS)
 $(call objs,$(BUS_SRCS)): | $$(LCMTYPES_HDRS)

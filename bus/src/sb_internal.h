@@ -27,6 +27,7 @@ void sb_seterr(sb_bus *b, const char *fmt, ...) __attribute__((format(printf, 2,
 /* The bus a fault wrapper wraps, NULL for any other. */
 sb_bus *sb_fault_inner(sb_bus *b);
 sb_bus *sb_can_open(const char *iface, char *err, size_t errlen);
+sb_bus *sb_slcan_open(const char *dev, char *err, size_t errlen);
 sb_bus *sb_lcm_open(const char *url, char *err, size_t errlen);
 
 #endif

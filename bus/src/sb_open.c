@@ -24,11 +24,12 @@ const char *sb_lcm_url(const char *spec, char *err, size_t errlen)
 sb_bus *sb_open(const char *spec, char *err, size_t errlen)
 {
     if (!strncmp(spec, "can:", 4) && spec[4]) return sb_can_open(spec + 4, err, errlen);
+    if (!strncmp(spec, "slcan:", 6) && spec[6]) return sb_slcan_open(spec + 6, err, errlen);
     if (!strcmp(spec, "lcm") || !strncmp(spec, "lcm:", 4)) {
         const char *url = sb_lcm_url(spec, err, errlen);
         return url ? sb_lcm_open(url, err, errlen) : NULL;
     }
-    snprintf(err, errlen, "--bus %s: expected can:IFACE (e.g. can:vcan0), lcm or lcm:URL", spec);
+    snprintf(err, errlen, "--bus %s: expected can:IFACE (e.g. can:vcan0), slcan:DEVICE, lcm or lcm:URL", spec);
     return NULL;
 }
 
@@ -36,8 +37,9 @@ sb_bus *sb_open(const char *spec, char *err, size_t errlen)
 int sb_check_spec(const char *spec, char *err, size_t errlen)
 {
     if (!strncmp(spec, "can:", 4) && spec[4]) return 0;
+    if (!strncmp(spec, "slcan:", 6) && spec[6]) return 0;
     if (!strcmp(spec, "lcm") || !strncmp(spec, "lcm:", 4))
         return sb_lcm_url(spec, err, errlen) ? 0 : -1;
-    snprintf(err, errlen, "--bus %s: expected can:IFACE (e.g. can:vcan0), lcm or lcm:URL", spec);
+    snprintf(err, errlen, "--bus %s: expected can:IFACE (e.g. can:vcan0), slcan:DEVICE, lcm or lcm:URL", spec);
     return -1;
 }

@@ -56,3 +56,8 @@ uint32_t board_ticks(void)
 {
     return (0xFFFFFFu - SYST_CVR) & 0xFFFFFFu;
 }
+
+void board_idle(void)
+{
+    /* busy poll (no sleep on this board yet) */
+}

@@ -42,3 +42,8 @@ uint32_t board_ticks(void)
 {
     return (0xFFFFFFu - SYST_CVR) & 0xFFFFFFu; /* SysTick counts down */
 }
+
+void board_idle(void)
+{
+    /* busy poll */
+}

@@ -37,3 +37,8 @@ uint32_t board_ticks(void)
 {
     return MTIME_LO;
 }
+
+void board_idle(void)
+{
+    /* busy poll (no sleep on this board yet) */
+}

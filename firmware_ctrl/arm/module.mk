@@ -124,4 +124,16 @@ $(error TARGET=$(TARGET): expected one of $(MCU_TARGETS) or all)
 endif
 firmware: $(addprefix firmware-,$(MCU_SELECTED))
 
-SCRIPT_TESTS += firmware_ctrl/arm/test_firmware.sh
+SCRIPT_TESTS += firmware_ctrl/arm/test_firmware.sh firmware_ctrl/arm/test_pil.sh
+# make bench: the PIL table (instructions per sc_step, load at the named clocks).
+BENCHES += firmware_ctrl/arm/test_pil.sh
+# make pil: the whole tuned_heading_45 mission with the controller in every emulated target.
+.PHONY: pil
+pil: all
+	PIL_DURATION=full firmware_ctrl/arm/test_pil.sh
+
+# A scenario's settings for the PIL image, from snake-fwconfig (one file for every target).
+$(MCU_DIR)/pil-config/%.c: scenarios/%.json $(BIN)/snake-fwconfig
+	@mkdir -p $(@D)
+	$(BIN)/snake-fwconfig $< $@
+.PRECIOUS: $(MCU_DIR)/pil-config/%.c

@@ -2,7 +2,8 @@
 # has their compiler flags).  mcu_targets: every target; mcu_tool T: its compiler prefix;
 # mcu_qemu T: the qemu command that runs its images (machine, core); mcu_board T: the
 # emulated board; mcu_shift T: the -icount shift for instruction counts (one instruction
-# lasts 2^shift ns of virtual time, at least one tick of the board's counter).
+# lasts 2^shift = 64 ns of virtual time: a tick of the board's counter, 40 ns on mps2,
+# 62.5 ns on microbit, 100 ns on virt, resolves 1.6 instructions or better).
 mcu_targets="cortex-m0plus cortex-m3 cortex-m4f cortex-m7 rv32imac"
 mcu_tool() { case $1 in rv32imac) echo riscv64-unknown-elf- ;; *) echo arm-none-eabi- ;; esac; }
 mcu_qemu() {
@@ -24,7 +25,7 @@ mcu_board() {
     rv32imac) echo "virt (RV32)" ;;
   esac
 }
-mcu_shift() { case $1 in rv32imac) echo 7 ;; *) echo 6 ;; esac; }
+mcu_shift() { echo 6; }
 # The clock the load figures are quoted at, MHz.
 mcu_mhz() {
   case $1 in cortex-m0plus) echo 48 ;; cortex-m3) echo 72 ;; cortex-m4f) echo 168 ;;

@@ -34,3 +34,12 @@ soak: all
 	SOAK=1 tests/bus/test_faults.sh
 # make bench: lockstep cycles/s over the in-memory bus and LCM, side by side.
 BENCHES += tests/bus/bench_bus.sh
+
+# snake-fwconfig: a scenario's controller settings as C source for the firmware's
+# processor-in-the-loop image (firmware_ctrl/arm/pil_config.h, docs/porting.md).
+FWCONFIG_PROG := $(BIN)/snake-fwconfig
+$(call objs,tools/ctrl/fwconfig.c): CPPFLAGS += $(APP_CPPFLAGS)
+$(FWCONFIG_PROG): $(call objs,tools/ctrl/fwconfig.c) $$(APP_LIBS)
+	$(link)
+$(FWCONFIG_PROG): LDLIBS += $(APP_LDLIBS) $(LDLIBS_M)
+PROGRAMS += $(FWCONFIG_PROG)

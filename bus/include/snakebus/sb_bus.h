@@ -2,6 +2,8 @@
  *
  *   in-memory   sb_mem_pair: two ends in one process (snake-run); no daemon, no root
  *   can:IFACE   SocketCAN raw socket (vcan0, can0)
+ *   slcan:DEV   serial-line CAN (Lawicel ASCII) on a tty or a unix socket (a USB-CAN
+ *               adapter, an emulated board's UART)
  *   lcm[:URL]   the frames of a period as one snake.can_batch_t on channel SNAKE_CAN;
  *               URL is udpm://239.255.76.67:7667?ttl=0 (the default) or memq://
  *
@@ -28,7 +30,7 @@ typedef struct {
     uint64_t tx_by_id[0x800];      /* frames sent per identifier                  */
 } sb_stats;
 
-/* Opens "can:IFACE" or "lcm" / "lcm:URL".  NULL with a one-line message saying what
+/* Opens "can:IFACE", "slcan:DEVICE" or "lcm" / "lcm:URL".  NULL with a one-line message saying what
  * to do (create vcan0, run make test-vm, use the ttl=0 URL) on failure. */
 sb_bus *sb_open(const char *spec, char *err, size_t errlen);
 /* Checks the syntax of a spec (and the LCM URL rule) without opening anything: 0, or -1
