@@ -12,9 +12,11 @@ void board_init(void);
 int board_uart_getc(void);
 /* Sends one byte; waits while the transmitter is full. */
 void board_uart_putc(uint8_t c);
-/* Nothing to do this time round the main loop (the boards here poll; a board with a
- * receive interrupt would sleep here until a byte comes). */
+/* Nothing to do this time round the main loop: sleeps until the UART has a byte (WFI,
+ * woken by its receive interrupt) where the board file does so, else returns. */
 void board_idle(void);
+/* Clears the interrupt board_idle sleeps on (called from the wake-up handler). */
+void board_irq(void);
 /* Free-running tick counter: counts up, wraps at BOARD_TICK_MASK + 1. */
 uint32_t board_ticks(void);
 /* Its rate in Hz and its wrap mask (from the board file). */

@@ -9,10 +9,15 @@
 #define TASKS_STARTTX REG(0x008u)
 #define EVENTS_RXDRDY REG(0x108u)
 #define EVENTS_TXDRDY REG(0x11Cu)
+#define UART_INTENSET REG(0x304u)
+#define UART_INTENCLR REG(0x308u)
 #define UART_ENABLE REG(0x500u)
 #define UART_RXD REG(0x518u)
 #define UART_TXD REG(0x51Cu)
 #define UART_BAUDRATE REG(0x524u)
+#define NVIC_ISER0 (*(volatile uint32_t *)0xE000E100u)
+#define UART0_IRQ 2u
+#define RXDRDY_BIT (1u << 2)
 #define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
 #define SYST_RVR (*(volatile uint32_t *)0xE000E014u)
 #define SYST_CVR (*(volatile uint32_t *)0xE000E018u)
@@ -29,9 +34,18 @@ void board_init(void)
     UART_ENABLE = 4u;
     TASKS_STARTRX = 1u;
     TASKS_STARTTX = 1u;
+    NVIC_ISER0 = 1u << UART0_IRQ;
+    __asm__ volatile("cpsie i" ::: "memory");
     SYST_RVR = 0xFFFFFFu;
     SYST_CVR = 0u;
-    SYST_CSR = 5u;
+    SYST_CSR = 7u; /* processor clock, interrupt (a wake-up every 2^24 ticks), on */
+}
+
+/* The UART's interrupt only wakes board_idle: it is switched off here (the event stays
+ * for board_uart_getc) and back on by board_idle. */
+void board_irq(void)
+{
+    UART_INTENCLR = RXDRDY_BIT;
 }
 
 int board_uart_getc(void)
@@ -59,5 +73,7 @@ uint32_t board_ticks(void)
 
 void board_idle(void)
 {
-    /* busy poll (no sleep on this board yet) */
+    UART_INTENSET = RXDRDY_BIT;
+    /* a byte landing between this test and WFI is picked up at the next wake-up */
+    if (!EVENTS_RXDRDY) __asm__ volatile("wfi" ::: "memory");
 }

@@ -8,6 +8,9 @@
 #define UART_STATE (*(volatile uint32_t *)(UART0 + 0x04u)) /* bit 0 TX full, bit 1 RX full */
 #define UART_CTRL (*(volatile uint32_t *)(UART0 + 0x08u))  /* bit 0 TX on, bit 1 RX on */
 #define UART_BAUDDIV (*(volatile uint32_t *)(UART0 + 0x10u))
+#define UART_INTCLEAR (*(volatile uint32_t *)(UART0 + 0x0Cu))
+#define NVIC_ISER0 (*(volatile uint32_t *)0xE000E100u)
+#define UART0_RX_IRQ 0u
 #define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
 #define SYST_RVR (*(volatile uint32_t *)0xE000E014u)
 #define SYST_CVR (*(volatile uint32_t *)0xE000E018u)
@@ -19,10 +22,12 @@ const char board_name[] = "mps2";
 void board_init(void)
 {
     UART_BAUDDIV = 25000000u / 115200u;
-    UART_CTRL = 3u;
+    UART_CTRL = 3u | 8u; /* TX, RX, RX interrupt (wakes board_idle) */
+    NVIC_ISER0 = 1u << UART0_RX_IRQ;
+    __asm__ volatile("cpsie i" ::: "memory");
     SYST_RVR = 0xFFFFFFu;
     SYST_CVR = 0u;
-    SYST_CSR = 5u; /* processor clock, no interrupt, on */
+    SYST_CSR = 7u; /* processor clock, interrupt (a wake-up every 2^24 ticks), on */
 }
 
 int board_uart_getc(void)
@@ -43,7 +48,14 @@ uint32_t board_ticks(void)
     return (0xFFFFFFu - SYST_CVR) & 0xFFFFFFu; /* SysTick counts down */
 }
 
+/* The UART's receive interrupt (set until cleared): it only wakes board_idle. */
+void board_irq(void)
+{
+    UART_INTCLEAR = 2u;
+}
+
 void board_idle(void)
 {
-    /* busy poll */
+    /* a byte landing between this test and WFI is picked up at the next wake-up */
+    if (!(UART_STATE & 2u)) __asm__ volatile("wfi" ::: "memory");
 }

@@ -127,10 +127,13 @@ firmware: $(addprefix firmware-,$(MCU_SELECTED))
 SCRIPT_TESTS += firmware_ctrl/arm/test_firmware.sh firmware_ctrl/arm/test_pil.sh
 # make bench: the PIL table (instructions per sc_step, load at the named clocks).
 BENCHES += firmware_ctrl/arm/test_pil.sh
-# make pil: the whole tuned_heading_45 mission with the controller in every emulated target.
+# make pil: whole missions with the controller in the emulators: tuned_heading_45 on every
+# target, paper_nav_obstacle on the Cortex-M4F with snake-nav as a host process (long:
+# every period crosses qemu's serial line).
 .PHONY: pil
 pil: all
 	PIL_DURATION=full firmware_ctrl/arm/test_pil.sh
+	PIL_DURATION=full firmware_ctrl/arm/pil_nav.sh
 
 # A scenario's settings for the PIL image, from snake-fwconfig (one file for every target).
 $(MCU_DIR)/pil-config/%.c: scenarios/%.json $(BIN)/snake-fwconfig

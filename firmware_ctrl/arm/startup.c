@@ -13,11 +13,17 @@ void Default_Handler(void);
 void sc_semihost_exit(int status);
 void sc_semihost_write0(const char *s);
 
+void Wake_Handler(void);
+void board_irq(void);
+
 typedef void (*sc_vector)(void);
 
-/* The first 16 Cortex-M exceptions; the test image enables no peripheral IRQ. */
+/* The 16 Cortex-M exceptions and the first 32 peripheral interrupts.  The test image
+ * enables none; the PIL image's board may enable its UART receive interrupt to wake
+ * from WFI (board_idle): it runs Wake_Handler, which lets the board clear its source
+ * (board_irq). */
 __attribute__((section(".isr_vector"), used))
-const sc_vector sc_vectors[16] = {
+const sc_vector sc_vectors[48] = {
     (sc_vector)(uintptr_t)_estack, /* initial stack pointer */
     Reset_Handler,
     Default_Handler, /* NMI          */
@@ -30,8 +36,24 @@ const sc_vector sc_vectors[16] = {
     Default_Handler, /* DebugMonitor */
     0,
     Default_Handler, /* PendSV       */
-    Default_Handler, /* SysTick      */
+    Wake_Handler,    /* SysTick      */
+    Wake_Handler, Wake_Handler, Wake_Handler, Wake_Handler, Wake_Handler, Wake_Handler,
+    Wake_Handler, Wake_Handler, Wake_Handler, Wake_Handler, Wake_Handler, Wake_Handler,
+    Wake_Handler, Wake_Handler, Wake_Handler, Wake_Handler, Wake_Handler, Wake_Handler,
+    Wake_Handler, Wake_Handler, Wake_Handler, Wake_Handler, Wake_Handler, Wake_Handler,
+    Wake_Handler, Wake_Handler, Wake_Handler, Wake_Handler, Wake_Handler, Wake_Handler,
+    Wake_Handler, Wake_Handler,
 };
+
+/* A board without interrupts to clear. */
+__attribute__((weak)) void board_irq(void)
+{
+}
+
+void Wake_Handler(void)
+{
+    board_irq();
+}
 
 void Default_Handler(void)
 {

@@ -7,15 +7,15 @@
 # board ticks measured around sc_step on the emulated board, each tick 10^9/tick_hz ns of
 # virtual time, one instruction 2^shift ns) and the controller's share of the 2 ms period
 # at the clock of targets.sh, counting one instruction per cycle.
-#   PIL_DURATION  simulated seconds (default 0.2: qemu's serial input makes a period
-#                 cost 30-100 ms of wall time), or "full" for the scenario's own;
+#   PIL_DURATION  simulated seconds (default 2: qemu's serial input makes a period cost
+#                 tens of milliseconds of wall time), or "full" for the scenario's own;
 #   PIL_SCENARIO  (default tuned_heading_45)
 #   PIL_TARGETS   targets to run (default: all)
 # Exit 0 pass, 77 skip (no compiler or qemu at all), anything else fails.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 . firmware_ctrl/arm/targets.sh
-DUR=${PIL_DURATION:-0.2}
+DUR=${PIL_DURATION:-2}
 DARG=(--duration "$DUR"); [ "$DUR" = full ] && DARG=()
 SCN=${PIL_SCENARIO:-tuned_heading_45}
 WORK=$(mktemp -d "${TMPDIR:-/tmp}/test_pil.XXXXXX")
@@ -34,7 +34,7 @@ for t in ${PIL_TARGETS:-$mcu_targets}; do
   elf=build/mcu/$t/pil-$SCN.elf
   make --no-print-directory -s "$elf" > "$WORK/make-$t.txt" 2>&1 || { cat "$WORK/make-$t.txt"; echo "FAIL: $t: build"; failed=1; continue; }
   sock=$WORK/$t.sock shift=$(mcu_shift "$t")
-  timeout 900 $q -nographic -monitor none -icount shift="$shift" \
+  timeout 900 $q -nographic -monitor none -icount shift="$shift",sleep=off \
     -chardev socket,id=uart,path="$sock",server=on,wait=off -serial chardev:uart \
     -semihosting-config enable=on,target=native -kernel "$elf" 2> "$WORK/qemu-$t.txt" >/dev/null &
   QP=$!
