@@ -3,7 +3,8 @@
 #   make run        the main job: a paper scenario end to end (see README)
 #   make test       build everything and run every test
 #   make bench      benchmarks, printed as tables
-#   make firmware   the controller library for a Cortex-M4F, with its checks
+#   make firmware   the controller library for an MCU (TARGET=cortex-m4f, ..., all), with its checks
+#   make pil        whole missions with the controller in the emulated MCUs
 #   make install    PREFIX=/usr/local DESTDIR=
 .DEFAULT_GOAL := all
 include mk/config.mk

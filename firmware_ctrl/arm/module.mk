@@ -140,3 +140,10 @@ $(MCU_DIR)/pil-config/%.c: scenarios/%.json $(BIN)/snake-fwconfig
 	@mkdir -p $(@D)
 	$(BIN)/snake-fwconfig $< $@
 .PRECIOUS: $(MCU_DIR)/pil-config/%.c
+
+# The firmware's slcan end on the host (cmocka).
+$(call objs,tests/test_pil_slcan.c firmware_ctrl/arm/pil_slcan.c): CPPFLAGS += -Ifirmware_ctrl/arm $(WIRE_CPPFLAGS) $(CMOCKA_CFLAGS)
+$(TESTBIN)/test_pil_slcan: $(call objs,tests/test_pil_slcan.c firmware_ctrl/arm/pil_slcan.c) $$(WIRE_LIBS)
+	$(link)
+$(TESTBIN)/test_pil_slcan: LDLIBS += $(CMOCKA_LIBS)
+TESTS += $(TESTBIN)/test_pil_slcan
