@@ -231,13 +231,13 @@ static void slcan_close(sb_bus *b)
 
 static const sb_ops slcan_ops = { slcan_send, NULL, slcan_recv, slcan_close };
 
-/* A command and its reply (CR or BEL) within 2 s; frames arriving meanwhile stay queued.
- * 0 CR, 1 BEL, -1 no reply or error. */
-static int command(sb_bus *b, const char *cmd)
+/* A command and its reply (CR or BEL) within wait_us; frames arriving meanwhile stay
+ * queued.  0 CR, 1 BEL, -1 no reply or error. */
+static int command_wait(sb_bus *b, const char *cmd, int64_t wait_us)
 {
     slcan_impl *s = b->impl;
     if (write_all(s->fd, cmd, strlen(cmd))) return -1;
-    int64_t end = now_us() + 5000000;
+    int64_t end = now_us() + wait_us;
     size_t scan = 0;
     while (now_us() < end) {
         /* the reply is the first CR or BEL that ends an empty line */
@@ -254,6 +254,11 @@ static int command(sb_bus *b, const char *cmd)
         if (fill(b, end - now_us()) < 0) return -1;
     }
     return -1;
+}
+
+static int command(sb_bus *b, const char *cmd)
+{
+    return command_wait(b, cmd, 5000000);
 }
 
 sb_bus *sb_slcan_open(const char *dev, char *err, size_t errlen)
@@ -309,13 +314,26 @@ sb_bus *sb_slcan_open(const char *dev, char *err, size_t errlen)
         return NULL;
     }
     s->fd = fd;
-    /* C may be refused (BEL) when the channel was closed already */
-    int rc = command(b, "\r") < 0 || command(b, "C\r") < 0 ? -1 : 0;
+    /* First an empty line until the adapter answers (10 tries, 0.5 s each): what it had
+     * of a line is ended, and bytes sent while it was still starting (a UART that resets
+     * its FIFO when it is set up) are not waited for.  C may be refused (BEL) when the
+     * channel was closed already. */
+    int rc = -1;
+    for (int i = 0; i < 10 && rc < 0; i++) rc = command_wait(b, "\r", 500000) < 0 ? -1 : 0;
+    if (rc == 0) {
+        /* late answers to earlier tries: 0.2 s for them to come, then all dropped */
+        int64_t until = now_us() + 200000;
+        while (now_us() < until && s->rx_len < sizeof s->rx)
+            if (fill(b, until - now_us()) < 0) break;
+        s->rx_len = 0;
+        s->line_len = 0;
+        rc = command(b, "C\r") < 0 ? -1 : 0;
+    }
     if (rc == 0) rc = command(b, "S8\r");
     if (rc == 0) rc = command(b, "O\r");
     if (rc != 0) {
         snprintf(err, errlen, "slcan:%s: the adapter %s (sent C, S8, O)", dev,
-                 rc > 0 ? "refused a command" : "did not answer within 5 s");
+                 rc > 0 ? "refused a command" : "did not answer (5 s per command)");
         close(fd);
         free(s);
         free(b);
