@@ -107,10 +107,9 @@ sc_status sc_init_layout(sc_ctrl *c, const sc_config *cfg, uint32_t links_ctrl,
                          uint32_t in_out, uint32_t cfg_size)
 {
     /* the caller's structs must be the library's: checked before anything is written */
-    if (links_ctrl != SC_LAYOUT_LINKS_CTRL || in_out != SC_LAYOUT_IN_OUT ||
-        cfg_size != (uint32_t)sizeof(sc_config))
-        return SC_ERR_LAYOUT;
-    if (!c || !cfg) return SC_ERR_ARG;
+    const bool layout_ok = (links_ctrl == SC_LAYOUT_LINKS_CTRL) && (in_out == SC_LAYOUT_IN_OUT) &&
+                           (cfg_size == (uint32_t)sizeof(sc_config));
+    if (!layout_ok || !c || !cfg) return layout_ok ? SC_ERR_ARG : SC_ERR_LAYOUT;
     const sc_status st = check_config(cfg);
     if (st != SC_OK) return st;
     c->cfg = *cfg;

@@ -109,8 +109,8 @@ sc_status sc_init_layout(sc_ctrl *c, const sc_config *cfg, uint32_t links_ctrl,
                          uint32_t in_out, uint32_t cfg_size);
 /* The words sc_init passes: (SC_MAX_LINKS << 16 | sizeof(sc_ctrl)),
  * (sizeof(sc_input) << 16 | sizeof(sc_output)), sizeof(sc_config). */
-#define SC_LAYOUT_LINKS_CTRL ((uint32_t)SC_MAX_LINKS << 16 | (uint32_t)sizeof(sc_ctrl))
-#define SC_LAYOUT_IN_OUT ((uint32_t)sizeof(sc_input) << 16 | (uint32_t)sizeof(sc_output))
+#define SC_LAYOUT_LINKS_CTRL ((((uint32_t)SC_MAX_LINKS) << 16) | ((uint32_t)sizeof(sc_ctrl)))
+#define SC_LAYOUT_IN_OUT ((((uint32_t)sizeof(sc_input)) << 16) | ((uint32_t)sizeof(sc_output)))
 /* Back to the state right after sc_init, keeping the configuration. */
 void sc_reset(sc_ctrl *c);
 /* One control period. */
