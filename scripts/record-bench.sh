@@ -9,8 +9,8 @@ out=$(mktemp); trap 'rm -f "$out"' EXIT
 load=$(cut -d' ' -f1-3 /proc/loadavg)
 {
   make --no-print-directory bench
-  echo "== make firmware"
-  make --no-print-directory firmware 2>&1 | grep -vE '^(arm-none-eabi-|riscv64-|cc |rm |mkdir )'
+  echo "== make firmware TARGET=all"
+  make --no-print-directory firmware TARGET=all 2>&1 | grep -vE '^(arm-none-eabi-|riscv64-|cc |rm |mkdir )'
   echo
   echo "== snake-busload (defaults)"
   build/bin/snake-busload
