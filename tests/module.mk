@@ -3,3 +3,4 @@
 include tests/vm/vm.mk
 SCRIPT_TESTS += tests/install/test_install.sh
 include tests/mutate/mutate.mk
+SCRIPT_TESTS += tests/docs/test_figures.py
