@@ -26,7 +26,7 @@ for p in "$BIN"/*; do [ -f "$p" ] && [ -x "$p" ] && progs+=("$p"); done
 declare -A value_flag=(
   [snake-run]=--out [snake-sim]=--out [snake-ctrl]=--bus [snake-nav]=--bus
   [snake-render]=--out [snake-plot]=--out [snake-busload]=--rate [snake-canframe]=--links
-  [snake-step-study]=--duration
+  [snake-step-study]=--duration [snake-canbridge]=--bus [snake-fwconfig]=none
 )
 
 # run NAME ARGS...: stdout in $T/out, stderr in $T/err, exit status in rc (5 s at most:
@@ -58,7 +58,9 @@ for p in "${progs[@]}"; do
   [ -s "$T/out" ] && fail "$name --no-such-flag: wrote on stdout"
   f=${value_flag[$name]:-}
   if [ -z "$f" ]; then
-    fail "$name: a new program: add a flag with a value to value_flag in $0"
+    fail "$name: a new program: add a flag with a value to value_flag in $0 (none: it has none)"
+  elif [ "$f" = none ]; then
+    f="(no flag with a value)"
   else
     run "$p" "$f"
     [ $rc -eq 2 ] && [ "$(wc -l <"$T/err")" -eq 2 ] && grep -q "^$name: $f needs a value$" "$T/err" &&

@@ -18,6 +18,9 @@
 
 #include "snakebus/sb_bus.h"
 #include "snakebus/sb_rt.h"
+#include "cli.h"
+
+#include <getopt.h>
 
 static volatile sig_atomic_t stop_requested;
 static void on_signal(int sig) { (void)sig; stop_requested = 1; }
@@ -25,7 +28,10 @@ static void on_signal(int sig) { (void)sig; stop_requested = 1; }
 static int usage(FILE *f, int rc)
 {
     fputs("Usage: snake-canbridge --bus SPEC_A --bus SPEC_B [--timeout S] [--quiet]\n"
-          "Joins two CAN buses (lcm[:URL], can:IFACE, slcan:DEVICE) frame for frame.\n", f);
+          "Joins two CAN buses (lcm[:URL], can:IFACE, slcan:DEVICE) frame for frame.\n"
+          "  -b, --bus SPEC       a bus to join (twice)\n"
+          "      --timeout S      give up after S s without a frame (default 30)\n"
+          CLI_COMMON_USAGE, f);
     return rc;
 }
 
@@ -57,30 +63,31 @@ static long pump(sb_bus *a, sb_bus *b, int64_t wait_us, int *end)
 int main(int argc, char **argv)
 {
     const char *spec[2] = { NULL, NULL };
-    int nspec = 0, quiet = 0;
+    int nspec = 0, quiet = 0, c;
     double timeout = 30.0;
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) return usage(stdout, 0);
-        if (!strcmp(argv[i], "--quiet") || !strcmp(argv[i], "-q")) { quiet = 1; continue; }
-        if ((!strcmp(argv[i], "--bus") || !strcmp(argv[i], "-b")) && i + 1 < argc) {
-            if (nspec == 2) { fprintf(stderr, "snake-canbridge: two --bus only\n"); return usage(stderr, 2); }
-            spec[nspec++] = argv[++i];
-            continue;
+    static const struct option opts[] = {
+        { "bus", required_argument, NULL, 'b' }, { "timeout", required_argument, NULL, 't' },
+        CLI_COMMON_OPTIONS, { NULL, 0, NULL, 0 },
+    };
+    cli_init("snake-canbridge");
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":b:t:" CLI_SHORT, opts, NULL)) != -1) {
+        switch (c) {
+        case 'b':
+            if (nspec == 2) return cli_error("--bus: give it twice, not more");
+            spec[nspec++] = optarg;
+            break;
+        case 't':
+            if (cli_seconds("--timeout", optarg, 1e6, &timeout)) return CLI_EXIT_USAGE;
+            break;
+        case 'q': quiet = 1; break;
+        case 'h': return usage(stdout, 0);
+        case CLI_OPT_VERSION: return cli_print_version();
+        default: return cli_getopt_error(c, argv, opts);
         }
-        if (!strcmp(argv[i], "--timeout") && i + 1 < argc) {
-            char *e;
-            errno = 0;
-            timeout = strtod(argv[++i], &e);
-            if (errno || *e || !(timeout > 0) || timeout > 1e6) {
-                fprintf(stderr, "snake-canbridge: --timeout: \"%s\" is not a number of seconds in (0, 1e6]\n", argv[i]);
-                return 2;
-            }
-            continue;
-        }
-        fprintf(stderr, "snake-canbridge: unknown or incomplete argument %s\n", argv[i]);
-        return usage(stderr, 2);
     }
-    if (nspec != 2) { fprintf(stderr, "snake-canbridge: give --bus twice\n"); return usage(stderr, 2); }
+    if (optind < argc) return cli_error("unexpected argument '%s'", argv[optind]);
+    if (nspec != 2) return cli_error("give --bus twice (the two buses to join)");
     char err[512];
     for (int k = 0; k < 2; k++)
         if (sb_check_spec(spec[k], err, sizeof err)) {

@@ -9,12 +9,14 @@
  * not at all.  Exit 0 done, 2 bad arguments, scenario or a period that is not a whole
  * number of microseconds, 1 output error.
  */
+#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "atomic_file.h"
+#include "cli.h"
 #include "loop.h"
 #include "seams.h"
 
@@ -25,16 +27,24 @@ static void fl(FILE *f, const char *name, float v)
 
 int main(int argc, char **argv)
 {
-    if (argc == 2 && (!strcmp(argv[1], "-h") || !strcmp(argv[1], "--help"))) {
-        puts("Usage: snake-fwconfig SCENARIO.json OUT.c\n"
-             "The scenario's controller settings as C source for a firmware image "
-             "(firmware_ctrl/arm/pil_config.h).");
-        return 0;
+    static const struct option opts[] = { CLI_COMMON_OPTIONS, { NULL, 0, NULL, 0 } };
+    int opt;
+    cli_init("snake-fwconfig");
+    opterr = 0;
+    while ((opt = getopt_long(argc, argv, ":" CLI_SHORT, opts, NULL)) != -1) {
+        switch (opt) {
+        case 'q': break; /* it prints nothing on success anyway */
+        case 'h':
+            puts("Usage: snake-fwconfig SCENARIO.json OUT.c\n"
+                 "The scenario's controller settings as C source for a firmware image "
+                 "(firmware_ctrl/arm/pil_config.h).\n" CLI_COMMON_USAGE);
+            return 0;
+        case CLI_OPT_VERSION: return cli_print_version();
+        default: return cli_getopt_error(opt, argv, opts);
+        }
     }
-    if (argc != 3) {
-        fputs("snake-fwconfig: usage: snake-fwconfig SCENARIO.json OUT.c\n", stderr);
-        return 2;
-    }
+    if (argc - optind != 2) return cli_error("give SCENARIO.json and OUT.c");
+    argv += optind - 1;
     char err[1024];
     scn_scenario s;
     if (scn_load_file(&s, argv[1], app_sections, app_n_sections, err, sizeof err)) {

@@ -46,9 +46,9 @@ PROGRAMS += $(FWCONFIG_PROG)
 
 # snake-canbridge: two buses joined frame for frame (the PIL firmware's slcan onto LCM).
 CANBRIDGE_PROG := $(BIN)/snake-canbridge
-$(call objs,tools/ctrl/canbridge.c): CPPFLAGS += $(BUS_CPPFLAGS)
+$(call objs,tools/ctrl/canbridge.c): CPPFLAGS += $(BUS_CPPFLAGS) $(TOOLS_COMMON_CPPFLAGS)
 $(call objs,tools/ctrl/canbridge.c): | $$(LCMTYPES_HDRS)
-$(CANBRIDGE_PROG): $(call objs,tools/ctrl/canbridge.c) $$(BUS_LIBS)
+$(CANBRIDGE_PROG): $(call objs,tools/ctrl/canbridge.c) $$(BUS_LIBS) $$(TOOLS_COMMON_LIBS)
 	$(link)
 $(CANBRIDGE_PROG): LDLIBS += $(BUS_LDLIBS)
 PROGRAMS += $(CANBRIDGE_PROG)
