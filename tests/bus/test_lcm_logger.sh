@@ -21,10 +21,15 @@ sleep 0.5
 kill -INT "$LOGGER"; wait "$LOGGER" 2>/dev/null
 PIDS=()
 [ -s "$WORK/run.lcmlog" ] || fail "lcm-logger wrote nothing"
-# One typed message per period on each host channel (4 s at 500 Hz = 2000).
+# One typed message per period on each host channel (4 s at 500 Hz = 2000).  lcm-logger is
+# LCM's own program reading UDP multicast: the lockstep run publishes as fast as the
+# processes go (some 30 000 messages/s on an idle host) and the kernel drops datagrams
+# when the logger's socket buffer (net.core.rmem_max, 208 KiB) fills; measured 1951 to
+# 2000 recorded per channel here.  The project's own receivers count every loss and
+# their tests require none; here at least 95 % and never more than were sent.
 for ch in SNAKE_POSE SNAKE_SENSORS SNAKE_TORQUE SNAKE_STATUS; do
   n=$(grep -a -o "$ch" "$WORK/run.lcmlog" | wc -l)
-  [ "$n" -eq 2000 ] || fail "$ch: $n messages recorded, want 2000"
+  [ "$n" -ge 1900 ] && [ "$n" -le 2000 ] || fail "$ch: $n messages recorded, want 1900 to 2000"
   echo "ok: $ch: $n messages recorded"
 done
 

@@ -48,8 +48,20 @@ for d in (sim["frames_by_id"], ctrl["tx_by_id"]):
         sent[int(k, 16)] = sent.get(int(k, 16), 0) + v
 sent[0x180] = sent.get(0x180, 0) - ctrl["heartbeats"]
 sent[0x080] = sent.get(0x080, 0) - 1  # the end-of-run SYNC
+# The controller answers a period only once its sensor frames are complete (docs/faults.md):
+# a period whose frames came late on this time-sliced host goes unanswered.  Its frames are
+# checked per period it answered (its status frames), and at least MIN_ANSWERED of the
+# periods must be answered (measured 0.97 to 0.99 here).
+MIN_ANSWERED = 0.95
+answered = sent.get(0x180, 0)
+frac = answered / sim["periods"]
+print(f'{"ok" if frac >= MIN_ANSWERED else "BAD"}: the controller answered {answered} of {sim["periods"]} periods ({100 * frac:.1f} %, at least {100 * MIN_ANSWERED:g} %)')
+bad += frac < MIN_ANSWERED
+ctrl_ids = {int(k, 16) for k in ctrl["tx_by_id"]}
 for r in rep["frames"]:
     got = sum(sent.get(i, 0) for i in range(r["id"], r["id"] + r["ids"])) / dur
+    if r["id"] in ctrl_ids:
+        got /= frac  # per answered period
     ok = abs(got - r["frames_per_s"]) <= TOL * r["frames_per_s"] + 1.0 / dur
     bad += not ok
     print(f'{"ok" if ok else "BAD"}: {r["name"]}: {got:.1f} frames/s, report {r["frames_per_s"]:g}')

@@ -22,8 +22,9 @@ p = None
 for r in csv.DictReader(open(sys.argv[1])):
     if r["mode"] != p: print(r["t"], r["mode"]); p = r["mode"]' "$1"; }
 
-# 1. lockstep
-DUR=12
+# 1. lockstep.  60 s simulated: lockstep runs as fast as the two processes go (some 4 s of
+# wall time on an idle host), so the controller is still running when it is killed at 1 s.
+DUR=60
 $BIN/snake-ctrl --bus "$BUS" --lockstep "$SCN" --duration $DUR --quiet &
 cp=$!; PIDS+=($cp)
 $BIN/snake-sim --bus "$BUS" --lockstep "$SCN" --duration $DUR --out "$WORK/ls" --quiet &
