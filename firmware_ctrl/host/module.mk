@@ -4,7 +4,7 @@
 SCHOST_CPPFLAGS = -Ifirmware_ctrl/host/include $(SC_CPPFLAGS)
 SCHOST_LIB  := $(LIB)/libsnakectlhost.a
 SCHOST_LIBS = $(SCHOST_LIB) $(SC_LIBS)
-SCHOST_SRCS := firmware_ctrl/host/sc_host.c
+SCHOST_SRCS := firmware_ctrl/host/sc_host.c firmware_ctrl/host/sc_config_check.c
 
 $(call objs,$(SCHOST_SRCS)): CPPFLAGS += $(SCHOST_CPPFLAGS)
 $(SCHOST_LIB): $(call objs,$(SCHOST_SRCS))

@@ -41,66 +41,12 @@ void sc_config_default(sc_config *cfg, uint8_t n_links)
     cfg->stop_ramp = 1.0f;            /* one gait cycle at omega0                 */
 }
 
-/* Largest timeout, ramp or filter constant accepted, s: keeps every age far below
- * the 2^32 us clock wrap. */
-#define SC_TIME_MAX 1000.0f
-#define SC_BIG 3.0e38f /* "no upper bound" (Inf and NaN are refused anyway) */
-
-/* The range of each float parameter, as a table: smaller code on the MCU than a
- * chain of comparisons.  strict: the lower bound itself is refused. */
-typedef struct {
-    uint8_t off;   /* offsetof(sc_config, field) */
-    uint8_t strict;
-    float lo, hi;
-} sc_range;
-
-#define R(field, strict, lo, hi) {(uint8_t)offsetof(sc_config, field), strict, lo, hi}
-static const sc_range sc_ranges[] = {
-    R(period, 1, 0.0f, 1.0f),
-    R(phi_max, 1, 0.0f, SC_PI),
-    R(alpha, 0, 0.0f, SC_PI),
-    R(beta, 0, 0.0f, SC_TWO_PI),   /* negative beta would send the wave tail first */
-    R(omega0, 1, 0.0f, SC_BIG),
-    R(omega_min, 0, 0.0f, SC_BIG), /* the gait never runs backwards */
-    R(omega_max, 0, 0.0f, SC_BIG),
-    R(gamma_max, 0, 0.0f, SC_PI),
-    R(kp, 0, 0.0f, SC_BIG),
-    R(kd, 0, 0.0f, SC_BIG),
-    R(tau_max, 1, 0.0f, SC_BIG),
-    R(k_gamma, 0, 0.0f, SC_BIG),
-    R(k_omega, 0, 0.0f, SC_BIG),
-    R(ki_gamma, 0, 0.0f, SC_BIG),
-    R(ki_omega, 0, 0.0f, SC_BIG),
-    R(vel_filter_tc, 0, 0.0f, SC_TIME_MAX),
-    R(heading_filter_tc, 0, 0.0f, SC_TIME_MAX),
-    R(sensor_timeout, 1, 0.0f, SC_TIME_MAX),
-    R(cmd_timeout, 1, 0.0f, SC_TIME_MAX),
-    R(speed_cmd_max, 0, 0.0f, SC_BIG),
-    R(start_ramp, 0, 0.0f, SC_TIME_MAX),
-    R(stop_ramp, 0, 0.0f, SC_TIME_MAX),
-};
-#undef R
+#include "sc_check.h" /* sc_ranges, first_bad */
 
 static sc_status check_config(const sc_config *g)
 {
-    if (g->n_links < 2 || g->n_links > SC_MAX_LINKS) return SC_ERR_LINKS;
-    if (g->imu_link < 1 || g->imu_link > g->n_links) return SC_ERR_RANGE;
-    for (size_t k = 0; k < sizeof sc_ranges / sizeof sc_ranges[0]; k++) {
-        const sc_range *r = &sc_ranges[k];
-        const float x = *(const float *)(const void *)((const char *)g + r->off);
-        /* written so that NaN fails every test */
-        if (!sc_isfinitef(x) || !(x >= r->lo) || !(x <= r->hi)) return SC_ERR_RANGE;
-        if (r->strict && !(x > r->lo)) return SC_ERR_RANGE;
-    }
-    /* the relations between parameters */
-    if (g->alpha > g->phi_max || g->gamma_max > g->phi_max) return SC_ERR_RANGE;
-    if (g->omega_max < g->omega_min) return SC_ERR_RANGE;
-    if (g->omega0 < g->omega_min || g->omega0 > g->omega_max) return SC_ERR_RANGE;
-    /* a timeout shorter than one period would expire every input between arrivals */
-    if (g->sensor_timeout < g->period || g->cmd_timeout < g->period) return SC_ERR_RANGE;
-    if (g->heading_law != SC_LAW_P && g->heading_law != SC_LAW_PI) return SC_ERR_RANGE;
-    if (g->speed_law != SC_LAW_P && g->speed_law != SC_LAW_PI) return SC_ERR_RANGE;
-    return SC_OK;
+    const int bad = first_bad(g);
+    return bad < 0 ? SC_OK : bad == BAD_LINKS ? SC_ERR_LINKS : SC_ERR_RANGE;
 }
 
 sc_status sc_init_layout(sc_ctrl *c, const sc_config *cfg, uint32_t links_ctrl,

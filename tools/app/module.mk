@@ -24,6 +24,8 @@ $(BUILD)/bench/snake-run-printf: LDLIBS += $(APP_LDLIBS)
 
 # The paper's heading and velocity results (section V.A-B), and snake-run at the command line.
 SCRIPT_TESTS += tests/test_scenario_cli.sh tests/paper/paper_results.py
+# every documented scenario range taken, every refused value named by its key
+SCRIPT_TESTS += tests/test_scenario_ranges.py
 # The auto preset on a few robots (< 60 s); make validate: the whole grid (docs/tuning.md).
 SCRIPT_TESTS += tests/paper/validate_subset.sh tests/paper/autotune_rule.py
 .PHONY: validate

@@ -267,6 +267,16 @@ static int get_deg(scn_ctx *ctx, const json_t *obj, const char *path, const char
     return 0;
 }
 
+/* An angle in (0, hi] degrees, into radians. */
+static int get_deg_positive(scn_ctx *ctx, const json_t *obj, const char *path,
+                            const char *key, double hi, double *out_rad)
+{
+    double x = NAN;
+    if (get_positive(ctx, obj, path, key, hi, &x)) return -1;
+    if (!isnan(x)) *out_rad = x * DEG;
+    return 0;
+}
+
 int scn_get_int(scn_ctx *ctx, const json_t *obj, const char *path, const char *key,
                 long lo, long hi, int *out)
 {
@@ -374,12 +384,12 @@ static int parse_gait(scn_ctx *c, const json_t *root, scn_scenario *s)
     if (!o) return 0;
     const char *p = "gait";
     if (get_deg(c, o, p, "alpha_deg", 0.0, 90.0, &s->gait.alpha) ||
-        get_deg(c, o, p, "beta_deg", -360.0, 360.0, &s->gait.beta) ||
+        get_deg(c, o, p, "beta_deg", 0.0, 360.0, &s->gait.beta) ||
         get_positive(c, o, p, "omega0", 1e3, &s->gait.omega0) ||
         scn_get_number(c, o, p, "omega_min", 0.0, 1e3, &s->gait.omega_min) ||
         get_positive(c, o, p, "omega_max", 1e3, &s->gait.omega_max) ||
         get_deg(c, o, p, "gamma_max_deg", 0.0, 90.0, &s->gait.gamma_max) ||
-        get_deg(c, o, p, "phi_max_deg", 0.0, 180.0, &s->gait.phi_max) ||
+        get_deg_positive(c, o, p, "phi_max_deg", 180.0, &s->gait.phi_max) ||
         scn_get_number(c, o, p, "start_ramp", 0.0, 1e3, &s->gait.start_ramp) ||
         scn_get_number(c, o, p, "stop_ramp", 0.0, 1e3, &s->gait.stop_ramp))
         return -1;
@@ -431,8 +441,8 @@ static int parse_supervision(scn_ctx *c, const json_t *root, scn_scenario *s)
     if (get_section(c, root, "supervision", keys, &o)) return -1;
     if (!o) return 0;
     const char *p = "supervision";
-    return scn_get_number(c, o, p, "sensor_timeout", 0.0, 1e3, &s->supervision.sensor_timeout) ||
-           scn_get_number(c, o, p, "cmd_timeout", 0.0, 1e3, &s->supervision.cmd_timeout) ||
+    return get_positive(c, o, p, "sensor_timeout", 1e3, &s->supervision.sensor_timeout) ||
+           get_positive(c, o, p, "cmd_timeout", 1e3, &s->supervision.cmd_timeout) ||
            get_positive(c, o, p, "speed_cmd_max", 10.0, &s->supervision.speed_cmd_max)
                ? -1 : 0;
 }

@@ -27,8 +27,10 @@
 #include "loop.h"
 #include "autotune.h"
 #include "run_fmt.h"
+#include "snakectl/sc_config_check.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -62,8 +64,13 @@ void run_fill_defaults(scn_scenario *s)
     s->gains.tau_max = nan_or(s->gains.tau_max, c.tau_max);
     s->gains.ki_gamma = nan_or(s->gains.ki_gamma, c.ki_gamma);
     s->estimation.vel_filter_tc = nan_or(s->estimation.vel_filter_tc, c.vel_filter_tc);
-    s->supervision.sensor_timeout = nan_or(s->supervision.sensor_timeout, c.sensor_timeout);
-    s->supervision.cmd_timeout = nan_or(s->supervision.cmd_timeout, c.cmd_timeout);
+    /* The timeouts' defaults last at least 10 (sensors) and 5 (commands) control periods,
+     * for a loop slower than the controller's default one. */
+    const double tc = s->timing.control_period;
+    s->supervision.sensor_timeout =
+        nan_or(s->supervision.sensor_timeout, fmax(c.sensor_timeout, (float)(10.0 * tc)));
+    s->supervision.cmd_timeout =
+        nan_or(s->supervision.cmd_timeout, fmax(c.cmd_timeout, (float)(5.0 * tc)));
     /* Steady state: the second half of the run unless the scenario says. */
     s->analysis.settle_time = nan_or(s->analysis.settle_time, 0.5 * s->timing.duration);
     if (s->timing.plant_substeps <= 0) {
@@ -208,6 +215,108 @@ static void write_header(run_loop *L)
     fputc('\n', f);
 }
 
+/* Where each controller setting comes from in a scenario, for naming the one refused. */
+typedef struct {
+    size_t off;        /* offsetof(sc_config, field) */
+    const char *key;   /* the scenario's key path     */
+    double scale;      /* interface unit per SI unit  */
+    const char *unit;
+} run_setting;
+
+#define RUN_DEG (180.0 / RUN_PI)
+static const run_setting run_settings[] = {
+    {offsetof(sc_config, n_links), "robot.links", 1.0, ""},
+    {offsetof(sc_config, imu_link), "robot.imu_link", 1.0, ""},
+    {offsetof(sc_config, period), "timing.control_period", 1.0, " s"},
+    {offsetof(sc_config, alpha), "gait.alpha_deg", RUN_DEG, " deg"},
+    {offsetof(sc_config, beta), "gait.beta_deg", RUN_DEG, " deg"},
+    {offsetof(sc_config, omega0), "gait.omega0", 1.0, " rad/s"},
+    {offsetof(sc_config, omega_min), "gait.omega_min", 1.0, " rad/s"},
+    {offsetof(sc_config, omega_max), "gait.omega_max", 1.0, " rad/s"},
+    {offsetof(sc_config, gamma_max), "gait.gamma_max_deg", RUN_DEG, " deg"},
+    {offsetof(sc_config, kp), "gains.kp", 1.0, " N m/rad"},
+    {offsetof(sc_config, kd), "gains.kd", 1.0, " N m s/rad"},
+    {offsetof(sc_config, tau_max), "gains.tau_max", 1.0, " N m"},
+    {offsetof(sc_config, k_gamma), "gains.k_gamma", 1.0, ""},
+    {offsetof(sc_config, k_omega), "gains.k_omega", 1.0, " s/m"},
+    {offsetof(sc_config, heading_law), "gains.heading_law", 1.0, ""},
+    {offsetof(sc_config, speed_law), "gains.speed_law", 1.0, ""},
+    {offsetof(sc_config, ki_gamma), "gains.ki_gamma", 1.0, " 1/s"},
+    {offsetof(sc_config, ki_omega), "gains.ki_omega", 1.0, " 1/m"},
+    {offsetof(sc_config, vel_filter_tc), "estimation.vel_filter_tc", 1.0, " s"},
+    {offsetof(sc_config, heading_filter_tc), "estimation.heading_filter_tc", 1.0, " s"},
+    {offsetof(sc_config, sensor_timeout), "supervision.sensor_timeout", 1.0, " s"},
+    {offsetof(sc_config, cmd_timeout), "supervision.cmd_timeout", 1.0, " s"},
+    {offsetof(sc_config, speed_cmd_max), "supervision.speed_cmd_max", 1.0, " m/s"},
+    {offsetof(sc_config, phi_max), "gait.phi_max_deg", RUN_DEG, " deg"},
+    {offsetof(sc_config, start_ramp), "gait.start_ramp", 1.0, " s"},
+    {offsetof(sc_config, stop_ramp), "gait.stop_ramp", 1.0, " s"},
+};
+
+static const run_setting *setting_at(size_t off)
+{
+    for (size_t i = 0; i < sizeof run_settings / sizeof run_settings[0]; i++)
+        if (run_settings[i].off == off) return &run_settings[i];
+    return NULL;
+}
+
+int run_check_settings(const scn_scenario *s, char *err, size_t errlen)
+{
+    const double tc = s->timing.control_period;
+    if (!(tc >= RUN_PERIOD_MIN)) {
+        snprintf(err, errlen, "%s: timing.control_period: %.9g s is below the shortest the "
+                 "loop runs, %.9g s", s->path, tc, RUN_PERIOD_MIN);
+        return -1;
+    }
+    if (!(s->timing.duration / tc <= RUN_PERIODS_MAX)) {
+        snprintf(err, errlen, "%s: timing.duration: %.9g s is %.3g control periods of %.9g s, "
+                 "more than the %.3g a run counts (a shorter duration or a longer period)",
+                 s->path, s->timing.duration, s->timing.duration / tc, tc, RUN_PERIODS_MAX);
+        return -1;
+    }
+    sc_config cfg;
+    config_from_scenario(s, &cfg);
+    sc_config_fault why;
+    if (sc_config_check(&cfg, &why) == SC_OK) return 0;
+    const run_setting *k = setting_at(why.off);
+    const char *key = k ? k->key : "a controller setting";
+    const double sc = k ? k->scale : 1.0;
+    const char *u = k ? k->unit : "";
+    double x = NAN;
+    if (why.off == offsetof(sc_config, n_links)) x = cfg.n_links;
+    else if (why.off == offsetof(sc_config, imu_link)) x = cfg.imu_link;
+    else if (why.off == offsetof(sc_config, heading_law)) x = (double)cfg.heading_law;
+    else if (why.off == offsetof(sc_config, speed_law)) x = (double)cfg.speed_law;
+    else x = (double)*(const float *)(const void *)((const char *)&cfg + why.off);
+    x *= sc;
+    const double lo = (double)why.lo * sc, hi = (double)why.hi * sc;
+    switch (why.rule) {
+    case SC_CHECK_ABOVE_PHI_MAX:
+        snprintf(err, errlen, "%s: %s: %.6g%s is above gait.phi_max_deg %.6g deg, the joints' "
+                 "range", s->path, key, x, u, (double)why.hi * RUN_DEG);
+        break;
+    case SC_CHECK_OMEGA_ORDER:
+        snprintf(err, errlen, "%s: %s: %.6g%s breaks gait.omega_min <= gait.omega0 <= "
+                 "gait.omega_max (the controller takes %.6g to %.6g here)", s->path, key, x, u,
+                 lo, hi);
+        break;
+    case SC_CHECK_BELOW_PERIOD:
+        snprintf(err, errlen, "%s: %s: %.6g%s is shorter than timing.control_period %.6g s "
+                 "(a timeout lasts at least one period)", s->path, key, x, u, lo);
+        break;
+    case SC_CHECK_LAW:
+        snprintf(err, errlen, "%s: %s: not a law the controller has", s->path, key);
+        break;
+    case SC_CHECK_LINKS:
+    case SC_CHECK_RANGE:
+    default:
+        snprintf(err, errlen, "%s: %s: %.6g%s is refused by the controller, which takes %s%.6g, "
+                 "%.6g]", s->path, key, x, u, why.strict ? "(" : "[", lo, hi);
+        break;
+    }
+    return -1;
+}
+
 int run_loop_init(run_loop *L, const scn_scenario *s, const run_link *link,
                   const run_commander *cmd, FILE *log, char *err, size_t errlen)
 {
@@ -222,6 +331,7 @@ int run_loop_init(run_loop *L, const scn_scenario *s, const run_link *link,
                  "run_fill_defaults)", s->path);
         return -1;
     }
+    if (run_check_settings(s, err, errlen)) return -1;
     L->scn = s;
     L->log = log;
     L->link = link ? *link : (run_link){.name = "direct"};
@@ -269,12 +379,11 @@ int run_loop_init(run_loop *L, const scn_scenario *s, const run_link *link,
     config_from_scenario(s, &L->cfg);
     sc_status st = sc_init(&L->ctrl, &L->cfg);
     if (st != SC_OK) {
+        /* run_check_settings passed: only a library built another way gets here */
         snprintf(err, errlen, "%s: the controller refused the settings (sc_init status %d: %s)",
                  s->path, (int)st,
-                 st == SC_ERR_LINKS    ? "link count"
-                 : st == SC_ERR_RANGE  ? "a value out of range"
-                 : st == SC_ERR_LAYOUT ? "built with another SC_MAX_LINKS or layout than the library"
-                                       : "argument");
+                 st == SC_ERR_LAYOUT ? "built with another SC_MAX_LINKS or layout than the library"
+                                     : "a value out of range");
         run_loop_free(L);
         return -1;
     }
@@ -440,9 +549,16 @@ int run_loop_period(run_loop *L, char *err, size_t errlen)
     for (int j = 0; j < nj; j++) L->data->tau[j] = L->tau[j];
     for (int s = 0; s < L->k; s++) {
         if (sk_step(L->model, L->data, L->h, L->scn->timing.integrator) != SK_OK) {
-            char wb[128];
-            snprintf(err, errlen, "%s: plant: %s (t = %.6g s)", L->scn->path,
-                     sk_warning_str(&L->data->warn, wb, sizeof wb), L->data->t);
+            char wb[128], hint[200] = "";
+            run_robot_figures f;
+            run_robot_figures_of(L->scn, &f);
+            /* The likeliest cause of a diverging plant: the sampled PD loop unstable. */
+            if (L->scn->gains.kd > f.kd_max)
+                snprintf(hint, sizeof hint, "; gains.kd %.6g N m s/rad is above this robot's "
+                         "sampled-PD stability limit 2J/Tc = %.3g (docs/tuning.md; preset "
+                         "auto derives it)", L->scn->gains.kd, f.kd_max);
+            snprintf(err, errlen, "%s: plant: %s (t = %.6g s)%s", L->scn->path,
+                     sk_warning_str(&L->data->warn, wb, sizeof wb), L->data->t, hint);
             return -1;
         }
     }

@@ -100,6 +100,15 @@ struct run_loop {
  * and the controller's defaults and the plant step from sk_default_dt. */
 void run_fill_defaults(scn_scenario *s);
 
+/* The loop's limits: the shortest control period, s, and the most periods a run counts
+ * (1e6 s, the longest duration, at the shortest period). */
+#define RUN_PERIOD_MIN 1e-5
+#define RUN_PERIODS_MAX 1e11
+/* The scenario's settings (defaults filled) against the loop's limits and every rule of
+ * sc_init (sc_config_check): 0, or -1 with a one-line message naming the key path, its
+ * value in the interface's unit and the bound broken.  run_loop_init calls it first. */
+int run_check_settings(const scn_scenario *s, char *err, size_t errlen);
+
 /* Builds the plant and the controller for a scenario whose defaults are filled.
  * link and cmd may be NULL (direct link, schedule).  log may be NULL.  Returns 0,
  * or -1 with a one-line message. */

@@ -10,6 +10,7 @@ RUN_LIB_SRCS := tools/run/loop.c tools/run/metrics.c tools/run/bus_link.c tools/
 
 $(call objs,$(RUN_LIB_SRCS)): CPPFLAGS += $(RUN_CPPFLAGS)
 $(call objs,tools/run/bus_link.c): CPPFLAGS += $(PLANT_CPPFLAGS) $(BUS_CPPFLAGS) $(SCHOST_CPPFLAGS)
+$(call objs,tools/run/loop.c): CPPFLAGS += $(SCHOST_CPPFLAGS)
 $(RUN_LIB): $(call objs,$(RUN_LIB_SRCS))
 	$(archive)
 LIBS += $(RUN_LIB)
