@@ -4,6 +4,9 @@
 
 #include "../src/sc_check.h"
 
+_Static_assert(sizeof sc_ranges / sizeof sc_ranges[0] == (size_t)SC_NR,
+               "SC_NR is the count of sc_ranges");
+
 sc_status sc_config_check(const sc_config *cfg, sc_config_fault *why)
 {
     if (!cfg) return SC_ERR_ARG;

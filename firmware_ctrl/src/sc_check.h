@@ -48,37 +48,63 @@ static const sc_range sc_ranges[] = {
 };
 #undef R
 
-/* The rules after the table, in the order checked (codes NR + k of first_bad). */
-enum {
-    SC_NR = (int)(sizeof sc_ranges / sizeof sc_ranges[0]),
-    BAD_LINKS = SC_NR, BAD_IMU, BAD_ALPHA, BAD_GAMMA, BAD_OMEGA_MAX, BAD_OMEGA0,
-    BAD_SENSOR_TIMEOUT, BAD_CMD_TIMEOUT, BAD_HEADING_LAW, BAD_SPEED_LAW
-};
+/* The rules after the table, in the order checked (codes of first_bad from SC_NR on). */
+#define SC_NR 22 /* entries of sc_ranges (firmware_ctrl/host/sc_config_check.c checks) */
+#define BAD_LINKS (SC_NR + 0)
+#define BAD_IMU (SC_NR + 1)
+#define BAD_ALPHA (SC_NR + 2)
+#define BAD_GAMMA (SC_NR + 3)
+#define BAD_OMEGA_MAX (SC_NR + 4)
+#define BAD_OMEGA0 (SC_NR + 5)
+#define BAD_SENSOR_TIMEOUT (SC_NR + 6)
+#define BAD_CMD_TIMEOUT (SC_NR + 7)
+#define BAD_HEADING_LAW (SC_NR + 8)
+#define BAD_SPEED_LAW (SC_NR + 9)
 
 /* -1 when g passes every rule, else the first rule it breaks: k < SC_NR the range of
  * sc_ranges[k], or one of BAD_*. */
 static inline int first_bad(const sc_config *g)
 {
-    if (g->n_links < 2 || g->n_links > SC_MAX_LINKS) return BAD_LINKS;
-    if (g->imu_link < 1 || g->imu_link > g->n_links) return BAD_IMU;
-    for (int k = 0; k < SC_NR; k++) {
-        const sc_range *r = &sc_ranges[k];
-        const float x = *(const float *)(const void *)((const char *)g + r->off);
-        /* written so that NaN fails every test */
-        if (!sc_isfinitef(x) || !(x >= r->lo) || !(x <= r->hi)) return k;
-        if (r->strict && !(x > r->lo)) return k;
+    int bad = -1;
+    if ((g->n_links < 2u) || (g->n_links > (uint8_t)SC_MAX_LINKS)) {
+        bad = BAD_LINKS;
+    } else if ((g->imu_link < 1u) || (g->imu_link > g->n_links)) {
+        bad = BAD_IMU;
+    } else {
+        for (int k = 0; (k < SC_NR) && (bad < 0); k++) {
+            const sc_range *r = &sc_ranges[k];
+            const float x = *(const float *)(const void *)((const char *)g + r->off);
+            /* written so that NaN fails every test */
+            if (!sc_isfinitef(x) || !(x >= r->lo) || !(x <= r->hi) ||
+                ((r->strict != 0u) && !(x > r->lo))) {
+                bad = k;
+            }
+        }
     }
     /* the relations between parameters */
-    if (g->alpha > g->phi_max) return BAD_ALPHA;
-    if (g->gamma_max > g->phi_max) return BAD_GAMMA;
-    if (g->omega_max < g->omega_min) return BAD_OMEGA_MAX;
-    if (g->omega0 < g->omega_min || g->omega0 > g->omega_max) return BAD_OMEGA0;
-    /* a timeout shorter than one period would expire every input between arrivals */
-    if (g->sensor_timeout < g->period) return BAD_SENSOR_TIMEOUT;
-    if (g->cmd_timeout < g->period) return BAD_CMD_TIMEOUT;
-    if (g->heading_law != SC_LAW_P && g->heading_law != SC_LAW_PI) return BAD_HEADING_LAW;
-    if (g->speed_law != SC_LAW_P && g->speed_law != SC_LAW_PI) return BAD_SPEED_LAW;
-    return -1;
+    if (bad >= 0) {
+        /* the first rule broken is found */
+    } else if (g->alpha > g->phi_max) {
+        bad = BAD_ALPHA;
+    } else if (g->gamma_max > g->phi_max) {
+        bad = BAD_GAMMA;
+    } else if (g->omega_max < g->omega_min) {
+        bad = BAD_OMEGA_MAX;
+    } else if ((g->omega0 < g->omega_min) || (g->omega0 > g->omega_max)) {
+        bad = BAD_OMEGA0;
+    } else if (g->sensor_timeout < g->period) {
+        /* a timeout shorter than one period would expire every input between arrivals */
+        bad = BAD_SENSOR_TIMEOUT;
+    } else if (g->cmd_timeout < g->period) {
+        bad = BAD_CMD_TIMEOUT;
+    } else if ((g->heading_law != SC_LAW_P) && (g->heading_law != SC_LAW_PI)) {
+        bad = BAD_HEADING_LAW;
+    } else if ((g->speed_law != SC_LAW_P) && (g->speed_law != SC_LAW_PI)) {
+        bad = BAD_SPEED_LAW;
+    } else {
+        /* every rule holds */
+    }
+    return bad;
 }
 
 #endif

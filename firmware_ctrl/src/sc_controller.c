@@ -3,6 +3,7 @@
  * -> gait (eq. 7) -> inner PD (eq. 9) -> outputs. */
 #include "snakectl/controller.h"
 #include "snakectl/sc_math.h"
+#include "sc_check.h" /* sc_ranges, first_bad */
 
 void sc_config_default(sc_config *cfg, uint8_t n_links)
 {
@@ -41,12 +42,18 @@ void sc_config_default(sc_config *cfg, uint8_t n_links)
     cfg->stop_ramp = 1.0f;            /* one gait cycle at omega0                 */
 }
 
-#include "sc_check.h" /* sc_ranges, first_bad */
-
 static sc_status check_config(const sc_config *g)
 {
     const int bad = first_bad(g);
-    return bad < 0 ? SC_OK : bad == BAD_LINKS ? SC_ERR_LINKS : SC_ERR_RANGE;
+    sc_status st = SC_ERR_RANGE;
+    if (bad < 0) {
+        st = SC_OK;
+    } else if (bad == BAD_LINKS) {
+        st = SC_ERR_LINKS;
+    } else {
+        /* a range or a relation */
+    }
+    return st;
 }
 
 sc_status sc_init_layout(sc_ctrl *c, const sc_config *cfg, uint32_t links_ctrl,
