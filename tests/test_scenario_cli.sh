@@ -87,6 +87,16 @@ python3 -c "import json; json.dump(json.load(open('$tmp/d1/summary.json'))['sett
 "$RUN" "$tmp/again.json" --out "$tmp/d3" --quiet
 cmp -s "$tmp/d1/log.csv" "$tmp/d3/log.csv" && ok "the settings in summary.json re-run to the same log" || fail "settings re-run differs"
 
+# ... and so are a navigation run's (its sensor's mount left to the default).
+"$RUN" scenarios/paper_nav.json --out "$tmp/n1" --duration 3 --quiet
+python3 -c "import json; json.dump(json.load(open('$tmp/n1/summary.json'))['settings'], open('$tmp/nagain.json', 'w'))"
+if "$RUN" "$tmp/nagain.json" --out "$tmp/n2" --duration 3 --quiet &&
+   cmp -s "$tmp/n1/log.csv" "$tmp/n2/log.csv"; then
+  ok "a navigation run's settings re-run to the same log"
+else
+  fail "a navigation run's settings do not re-run to the same log"
+fi
+
 # SIGTERM ends the loop cleanly: what ran is written, marked as not completed.
 "$RUN" scenarios/tuned_heading_0.json --out "$tmp/sig" --duration 100000 --quiet &
 pid=$!

@@ -35,6 +35,13 @@ expect 2 "torque-timeout" $BIN/snake-sim --bus lcm --realtime "$SCN" --out "$WOR
 expect 1 "ip link add dev snkbogus0 type vcan && ip link set up snkbogus0" $BIN/snake-ctrl --bus can:snkbogus0 --lockstep "$SCN"
 expect 1 "ip link add dev snkbogus0 type vcan && ip link set up snkbogus0" $BIN/snake-sim --bus can:snkbogus0 --realtime "$SCN" --out "$WORK/x"
 [ ! -e "$WORK/x/log.csv" ] || fail "a failed start left $WORK/x/log.csv"
+# a refused scenario leaves nothing in the output folder, not even temporary files
+mkdir -p "$WORK/refused"
+expect 2 "lockstep only" $BIN/snake-sim --bus lcm:memq:// --realtime scenarios/paper_nav.json --out "$WORK/refused"
+printf '{ "preset": "paper", "gait": { "phi_max_deg": 10 } }\n' > "$WORK/phi.json"
+expect 2 "gait.alpha_deg: 15 deg is above gait.phi_max_deg 10 deg" $BIN/snake-sim --bus lcm:memq:// --lockstep "$WORK/phi.json" --out "$WORK/refused"
+expect 2 "gait.alpha_deg" $BIN/snake-ctrl --bus lcm:memq:// --lockstep "$WORK/phi.json"
+[ -z "$(ls -A "$WORK/refused")" ] || fail "a refused scenario left files: $(ls -A "$WORK/refused")"
 expect 2 "not a number" $BIN/snake-busload --rate fast
 expect 1 "OVER THE LIMIT" $BIN/snake-busload --rate 1000
 expect 2 "needs --heading" $BIN/snake-canframe nav --speed 0.1

@@ -257,7 +257,9 @@ static json_t *sensor_dump(const void *data)
     json_object_set_new(o, "range", json_real(s->cfg.range_max));
     json_object_set_new(o, "noise_sd", json_real(s->cfg.noise_sd));
     json_object_set_new(o, "seed", json_integer((json_int_t)s->cfg.seed));
-    json_object_set_new(o, "mount", isnan(s->cfg.mount) ? json_null() : json_real(s->cfg.mount));
+    /* Not given: the head link's front end, whatever its length; left out so that the
+     * settings load back to the same (a null would not). */
+    if (!isnan(s->cfg.mount)) json_object_set_new(o, "mount", json_real(s->cfg.mount));
     json_object_set_new(o, "rate", json_real(s->rate));
     return o;
 }

@@ -263,6 +263,15 @@ static int to_plant(void *self, const sc_output *out, int nj, long period, doubl
     return 0;
 }
 
+/* The run's buffers (what sb_lat_init and calloc gave; any may be empty). */
+static void sim_bus_free(bus_link *b, sb_lat *cyc)
+{
+    free(b->sent_ns);
+    b->sent_ns = NULL;
+    sb_lat_free(&b->rtt);
+    sb_lat_free(cyc);
+}
+
 static json_t *bus_summary(bus_link *b, long misses, sb_lat *cyc)
 {
     const sb_stats *st = sb_get_stats(b->bus);
@@ -490,6 +499,16 @@ static int run_bus(const sim_options *o)
     }
     if (o->duration > 0) s.timing.duration = o->duration;
     run_fill_defaults(&s);
+    if (run_check_settings(&s, err, sizeof err)) {
+        fprintf(stderr, "snake-sim: %s\n", err);
+        scn_free(&s);
+        return 2;
+    }
+    if (nt_scn_present(&s) && !lockstep) {
+        fprintf(stderr, "snake-sim: %s: navigation runs over the bus are lockstep only\n", o->arg);
+        scn_free(&s);
+        return 2;
+    }
     {
         /* The bus budget of this configuration (docs/wire.md, "Bus load"). */
         char bmsg[512];
@@ -524,17 +543,20 @@ static int run_bus(const sim_options *o)
     b.wd_timeout_s = wd_s;
     sc_host_init(&b.monitor, s.robot.links, s.timing.control_period);
     long n_periods = (long)floor(s.timing.duration / s.timing.control_period + 0.5);
-    sb_lat cyc;
+    sb_lat cyc = {0};
     b.sent_ns = calloc(65536, sizeof *b.sent_ns);
     if (!b.sent_ns || sb_lat_init(&b.rtt, (size_t)n_periods + 16) ||
         sb_lat_init(&cyc, (size_t)n_periods + 16)) {
-        fprintf(stderr, "snake-sim: out of memory\n");
+        fprintf(stderr, "snake-sim: out of memory for %ld periods' latencies\n", n_periods);
+        sim_bus_free(&b, &cyc);
+        scn_free(&s);
         return 1;
     }
     const char *faults = sim_mode_opt(o, "faults");
     sb_fault_spec fs;
     if (faults && sb_fault_parse(faults, &fs, err, sizeof err)) {
         scn_free(&s);
+        sim_bus_free(&b, &cyc);
         return sim_usage_error("%s", err);
     }
     b.bus = sb_open(spec, err, sizeof err);
@@ -542,6 +564,7 @@ static int run_bus(const sim_options *o)
     if (!b.bus) {
         fprintf(stderr, "snake-sim: %s\n", err);
         scn_free(&s);
+        sim_bus_free(&b, &cyc);
         return 1;
     }
     b.pose = sim_mode_opt(o, "pose") != NULL;
@@ -549,6 +572,7 @@ static int run_bus(const sim_options *o)
     if ((b.pose || b.typed) && !sb_lcm(b.bus)) {
         fprintf(stderr, "snake-sim: --pose and --typed publish LCM messages: they need --bus lcm[:URL]\n");
         sb_close(b.bus);
+        sim_bus_free(&b, &cyc);
         return 2;
     }
     run_link link = { .name = lockstep ? "bus-lockstep" : "bus-realtime", .self = &b,
@@ -562,21 +586,19 @@ static int run_bus(const sim_options *o)
         fprintf(stderr, "snake-sim: %s\n", errno ? strerror(errno) : err);
         atomic_file_abort(&log);
         sb_close(b.bus);
+        sim_bus_free(&b, &cyc);
         return 1;
     }
     /* A navigation scenario: the commands come from snake-nav over LCM, relayed as NAV_CMD. */
     static remote_nav rn;
     run_commander navcmd, *cmdp = NULL;
     if (nt_scn_present(&s)) {
-        if (!lockstep) {
-            fprintf(stderr, "snake-sim: %s: navigation runs over the bus are lockstep only\n", o->arg);
-            return 2;
-        }
         if (remote_nav_open(&rn, &b, &s, &navcmd, err, sizeof err)) {
             fprintf(stderr, "snake-sim: %s\n", err);
             atomic_file_abort(&log);
             atomic_file_abort(&sum);
             sb_close(b.bus);
+            sim_bus_free(&b, &cyc);
             return 2;
         }
         cmdp = &navcmd;
@@ -587,6 +609,9 @@ static int run_bus(const sim_options *o)
         atomic_file_abort(&log);
         atomic_file_abort(&sum);
         sb_close(b.bus);
+        sim_bus_free(&b, &cyc);
+        free(L);
+        scn_free(&s);
         return 2;
     }
     b.L = L;
@@ -649,6 +674,7 @@ static int run_bus(const sim_options *o)
     run_loop_free(L);
     free(L);
     sb_close(b.bus);
+    sim_bus_free(&b, &cyc);
     scn_free(&s);
     if (werr || atomic_file_commit(&log, err, sizeof err) || atomic_file_commit(&sum, err, sizeof err)) {
         fprintf(stderr, "snake-sim: %s\n", err);
