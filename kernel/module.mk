@@ -33,7 +33,8 @@ $(KERNEL_TESTS): LDLIBS += $(CMOCKA_LIBS) -lm
 $(TESTBIN)/test_kernel_noalloc: LDFLAGS += -Wl,--wrap=malloc -Wl,--wrap=calloc \
                                            -Wl,--wrap=realloc -Wl,--wrap=free
 # Inverse dynamics, mass matrix, Jacobians: counts allocations the same way.
-$(TESTBIN)/test_kernel_inverse: LDFLAGS += -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc
+$(TESTBIN)/test_kernel_inverse: LDFLAGS += -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc \
+                                           -Wl,--wrap=free
 # The MuJoCo cross-check shares the MJCF chain with the benchmark (tools/bench/).
 $(TESTBIN)/test_kernel_mujoco: $(call objs,tools/bench/bench_kernel_mj.c)
 $(TESTBIN)/test_kernel_mujoco: LDLIBS += -lmujoco

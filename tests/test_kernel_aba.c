@@ -28,35 +28,9 @@
 
 static sk_model *random_model(int n, uint64_t *rng)
 {
-    sk_model *m = sk_model_new(n);
+    sk_model *m = kt_random_model(n, rng, 0, SK_FRICTION_COULOMB);
     assert_non_null(m);
-    for (int i = 0; i < n; i++) {
-        m->mass[i] = kt_uniform(rng, 0.05, 0.3);
-        m->half_len[i] = kt_uniform(rng, 0.03, 0.15);
-        m->half_wid[i] = kt_uniform(rng, 0.005, 0.05);
-        m->mu_t[i] = kt_uniform(rng, 0.01, 0.2);
-        m->mu_n[i] = kt_uniform(rng, 0.2, 1.0);
-    }
-    char err[200];
-    assert_int_equal(sk_model_finish(m, err, sizeof err), 0);
     return m;
-}
-
-static void random_state(const sk_model *m, sk_data *d, uint64_t *rng)
-{
-    const int n = m->n;
-    d->q[0] = kt_uniform(rng, -2.0, 2.0);
-    d->q[1] = kt_uniform(rng, -2.0, 2.0);
-    d->qd[0] = kt_uniform(rng, -1.0, 1.0);
-    d->qd[1] = kt_uniform(rng, -1.0, 1.0);
-    for (int i = 0; i < n; i++) {
-        d->q[2 + i] = kt_uniform(rng, -3.14159, 3.14159);
-        d->qd[2 + i] = kt_uniform(rng, -3.0, 3.0);
-        for (int k = 0; k < 3; k++)
-            d->fext[3 * i + k] = kt_uniform(rng, -0.5, 0.5);
-    }
-    for (int i = 0; i < n - 1; i++)
-        d->tau[i] = kt_uniform(rng, -1.0, 1.0);
 }
 
 /* ABA alone (sk_aba, wext = fext) and sk_forward with Coulomb friction (reference gets
@@ -74,7 +48,7 @@ static void check_links(int n, uint64_t seed)
     double *fr = malloc((size_t)(3 * n) * sizeof(double));
     double worst = 0.0, worst_fric = 0.0, worst6 = 0.0;
     for (int s = 0; s < ABA_STATES; s++) {
-        random_state(m, d, &rng);
+        kt_random_state(m, d, &rng);
         sk_aba(m, d->ws, d->q, d->qd, d->tau, d->fext, qdd);
         assert_int_equal(ref_forward(n, m->mass, m->half_len, m->inertia, d->q, d->qd, d->tau,
                                      d->fext, ref),
@@ -209,7 +183,7 @@ static void check_friction_reference(sk_friction mode, int n, uint64_t seed)
     assert_non_null(ref);
     double worst = 0.0, fmax = 0.0;
     for (int s = 0; s < FRIC_REF_STATES; s++) {
-        random_state(m, d, &rng);
+        kt_random_state(m, d, &rng);
         if (s % 3 == 0) { /* slow: speeds of a few v_eps */
             const double k = 3.0 * m->v_eps;
             d->qd[0] *= k;
@@ -331,7 +305,7 @@ static void test_diagnostics(void **st)
         double *xp = malloc(sizeof(double) * (size_t)(2 * n));
         double *xm = malloc(sizeof(double) * (size_t)(2 * n));
         for (int s = 0; s < 50; s++) {
-            random_state(m, d, &rng);
+            kt_random_state(m, d, &rng);
             ref_mass_matrix(n, m->mass, m->half_len, m->inertia, d->q, M);
             double e = 0.0, p[2] = {0.0, 0.0};
             for (int r = 0; r < nq; r++)

@@ -17,28 +17,7 @@
 #include "ref_dynamics.h"
 #include "snake/kernel.h"
 
-void *__real_malloc(size_t n);
-void *__real_calloc(size_t n, size_t s);
-void *__real_realloc(void *p, size_t n);
-void *__wrap_malloc(size_t n);
-void *__wrap_calloc(size_t n, size_t s);
-void *__wrap_realloc(void *p, size_t n);
-static volatile long n_alloc;
-void *__wrap_malloc(size_t n)
-{
-    n_alloc++;
-    return __real_malloc(n);
-}
-void *__wrap_calloc(size_t n, size_t s)
-{
-    n_alloc++;
-    return __real_calloc(n, s);
-}
-void *__wrap_realloc(void *p, size_t n)
-{
-    n_alloc++;
-    return __real_realloc(p, n);
-}
+#include "alloc_count.h"
 
 /* Random states per link count. */
 #define STATES 300
@@ -58,38 +37,9 @@ void *__wrap_realloc(void *p, size_t n)
 
 static sk_model *random_model(int n, uint64_t *rng, sk_friction fr)
 {
-    sk_model *m = sk_model_new(n);
+    sk_model *m = kt_random_model(n, rng, 1, fr);
     assert_non_null(m);
-    for (int i = 0; i < n; i++) {
-        m->mass[i] = kt_uniform(rng, 0.05, 0.3);
-        m->half_len[i] = kt_uniform(rng, 0.03, 0.15);
-        m->half_wid[i] = kt_uniform(rng, 0.005, 0.05);
-        m->mu_t[i] = kt_uniform(rng, 0.01, 0.2);
-        m->mu_n[i] = kt_uniform(rng, 0.2, 1.0);
-        m->c_t[i] = kt_uniform(rng, 0.01, 0.5);
-        m->c_n[i] = kt_uniform(rng, 0.1, 2.0);
-    }
-    m->friction = fr;
-    char err[200];
-    assert_int_equal(sk_model_finish(m, err, sizeof err), 0);
     return m;
-}
-
-static void random_state(const sk_model *m, sk_data *d, uint64_t *rng)
-{
-    const int n = m->n;
-    d->q[0] = kt_uniform(rng, -2.0, 2.0);
-    d->q[1] = kt_uniform(rng, -2.0, 2.0);
-    d->qd[0] = kt_uniform(rng, -1.0, 1.0);
-    d->qd[1] = kt_uniform(rng, -1.0, 1.0);
-    for (int i = 0; i < n; i++) {
-        d->q[2 + i] = kt_uniform(rng, -3.14159, 3.14159);
-        d->qd[2 + i] = kt_uniform(rng, -3.0, 3.0);
-        for (int k = 0; k < 3; k++)
-            d->fext[3 * i + k] = kt_uniform(rng, -0.5, 0.5);
-    }
-    for (int i = 0; i < n - 1; i++)
-        d->tau[i] = kt_uniform(rng, -1.0, 1.0);
 }
 
 /* ID(q, qd, FD(q, qd, tau)) = tau with a zero base wrench, for each friction model
@@ -108,7 +58,7 @@ static void check_roundtrip(int n, uint64_t seed, sk_friction fr)
     double *gtau = malloc((size_t)nq * sizeof(double));
     double worst = 0.0, worst_gf = 0.0;
     for (int s = 0; s < STATES; s++) {
-        random_state(m, d, &rng);
+        kt_random_state(m, d, &rng);
         sk_forward(m, d);
         memcpy(qdd, d->qdd, (size_t)nq * sizeof(double));
         double base[3];
@@ -163,7 +113,7 @@ static void check_mass(int n, uint64_t seed)
     double *R = malloc((size_t)nq * nq * sizeof(double));
     double worst = 0.0, worst_ke = 0.0;
     for (int s = 0; s < STATES; s++) {
-        random_state(m, d, &rng);
+        kt_random_state(m, d, &rng);
         const long before = n_alloc;
         sk_mass_matrix(m, d->ws, d->q, M);
         assert_int_equal(n_alloc, before);
@@ -211,7 +161,7 @@ static void check_jacobians(int n, uint64_t seed)
     double *MJ = malloc((size_t)nq * nq * sizeof(double));
     double worst_fd = 0.0, worst_m = 0.0;
     for (int s = 0; s < STATES / 10; s++) {
-        random_state(m, d, &rng);
+        kt_random_state(m, d, &rng);
         const long before = n_alloc;
         sk_link_jacobians(m, d->q, J);
         assert_int_equal(n_alloc, before);
