@@ -120,25 +120,6 @@ static int same_bytes(const char *a, const char *b)
     return same;
 }
 
-/* Files in dir (and dir/frames) that are images or temporaries. */
-static int count_outputs(const char *dir)
-{
-    int n = 0;
-    char sub[600];
-    const char *dirs[2] = {dir, sub};
-    snprintf(sub, sizeof sub, "%s/frames", dir);
-    for (int i = 0; i < 2; i++) {
-        DIR *d = opendir(dirs[i]);
-        if (!d)
-            continue;
-        for (struct dirent *e; (e = readdir(d));)
-            if (strstr(e->d_name, ".png") || strstr(e->d_name, ".tmp") || strstr(e->d_name, ".mp4"))
-                n++;
-        closedir(d);
-    }
-    return n;
-}
-
 /* The synthetic run of these tests: 10 s, 10 ms period, one obstacle away from the path. */
 static void test_cfg(synth_cfg *c)
 {

@@ -188,18 +188,6 @@ static void test_eventlog_file(void **state)
     render_and_check(&c, log, "SNAKE_POSE", out);
 }
 
-static int count_outputs(const char *dir)
-{
-    DIR *d = opendir(dir);
-    int n = 0;
-    if (!d)
-        return 0;
-    for (struct dirent *e; (e = readdir(d));)
-        n += strstr(e->d_name, ".png") != NULL || strstr(e->d_name, ".tmp") != NULL;
-    closedir(d);
-    return n;
-}
-
 static void test_truncated_and_empty(void **state)
 {
     (void)state;

@@ -71,28 +71,6 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static pid_t spawn(const char *const argv[], const char *errfile)
-{
-    pid_t pid = fork();
-    if (pid == 0) {
-        struct rlimit rl = {CHILD_AS_BYTES, CHILD_AS_BYTES};
-        if (CHILD_AS_BYTES > 0)
-            setrlimit(RLIMIT_AS, &rl);
-        char *args[64];
-        int n = 0;
-        for (; argv[n] && n < 63; n++)
-            args[n] = strdup(argv[n]);
-        args[n] = NULL;
-        FILE *e = freopen(errfile, "w", stderr);
-        FILE *o = freopen("/dev/null", "w", stdout);
-        (void)e;
-        (void)o;
-        execvp(args[0], args);
-        _exit(127);
-    }
-    return pid;
-}
-
 /* Waits up to limit s; returns the exit status, 128 + signal when killed by one, or -1 on
  * timeout (the child is then killed). */
 static int wait_limited(pid_t pid, double limit)
@@ -114,7 +92,7 @@ static int wait_limited(pid_t pid, double limit)
 
 static int run_limited(const char *const argv[], const char *errfile)
 {
-    return wait_limited(spawn(argv, errfile), CHILD_WALL_S);
+    return wait_limited(rt_spawn(argv, errfile, CHILD_AS_BYTES), CHILD_WALL_S);
 }
 
 static char *read_text(const char *path)
@@ -127,25 +105,6 @@ static char *read_text(const char *path)
     buf[n] = 0;
     fclose(f);
     return strdup(buf);
-}
-
-/* Images, videos and temporaries in dir and dir/frames. */
-static int count_outputs(const char *dir)
-{
-    int n = 0;
-    char sub[700];
-    const char *dirs[2] = {dir, sub};
-    snprintf(sub, sizeof sub, "%s/frames", dir);
-    for (int i = 0; i < 2; i++) {
-        DIR *d = opendir(dirs[i]);
-        if (!d)
-            continue;
-        for (struct dirent *e; (e = readdir(d));)
-            if (strstr(e->d_name, ".png") || strstr(e->d_name, ".tmp") || strstr(e->d_name, ".mp4"))
-                n++;
-        closedir(d);
-    }
-    return n;
 }
 
 /* The synthetic run of these tests, 2 s at 10 ms, written to tmpdir/name. */
@@ -575,7 +534,7 @@ static void test_sigterm_every_stage(void **state)
     static const double at[] = {0.05, 0.3, 1, 2, 3.5, 5};
     for (size_t i = 0; i < sizeof at / sizeof at[0]; i++) {
         snprintf(out, sizeof out, "%s/out%zu", dir, i);
-        pid_t pid = spawn(argv, errf);
+        pid_t pid = rt_spawn(argv, errf, CHILD_AS_BYTES);
         nanosleep(&(struct timespec){(time_t)at[i], (long)((at[i] - floor(at[i])) * 1e9)}, NULL);
         double t0 = now_s();
         kill(pid, SIGTERM);
