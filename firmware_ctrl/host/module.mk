@@ -10,3 +10,8 @@ $(call objs,$(SCHOST_SRCS)): CPPFLAGS += $(SCHOST_CPPFLAGS)
 $(SCHOST_LIB): $(call objs,$(SCHOST_SRCS))
 	$(archive)
 LIBS += $(SCHOST_LIB)
+
+# sc_config_check against sc_init (tests/test_ctrl_config_check.c, one of firmware_ctrl's
+# unit tests: it links this library too).
+$(OBJDIR)/tests/test_ctrl_config_check.o: CPPFLAGS += $(SCHOST_CPPFLAGS)
+$(TESTBIN)/test_ctrl_config_check: $$(SCHOST_LIBS)
