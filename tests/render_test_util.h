@@ -66,13 +66,15 @@ static inline int run(const char *const argv[], const char *errfile)
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
-/* Images (.png), videos (.mp4) and temporaries (.tmp) in dir and dir/frames. */
+/* Images (.png), videos (.mp4) and temporaries (.tmp) in dir and dir/frames (-1: a path
+ * too long). */
 static inline int count_outputs(const char *dir)
 {
     int n = 0;
-    char sub[700];
+    char sub[4200];
     const char *dirs[2] = {dir, sub};
-    snprintf(sub, sizeof sub, "%s/frames", dir);
+    if (snprintf(sub, sizeof sub, "%s/frames", dir) >= (int)sizeof sub)
+        return -1;
     for (int i = 0; i < 2; i++) {
         DIR *d = opendir(dirs[i]);
         if (!d)
