@@ -68,6 +68,8 @@ static const refusal refusals[] = {
     /* gait */
     {"{\"gait\": {\"alpha_deg\": 120}}", "gait.alpha_deg: 120 is out of range"},
     {"{\"gait\": {\"beta_deg\": 400}}", "gait.beta_deg: 400 is out of range"},
+    {"{\"gait\": {\"beta_deg\": -10}}", "gait.beta_deg: -10 is out of range [0, 360]"},
+    {"{\"supervision\": {\"sensor_timeout\": 0}}", "supervision.sensor_timeout: 0 is out of range (0, 1000]"},
     {"{\"gait\": {\"omega0\": 0}}", "gait.omega0: 0 is out of range"},
     {"{\"gait\": {\"omega_min\": 3, \"omega_max\": 2}}", "gait.omega_min: 3 is above gait.omega_max"},
     {"{\"gait\": {\"omega_max\": 5}}", "gait.omega0: 6.28318531 is above gait.omega_max"},
@@ -246,7 +248,7 @@ static void test_units_and_values(void **state)
     (void)state;
     const char *j =
         "{\"robot\": {\"links\": 10, \"imu_link\": 1},"
-        " \"gait\": {\"alpha_deg\": 30, \"beta_deg\": -90, \"gamma_max_deg\": 45},"
+        " \"gait\": {\"alpha_deg\": 30, \"beta_deg\": 270, \"gamma_max_deg\": 45},"
         " \"gains\": {\"heading_law\": \"PI\", \"ki_gamma\": 0.2},"
         " \"friction\": {\"model\": \"viscous\", \"c_t\": 0.1, \"c_n\": 2},"
         " \"timing\": {\"plant_step\": 0.0005, \"integrator\": \"euler\", \"duration\": 30},"
@@ -259,7 +261,7 @@ static void test_units_and_values(void **state)
     assert_int_equal(s.robot.links, 10);
     assert_int_equal(s.robot.imu_link, 1);
     assert_true(fabs(s.gait.alpha - PI / 6) < ANGLE_TOL);
-    assert_true(fabs(s.gait.beta + PI / 2) < ANGLE_TOL);
+    assert_true(fabs(s.gait.beta - 1.5 * PI) < ANGLE_TOL);
     assert_true(fabs(s.gait.gamma_max - PI / 4) < ANGLE_TOL);
     assert_true(s.gains.heading_law == SCN_LAW_PI && s.gains.ki_gamma == 0.2);
     assert_true(s.friction.model == SK_FRICTION_VISCOUS && s.friction.c_n == 2.0);
