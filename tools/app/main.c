@@ -31,7 +31,9 @@ static void on_signal(int sig)
 static void usage(FILE *f)
 {
     fputs("Usage: snake-run SCENARIO.json --out DIR [--duration S] [--quiet]\n"
-          "       snake-run --sweep SCENARIO --seeds K [--jobs J] [--out DIR]\n"
+          "       snake-run --sweep SCENARIO --seeds K [--jobs J] [--shard I/N] [--resume]\n"
+          "                 [--out DIR]\n"
+          "       snake-run --merge DIR... --out DIR\n"
           "Runs a scenario in one process: the dynamics kernel as the plant, the controller\n"
           "library as the controller, at fixed steps (the same scenario gives the same bytes).\n"
           "Writes DIR/log.csv (a row per control period) and DIR/summary.json (metrics and\n"
@@ -44,7 +46,16 @@ static void usage(FILE *f)
           "      --sweep SCENARIO --seeds K [--jobs J]\n"
           "                       K cluttered fields of SCENARIO's obstacles.random on all\n"
           "                       cores (J workers); success rate, collisions, timeouts, time\n"
-          "                       to goal; --out DIR gets DIR/sweep.json (docs/nav.md)\n"
+          "                       to goal; --out DIR gets DIR/sweep.json and DIR/fields.jsonl\n"
+          "                       (a record per field as it finishes: the same command\n"
+          "                       resumes an interrupted sweep; docs/sweeps.md)\n"
+          "      --shard I/N      only the fields k with k mod N = I (0 <= I < N), e.g.\n"
+          "                       $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT; needs --out\n"
+          "      --resume         DIR/fields.jsonl must hold this sweep's results: run the\n"
+          "                       fields it lacks (without it, an interrupted sweep of the\n"
+          "                       same command is resumed, anything else started afresh)\n"
+          "      --merge DIR...   join the shards' DIR/fields.jsonl into --out DIR: the same\n"
+          "                       fields.jsonl and sweep.json as one unsharded sweep\n"
           CLI_COMMON_USAGE
           "\n"
           "Examples:\n"
@@ -52,6 +63,8 @@ static void usage(FILE *f)
           "  snake-run scenarios/paper_heading_45.json --out out/heading_45   (the paper's gains)\n"
           "  snake-run scenarios/paper_velocity_014.json --out /tmp/v014 --duration 10 --quiet\n"
           "  snake-run --sweep scenarios/nav_clutter.json --seeds 40 --out out/sweep\n"
+          "  snake-run --sweep scenarios/nav_clutter.json --seeds 40 --shard 1/4 --out out/s1\n"
+          "  snake-run --merge out/s0 out/s1 out/s2 out/s3 --out out/sweep\n"
           "\n"
           "Exit status: 0 done, 1 the run failed (plant diverged, cannot write), 2 bad\n"
           "arguments or scenario, 130 interrupted (what ran is written, marked so).\n",
@@ -100,14 +113,17 @@ int main(int argc, char **argv)
         {"sweep", required_argument, NULL, 'S'},
         {"seeds", required_argument, NULL, 'K'},
         {"jobs", required_argument, NULL, 'J'},
+        {"shard", required_argument, NULL, 'H'},
+        {"resume", no_argument, NULL, 'R'},
+        {"merge", no_argument, NULL, 'M'},
         {NULL, 0, NULL, 0},
     };
     const char *sweep = NULL, *seeds = NULL;
     int jobs = 0;
     const char *out_dir = NULL;
     double duration = NAN;
-    int quiet = 0, c;
-    long jobs_l = 0;
+    int quiet = 0, c, resume = 0, merge = 0;
+    long jobs_l = 0, shard_i = 0, shard_n = 0;
     cli_init("snake-run");
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":o:d:" CLI_SHORT, opts, NULL)) != -1) {
@@ -123,16 +139,34 @@ int main(int argc, char **argv)
             if (cli_int("--jobs", optarg, 1, 256, &jobs_l)) return 2;
             jobs = (int)jobs_l;
             break;
+        case 'H':
+            if (app_sweep_shard_arg(optarg, 100000, &shard_i, &shard_n)) return 2;
+            break;
+        case 'R': resume = 1; break;
+        case 'M': merge = 1; break;
         case 'h': usage(stdout); return 0;
         case CLI_OPT_VERSION: return cli_print_version();
         default: return cli_getopt_error(c, argv, opts);
         }
     }
+    if (merge) {
+        if (sweep || seeds || shard_n || resume || jobs)
+            return cli_error("--merge takes the shards' folders and --out DIR only");
+        if (optind >= argc) return cli_error("--merge: no folder given (the shards' --out)");
+        if (!out_dir) return cli_error("--merge: --out DIR is required");
+        return app_sweep_merge(argv + optind, argc - optind, out_dir, quiet);
+    }
     if (sweep || seeds) {
         if (!sweep || !seeds) return cli_error("--sweep SCENARIO and --seeds K go together");
         if (optind < argc) return cli_error("--sweep: unexpected argument %s", argv[optind]);
-        return app_sweep(sweep, seeds, jobs, out_dir, quiet);
+        if (shard_n && !out_dir)
+            return cli_error("--shard %ld/%ld: --out DIR is required (the results to merge)",
+                             shard_i, shard_n);
+        if (resume && !out_dir) return cli_error("--resume: --out DIR is required");
+        app_sweep_opts so = {sweep, seeds, jobs, out_dir, quiet, shard_i, shard_n, resume};
+        return app_sweep(&so);
     }
+    if (shard_n || resume) return cli_error("--shard and --resume go with --sweep");
     if (optind >= argc) return cli_error("no scenario file given");
     if (optind + 1 < argc) return cli_error("one scenario file only (extra: %s)", argv[optind + 1]);
     if (!out_dir) return cli_error("--out DIR is required");

@@ -5,7 +5,7 @@ APP_CPPFLAGS = -Itools/app $(NAVT_CPPFLAGS)
 APP_LIB  := $(LIB)/libsnakeapp.a
 APP_LIBS = $(APP_LIB) $(NAVT_LIBS)
 APP_LDLIBS = $(NAVT_LDLIBS)
-APP_SRCS := tools/app/seams.c tools/app/sweep.c tools/app/budget.c
+APP_SRCS := tools/app/seams.c tools/app/sweep.c tools/app/sweep_journal.c tools/app/budget.c
 
 $(call objs,$(APP_SRCS) tools/app/main.c): CPPFLAGS += $(APP_CPPFLAGS)
 $(APP_LIB): $(call objs,$(APP_SRCS))
