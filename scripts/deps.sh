@@ -12,6 +12,7 @@ PACKAGES=(
   liblcm-dev liblcm-bin               # LCM transport, lcm-gen, lcm-logger, lcm-logplayer
   libjansson-dev                      # scenario files (JSON)
   libosmesa6-dev libpng-dev           # headless rendering
+  zlib1g-dev                          # crc32 as the reference of the sweep journal's checksum
   gnuplot-nox                         # plots (pngcairo terminal)
   ffmpeg                              # MP4 from rendered frames
   can-utils python3-can python3-venv  # tools on the CAN bus; venv for cantools
@@ -23,6 +24,7 @@ PACKAGES=(
   valgrind cppcheck clang             # checks
   qemu-system-arm                     # runs the Cortex-M images (microbit, mps2-an385/-an386/-an500)
   qemu-system-misc                    # runs the RV32IMAC images (virt)
+  slurm-wlm munge                     # sweeps as Slurm job arrays (tests/sweep/test_slurm.sh)
 )
 
 missing=()

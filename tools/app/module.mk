@@ -26,6 +26,10 @@ $(BUILD)/bench/snake-run-printf: LDLIBS += $(APP_LDLIBS)
 SCRIPT_TESTS += tests/test_scenario_cli.sh tests/paper/paper_results.py
 # every documented scenario range taken, every refused value named by its key
 SCRIPT_TESTS += tests/test_scenario_ranges.py
+# Sweeps: shards merged byte for byte (N = 1, 2, 3, 7), a killed or interrupted sweep
+# resumed, and a 40-field sweep through Slurm job arrays on a single-node cluster started by
+# the test (docs/sweeps.md; about 45 s of CPU together, 2 to 4 min on this shared machine).
+SCRIPT_TESTS += tests/sweep/test_shard.sh tests/sweep/test_resume.sh tests/sweep/test_slurm.sh
 # The auto preset on a few robots (< 60 s); make validate: the whole grid (docs/tuning.md).
 SCRIPT_TESTS += tests/paper/validate_subset.sh tests/paper/autotune_rule.py
 .PHONY: validate
@@ -38,3 +42,11 @@ SWEEP_SEEDS ?= 40
 .PHONY: sweep
 sweep: $(BIN)/snake-run
 	$(BIN)/snake-run --sweep $(SWEEP_SCENARIO) --seeds $(SWEEP_SEEDS) --out out/sweep
+
+# The sweep's results file: bits read back, CRC-32 against zlib's, cut and damaged lines
+# (cmocka).
+$(TESTBIN)/test_app_journal: $(call objs,tests/test_app_journal.c) $$(APP_LIBS)
+	$(link)
+$(TESTBIN)/test_app_journal: LDLIBS += $(APP_LDLIBS) $(CMOCKA_LIBS) -lz
+$(call objs,tests/test_app_journal.c): CPPFLAGS += $(APP_CPPFLAGS) $(CMOCKA_CFLAGS)
+TESTS += $(TESTBIN)/test_app_journal
