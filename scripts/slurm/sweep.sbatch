@@ -17,14 +17,18 @@ if [ $# -ne 3 ]; then
   exit 2
 fi
 : "${SLURM_ARRAY_TASK_ID:?not a job array task: submit with sbatch --array=0-(N-1)}"
-# the shards are numbered 0..N-1: the array must be exactly that (no step, no offset)
-if [ "$SLURM_ARRAY_TASK_MIN" -ne 0 ] || [ "$SLURM_ARRAY_TASK_MAX" -ne $((SLURM_ARRAY_TASK_COUNT - 1)) ]; then
-  echo "sweep.sbatch: the array is $SLURM_ARRAY_TASK_MIN-$SLURM_ARRAY_TASK_MAX with $SLURM_ARRAY_TASK_COUNT tasks; submit --array=0-(N-1)" >&2
+# the shards are numbered 0..N-1: N is the array's task count, and the array must be
+# 0-(N-1) (a throttle %M is fine); tasks resubmitted alone (--array=3,17) say N in
+# SWEEP_SHARDS (sbatch --export=ALL,SWEEP_SHARDS=N)
+n=${SWEEP_SHARDS:-$SLURM_ARRAY_TASK_COUNT}
+if [ -z "${SWEEP_SHARDS:-}" ] &&
+   { [ "$SLURM_ARRAY_TASK_MIN" -ne 0 ] || [ "$SLURM_ARRAY_TASK_MAX" -ne $((n - 1)) ]; }; then
+  echo "sweep.sbatch: the array is $SLURM_ARRAY_TASK_MIN-$SLURM_ARRAY_TASK_MAX with $n tasks, not 0-$((n - 1)): submit --array=0-(N-1), or set SWEEP_SHARDS=N" >&2
   exit 2
 fi
 run=${SNAKE_RUN:-}
 if [ -z "$run" ]; then
   if [ -x "${SLURM_SUBMIT_DIR:-.}/build/bin/snake-run" ]; then run=${SLURM_SUBMIT_DIR:-.}/build/bin/snake-run; else run=snake-run; fi
 fi
-exec "$run" --sweep "$1" --seeds "$2" --shard "$SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT" \
+exec "$run" --sweep "$1" --seeds "$2" --shard "$SLURM_ARRAY_TASK_ID/$n" \
   --jobs "${SLURM_CPUS_PER_TASK:-1}" --out "$3/shard-$SLURM_ARRAY_TASK_ID"

@@ -5,7 +5,9 @@
 # CPUs, on two free ports; slurmctld and slurmd as root.  scripts/slurm/sweep.sbatch is
 # submitted as a 4-task array (sbatch --array=0-3 --wait: task I runs shard I/4 with one
 # worker), the shards are merged, and the result is compared with the local sweep:
-# fields.jsonl byte for byte, sweep.json too but for "jobs" and "wall_seconds".
+# fields.jsonl byte for byte, sweep.json too but for "jobs" and "wall_seconds".  Then a
+# task whose shard was cut short (its last 4 records gone, a partial one in their place) is
+# submitted again alone (--array=2, SWEEP_SHARDS=4): it resumes, and the merge is the same.
 set -u
 cd "$(dirname "$0")/../.."
 [ "$(id -u)" -eq 0 ] || { echo "SKIP: munged and slurmd are started as root here"; exit 77; }
@@ -103,3 +105,18 @@ $RUN --merge "$tmp"/sweep/shard-* --out "$tmp/sweep" -q || fail "merge: exit $?"
 same_results "$tmp/sweep" "$tmp/local" "the Slurm sweep merged"
 printf 'ok: job %s, %d tasks, %.1f s from submission to the end of the array; merged: fields.jsonl and sweep.json as the local sweep'"'"'s\n' "$jid" $N "$(awk "BEGIN { print $t1 - $t0 }")"
 results_of "$tmp/sweep/sweep.json" | python3 -c 'import json,sys; s=json.loads(sys.stdin.read()); print("  %d fields: %d reached without contact, %d with contact, median time to goal %.1f s" % (s["fields"], s["success"], s["collisions"], s["time_to_goal"]["median"]))'
+
+# task 2 cut short and submitted again alone: it runs the 4 fields missing
+head -n 7 "$tmp/sweep/shard-2/fields.jsonl" > "$tmp/cut" # the header and 6 records
+printf '{"field":34,"seed":37,"sta' >> "$tmp/cut"
+mv "$tmp/cut" "$tmp/sweep/shard-2/fields.jsonl"
+jid2=$(SNAKE_RUN=$PWD/build/bin/snake-run timeout 600 sbatch --parsable --wait --array=2 \
+  --export=ALL,SWEEP_SHARDS=$N --cpus-per-task=1 -D "$PWD" -o "$tmp/slurm-%A_%a.out" \
+  scripts/slurm/sweep.sbatch "$tmp/s.json" $K "$tmp/sweep")
+rc=$?
+[ $rc -eq 0 ] || { show_logs; fail "sbatch --wait --array=2: exit $rc (job $jid2)"; }
+grep -q "resuming: 6 of 10 fields done (a partial last record dropped), 4 to run" "$tmp/slurm-${jid2}_2.out" ||
+  { show_logs; fail "task 2 submitted again did not resume its shard"; }
+$RUN --merge "$tmp"/sweep/shard-* --out "$tmp/sweep" -q || fail "merge: exit $?"
+same_results "$tmp/sweep" "$tmp/local" "the Slurm sweep with task 2 submitted again"
+echo "ok: task 2 cut short, submitted again (job $jid2): $(grep -o 'resuming: .*' "$tmp/slurm-${jid2}_2.out"); merged: the same bytes"
