@@ -25,6 +25,9 @@ static void fl(FILE *f, const char *name, float v)
     fprintf(f, "    .%s = %af,\n", name, (double)v);
 }
 
+static int write_config(const char *scn_path, const char *out, const scn_scenario *sp,
+                        const run_loop *L);
+
 int main(int argc, char **argv)
 {
     static const struct option opts[] = { CLI_COMMON_OPTIONS, { NULL, 0, NULL, 0 } };
@@ -55,26 +58,40 @@ int main(int argc, char **argv)
     run_loop *L = calloc(1, sizeof *L);
     if (!L || run_loop_init(L, &s, NULL, NULL, NULL, err, sizeof err)) {
         fprintf(stderr, "snake-fwconfig: %s\n", L ? err : "out of memory");
+        free(L);
+        scn_free(&s);
         return 2;
     }
-    const double tc = s.timing.control_period;
+    int rc = write_config(argv[1], argv[2], &s, L);
+    run_loop_free(L);
+    free(L);
+    scn_free(&s);
+    return rc;
+}
+
+/* The constant initialiser of L's controller settings into out (0, or 1/2 with a message). */
+static int write_config(const char *scn_path, const char *out, const scn_scenario *sp,
+                        const run_loop *L)
+{
+    char err[1024];
+    const double tc = sp->timing.control_period;
     const long us = lround(tc * 1e6);
     if (us < 1 || fabs(tc * 1e6 - (double)us) > 1e-6) {
         fprintf(stderr, "snake-fwconfig: %s: control period %g s is not a whole number of "
-                "microseconds (the firmware's clock is step * period in us)\n", argv[1], tc);
+                "microseconds (the firmware's clock is step * period in us)\n", scn_path, tc);
         return 2;
     }
     long every = lround(0.1 / tc); /* as sc_host_init: rejected counters at 10 Hz */
     every = every < 1 ? 1 : every > 65535 ? 65535 : every;
     const sc_config *c = &L->cfg;
     atomic_file af;
-    if (atomic_file_open(&af, argv[2], err, sizeof err)) {
+    if (atomic_file_open(&af, out, err, sizeof err)) {
         fprintf(stderr, "snake-fwconfig: %s\n", err);
         return 1;
     }
     FILE *f = af.f;
     fprintf(f, "/* Controller settings of %s, written by snake-fwconfig. */\n"
-               "#include \"pil_config.h\"\n\nconst sc_config pil_config = {\n", argv[1]);
+               "#include \"pil_config.h\"\n\nconst sc_config pil_config = {\n", scn_path);
     fprintf(f, "    .n_links = %u,\n    .imu_link = %u,\n", (unsigned)c->n_links,
             (unsigned)c->imu_link);
     fl(f, "period", c->period);
@@ -106,6 +123,7 @@ int main(int argc, char **argv)
             us, every);
     if (atomic_file_commit(&af, err, sizeof err)) {
         fprintf(stderr, "snake-fwconfig: %s\n", err);
+        atomic_file_abort(&af);
         return 1;
     }
     return 0;
