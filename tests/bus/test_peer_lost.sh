@@ -7,7 +7,11 @@
 #     summary with "completed": false;
 #  3. snake-sim hung up (SIGHUP, a closed terminal) mid-run: exit 130, what ran written,
 #     no temporary file;
-#  4. snake-nav killed mid-mission: snake-sim writes what ran, incomplete; snake-ctrl too.
+#  4. snake-nav killed mid-mission: snake-sim writes what ran, incomplete; snake-ctrl too;
+#  5. real time: snake-sim killed mid-run: snake-ctrl (which runs its own clock) gives up
+#     after --timeout of silence, exit 1, its summary "completed": false, within the
+#     timeout plus RT_SLACK s (1: a loaded host's scheduling) instead of running its
+#     whole duration in safe stop.
 . "$(dirname "$0")/lib.sh"
 SCN=${SCN:-scenarios/paper_heading_45.json}
 NAV=${NAV:-scenarios/paper_nav.json}
@@ -78,5 +82,21 @@ json "$WORK/n/summary.json" 'd["error"]' | grep -q "navigation" || fail "4: no r
 notmp "$WORK/n" 4
 wait $cp
 echo "ok: 4: navigation killed: snake-sim wrote $n periods, incomplete"
+PIDS=()
+# 5. the plant dies in real time
+RT_SLACK=${RT_SLACK:-1}
+$BIN/snake-ctrl --bus "$BUS" --realtime "$SCN" --duration 60 --timeout 1 --summary "$WORK/ctrl5.json" --quiet 2> "$WORK/c5.err" &
+cp=$!; PIDS+=($cp)
+$BIN/snake-sim --bus "$BUS" --realtime "$SCN" --duration 60 --out "$WORK/r" --quiet &
+sp=$!; PIDS+=($sp)
+sleep 1.5; kill -KILL $sp
+t0=$(date +%s.%N)
+wait $cp; rc=$?; t1=$(date +%s.%N)
+dt=$(echo "$t1 - $t0" | bc)
+[ $rc -eq 1 ] || fail "5: real-time snake-ctrl exited $rc without its plant, expected 1"
+grep -q "silent for 1 s" "$WORK/c5.err" || fail "5: no reason on stderr: $(cat "$WORK/c5.err")"
+[ "$(json "$WORK/ctrl5.json" 'd["completed"]')" = False ] || fail "5: controller summary not marked incomplete"
+[ "$(echo "$dt <= 1 + $RT_SLACK" | bc)" = 1 ] || fail "5: snake-ctrl took $dt s to give up (timeout 1 s)"
+echo "ok: 5: plant killed in real time: snake-ctrl gave up after $dt s (timeout 1 s), exit 1, summary incomplete ($(json "$WORK/ctrl5.json" 'd["periods"]') periods)"
 PIDS=()
 echo "ok: a lost peer costs no data"

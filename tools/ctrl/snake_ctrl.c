@@ -56,7 +56,8 @@ static void usage(FILE *f)
           "  -l, --lockstep     one control period per SYNC frame of the plant (deterministic)\n"
           "  -r, --realtime     paced by the monotonic clock at the control rate\n"
           "  -d, --duration S   stop after S simulated/real seconds (default: the scenario's)\n"
-          "  -t, --timeout S    give up when the plant is silent for S seconds (default 10)\n"
+          "  -t, --timeout S    give up when the plant is silent for S seconds (default 10;\n"
+          "                     lockstep and real time: exit 1, summary \"completed\": false)\n"
           "      --telemetry    send the internal signals for the plant's log (default in\n"
           "                     lockstep); --no-telemetry: do not (default in real time)\n"
           "      --nav-lcm      also take snake.nav_cmd_t from SNAKE_NAV_CMD (LCM bus only) when\n"
@@ -305,8 +306,11 @@ static int run_realtime(ctrl_proc *p, long n_periods, double timeout)
     const int64_t t0 = sb_now_ns() + tc_ns / 2;
     int64_t deadline = t0;
     long syncs_before = p->cs.syncs - 1;
+    int64_t last_sync = sb_now_ns();
     /* (the plant's end-of-run SYNC does not stop a real-time controller: it runs its own
-     * clock for the duration) */
+     * clock for the duration; a plant silent for `timeout` ends it: no SYNC taken in that
+     * time, counted at the period's deadline after what was queued has been read, so a
+     * stalled controller that wakes reads the plant's frames before it judges) */
     while (!stop_requested && p->periods < n_periods) {
         /* receive until a millisecond before the deadline (poll's resolution), then
          * sleep to the deadline itself */
@@ -325,7 +329,17 @@ static int run_realtime(ctrl_proc *p, long n_periods, double timeout)
         sb_sleep_until_ns(deadline);
         sw_frame f;
         while (sb_recv(p->bus, &f, 0) == 1) sc_host_rx(&p->cs, &f, NULL);
-        if (p->cs.syncs == syncs_before) p->stale++;
+        if (p->cs.syncs == syncs_before) {
+            p->stale++;
+            const int64_t now = sb_now_ns();
+            if ((double)(now - last_sync) * 1e-9 > timeout) {
+                fprintf(stderr, "snake-ctrl: %s: the plant has been silent for %g s after step "
+                        "%ld (real time: --timeout)\n", sb_name(p->bus), timeout, p->cs.step);
+                return -1;
+            }
+        } else {
+            last_sync = sb_now_ns();
+        }
         syncs_before = p->cs.syncs;
         sc_input in;
         sc_host_input(&p->cs, &in);
