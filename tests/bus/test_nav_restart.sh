@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
-# A restarted snake-nav keeps the mission (snake-nav --state FILE): lockstep over LCM, the
-# paper's navigation mission; snake-nav is killed (SIGKILL) once it tracks the second
-# waypoint and started again with the same state file.  What must hold: the plant waits
-# for it (republishing its pose) and the mission completes (summary "completed": true,
-# every waypoint reached), the waypoint column never goes back after the restart, and the
+# A restarted snake-nav keeps the mission: lockstep over LCM, the paper's navigation
+# mission; snake-nav is killed (SIGKILL) once it tracks the second waypoint and started
+# again 1 s later,
+#  1. with the same state file (--state FILE: it resumes from the file);
+#  2. without --state (it resumes from the plant's mission state, the last command the
+#     plant took, which snake-sim publishes on SNAKE_NAV_STATE before a repeated pose).
+# What must hold: the plant waits for it (republishing its pose), the new one says where
+# it resumed (waypoint 1), the mission completes (summary "completed": true, every
+# waypoint reached), the waypoint column never goes back after the restart, and the
 # mission takes at most SLACK s (5: the restarted guidance starts its virtual target
 # afresh) longer than the uninterrupted in-process run.  Before, the restarted navigation
 # went back to waypoint 0 (96.8 s instead of 40.5 s).
@@ -12,33 +16,46 @@ SCN=${SCN:-scenarios/paper_nav.json}
 SLACK=${SLACK:-5}
 need "$SCN" $BIN/snake-run $BIN/snake-sim $BIN/snake-ctrl $BIN/snake-nav
 $BIN/snake-run "$SCN" --out "$WORK/ref" --quiet || fail "snake-run"
-ST="$WORK/nav.state"
-$BIN/snake-ctrl --bus "$BUS" --lockstep "$SCN" --quiet &
-PIDS+=($!)
-$BIN/snake-nav --bus "$BUS" "$SCN" --state "$ST" --quiet &
-np=$!; PIDS+=($np)
-$BIN/snake-sim --bus "$BUS" --lockstep "$SCN" --out "$WORK/lcm" --quiet &
-sp=$!; PIDS+=($sp)
-for _ in $(seq 600); do
-  [ -f "$ST" ] && [ "$(json "$ST" 'd["waypoint"]')" -ge 1 ] && break
-  sleep 0.1
-done
-[ "$(json "$ST" 'd["waypoint"]')" -ge 1 ] || fail "navigation never reached its first waypoint"
-kill -KILL $np; sleep 1
-$BIN/snake-nav --bus "$BUS" "$SCN" --state "$ST" > "$WORK/nav2.out" &
-PIDS+=($!)
-wait $sp || fail "snake-sim exited $?"
-wait; PIDS=()
-grep -q "resuming .* at waypoint 1" "$WORK/nav2.out" || fail "the new snake-nav did not resume: $(cat "$WORK/nav2.out")"
-[ "$(json "$WORK/lcm/summary.json" 'd["completed"]')" = True ] || fail "mission incomplete"
-/usr/bin/python3 - "$WORK/lcm/log.csv" "$WORK/ref/log.csv" "$SLACK" <<'PY' || fail "mission after the restart"
+# restart NAME NEW_NAV_OPTIONS...: the first snake-nav keeps a state file (the test reads
+# it to know when the second waypoint is being tracked); the new one gets the options given
+restart() {
+  local name=$1; shift
+  local st="$WORK/$name.state"
+  $BIN/snake-ctrl --bus "$BUS" --lockstep "$SCN" --quiet &
+  PIDS+=($!)
+  $BIN/snake-nav --bus "$BUS" "$SCN" --state "$st" --quiet &
+  local np=$!; PIDS+=($np)
+  $BIN/snake-sim --bus "$BUS" --lockstep "$SCN" --out "$WORK/$name" --quiet &
+  local sp=$!; PIDS+=($sp)
+  for _ in $(seq 600); do
+    [ -f "$st" ] && [ "$(json "$st" 'd["waypoint"]')" -ge 1 ] && break
+    sleep 0.1
+  done
+  [ "$(json "$st" 'd["waypoint"]')" -ge 1 ] || fail "$name: navigation never reached its first waypoint"
+  kill -KILL $np; sleep 1
+  $BIN/snake-nav --bus "$BUS" "$SCN" "$@" > "$WORK/$name.nav2.out" &
+  PIDS+=($!)
+  wait $sp || fail "$name: snake-sim exited $?"
+  wait; PIDS=()
+  [ "$(json "$WORK/$name/summary.json" 'd["completed"]')" = True ] || fail "$name: mission incomplete"
+  /usr/bin/python3 - "$WORK/$name/log.csv" "$WORK/ref/log.csv" "$SLACK" "$name" <<'PY' || fail "$name: mission after the restart"
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1]))); ref = list(csv.DictReader(open(sys.argv[2])))
 wp = [int(float(r["waypoint"])) for r in rows]
 back = any(b < a for a, b in zip(wp, wp[1:]))
 t, t_ref = float(rows[-1]["t"]), float(ref[-1]["t"])
 ok = not back and wp[-1] == int(float(ref[-1]["waypoint"])) and t <= t_ref + float(sys.argv[3])
-print(f"{'ok' if ok else 'BAD'}: waypoints {wp[0]}..{wp[-1]}, never back: {not back}; mission {t:.1f} s, uninterrupted {t_ref:.1f} s")
+print(f"{'ok' if ok else 'BAD'}: {sys.argv[4]}: waypoints {wp[0]}..{wp[-1]}, never back: {not back}; mission {t:.1f} s, uninterrupted {t_ref:.1f} s")
 sys.exit(0 if ok else 1)
 PY
+}
+
+restart with_state --state "$WORK/with_state.state"
+grep -q "resuming .* at waypoint 1 (.*with_state.state)" "$WORK/with_state.nav2.out" ||
+  fail "1: the new snake-nav did not resume from its state file: $(cat "$WORK/with_state.nav2.out")"
+echo "ok: 1: restarted with --state: resumed from the file"
+restart no_state
+grep -q "resuming .* at waypoint 1 (the plant's mission state)" "$WORK/no_state.nav2.out" ||
+  fail "2: the new snake-nav did not resume from the plant's mission state: $(cat "$WORK/no_state.nav2.out")"
+echo "ok: 2: restarted without --state: resumed from the plant's mission state"
 echo "ok: a restarted snake-nav resumed the mission"

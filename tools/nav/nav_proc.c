@@ -149,6 +149,23 @@ void nt_proc_on_scan(nt_proc_state *p, const snake_range_scan_t *m)
         answer(p);
 }
 
+void nt_proc_on_state(nt_proc_state *p, const snake_nav_cmd_t *m)
+{
+    p->plant_states++;
+    /* only before our first command: after it, we are the mission state */
+    if (p->cmds > 0 || !p->resume || m->waypoint < 0 || m->waypoint == p->wp_offset)
+        return;
+    if (p->resume(p->resume_ctx, m->waypoint) == 0)
+        p->resumed_from_plant = m->waypoint;
+}
+
+static void h_state(const lcm_recv_buf_t *rb, const char *ch, const snake_nav_cmd_t *m, void *u)
+{
+    (void)rb;
+    (void)ch;
+    nt_proc_on_state(u, m);
+}
+
 static void h_pose(const lcm_recv_buf_t *rb, const char *ch, const snake_pose_t *m, void *u)
 {
     (void)rb;
@@ -174,12 +191,14 @@ int nt_proc_open(nt_proc_state *p, lcm_t *lcm, sn_nav *nav, long nav_every, long
     p->pose_step = -1;
     p->wp_saved = -1;
     p->answered_step = -1;
+    p->resumed_from_plant = -1;
     p->log = log;
     if (log)
         fputs("step,t,heading_cmd,speed_cmd,target_x,target_y,nav_state,waypoint\n", log);
     p->sub_pose = snake_pose_t_subscribe(lcm, NVP_CH_POSE, h_pose, p);
     p->sub_scan = snake_range_scan_t_subscribe(lcm, NVP_CH_SCAN, h_scan, p);
-    return p->sub_pose && p->sub_scan ? 0 : -1;
+    p->sub_state = snake_nav_cmd_t_subscribe(lcm, NVP_CH_STATE, h_state, p);
+    return p->sub_pose && p->sub_scan && p->sub_state ? 0 : -1;
 }
 
 void nt_proc_close(nt_proc_state *p)
@@ -188,6 +207,9 @@ void nt_proc_close(nt_proc_state *p)
         snake_pose_t_unsubscribe(p->lcm, p->sub_pose);
     if (p->sub_scan)
         snake_range_scan_t_unsubscribe(p->lcm, p->sub_scan);
+    if (p->sub_state)
+        snake_nav_cmd_t_unsubscribe(p->lcm, p->sub_state);
+    p->sub_state = NULL;
     p->sub_pose = NULL;
     p->sub_scan = NULL;
 }

@@ -12,6 +12,10 @@
  * A pose received again (a plant that started before we subscribed, or lost our answer,
  * publishes it again while it waits) gets the same command again; a scan received again
  * is ignored.
+ * Before it publishes a pose again, the plant publishes on SNAKE_NAV_STATE the last
+ * snake.nav_cmd_t it took (its mission state: the waypoint being tracked).  A process that
+ * has sent no command yet (a restarted snake-nav) takes that waypoint as its start
+ * (resume), so the mission goes on where the plant is in it.
  */
 #ifndef SNAKE_TOOLS_NAV_PROC_H
 #define SNAKE_TOOLS_NAV_PROC_H
@@ -32,6 +36,7 @@
 #define NVP_CH_POSE "SNAKE_POSE"
 #define NVP_CH_SCAN "SNAKE_SCAN"
 #define NVP_CH_CMD "SNAKE_NAV_CMD"
+#define NVP_CH_STATE "SNAKE_NAV_STATE"
 
 typedef struct {
     lcm_t *lcm;
@@ -56,8 +61,16 @@ typedef struct {
     const char *state_path;      /* mission progress saved here (NULL: not)      */
     const char *scenario;        /* its scenario, written with it                */
     int wp_saved;                /* the waypoint last saved                      */
+    /* the plant's mission state: before the first command, a waypoint K other than
+     * wp_offset calls resume(resume_ctx, K), which makes p->nav start at K and sets
+     * wp_offset (0), or refuses (-1: the state is ignored).  NULL: states are ignored. */
+    int (*resume)(void *ctx, int waypoint);
+    void *resume_ctx;
+    long plant_states;           /* SNAKE_NAV_STATE messages received             */
+    int resumed_from_plant;      /* the waypoint resumed at from one, -1: none     */
     snake_pose_t_subscription_t *sub_pose;
     snake_range_scan_t_subscription_t *sub_scan;
+    snake_nav_cmd_t_subscription_t *sub_state;
 } nt_proc_state;
 
 /* Mission progress across a restart (snake-nav --state FILE): FILE is JSON
@@ -75,5 +88,6 @@ void nt_proc_close(nt_proc_state *p);
 /* The handlers' work, callable directly (tests): a pose, a scan. */
 void nt_proc_on_pose(nt_proc_state *p, const snake_pose_t *m);
 void nt_proc_on_scan(nt_proc_state *p, const snake_range_scan_t *m);
+void nt_proc_on_state(nt_proc_state *p, const snake_nav_cmd_t *m);
 
 #endif

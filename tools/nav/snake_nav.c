@@ -48,6 +48,8 @@ static void usage(FILE *f)
           "      --state FILE   keep the mission's progress in FILE (JSON, the waypoint being\n"
           "                     tracked) and, when it is there for this scenario, resume from\n"
           "                     it: a restarted snake-nav goes on where the last one was\n"
+          "                     (without it, a restarted one takes the plant's mission state,\n"
+          "                     SNAKE_NAV_STATE, which snake-sim sends with a repeated pose)\n"
           "  -q, --quiet        no summary line on stdout\n"
           "  -h, --help         this text\n"
           "      --version      print the program's name and version\n"
@@ -76,6 +78,46 @@ static double now_s(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* The mission from waypoint K of the scenario's (the ones before it reached). */
+static void from_waypoint(sn_config *c, const sn_config *full, int k)
+{
+    *c = *full;
+    if (k >= full->n_waypoints) k = full->n_waypoints - 1;
+    if (k <= 0) return;
+    c->n_waypoints = full->n_waypoints - k;
+    memmove(c->waypoints, full->waypoints + k, (size_t)c->n_waypoints * sizeof c->waypoints[0]);
+}
+
+/* The plant told us where it is in the mission (nav_proc.h, SNAKE_NAV_STATE): the
+ * navigation starts again at that waypoint. */
+typedef struct {
+    nt_proc_state *p;
+    sn_config full;     /* the scenario's whole mission */
+    const char *scenario;
+    int quiet;
+} resume_ctx;
+
+static int resume_at(void *ctx, int k)
+{
+    resume_ctx *r = ctx;
+    if (k >= r->full.n_waypoints) return -1; /* not this mission's */
+    sn_config c;
+    from_waypoint(&c, &r->full, k);
+    char err[256];
+    sn_nav *nav = sn_nav_new(&c, err, sizeof err);
+    if (!nav) {
+        fprintf(stderr, "snake-nav: %s: cannot resume at waypoint %d: %s\n", r->scenario, k, err);
+        return -1;
+    }
+    sn_nav_free(r->p->nav);
+    r->p->nav = nav;
+    r->p->wp_offset = k;
+    if (!r->quiet)
+        printf("snake-nav: resuming %s at waypoint %d (the plant's mission state)\n", r->scenario, k);
+    fflush(stdout);
+    return 0;
 }
 
 /* path.tmp written, then renamed: no partial output */
@@ -150,7 +192,12 @@ int main(int argc, char **argv)
         free(setup);
         return 2;
     }
-    /* a restarted navigation resumes the mission: the waypoints already reached go */
+    /* a restarted navigation resumes the mission: the waypoints already reached go
+     * (from --state FILE here; from the plant's mission state when it sends one, below) */
+    static resume_ctx rs;
+    rs.full = setup->nav;
+    rs.scenario = argv[optind];
+    rs.quiet = quiet;
     int wp_offset = 0;
     if (state) {
         wp_offset = nt_proc_load_state(state, argv[optind], err, sizeof err);
@@ -160,9 +207,7 @@ int main(int argc, char **argv)
         }
         if (wp_offset >= setup->nav.n_waypoints) wp_offset = setup->nav.n_waypoints - 1;
         if (wp_offset > 0) {
-            setup->nav.n_waypoints -= wp_offset;
-            memmove(setup->nav.waypoints, setup->nav.waypoints + wp_offset,
-                    (size_t)setup->nav.n_waypoints * sizeof setup->nav.waypoints[0]);
+            from_waypoint(&setup->nav, &rs.full, wp_offset);
             if (!quiet)
                 printf("snake-nav: resuming %s at waypoint %d (%s)\n", argv[optind], wp_offset, state);
         }
@@ -202,6 +247,9 @@ int main(int argc, char **argv)
         return 1;
     }
     p.wp_offset = wp_offset;
+    rs.p = &p;
+    p.resume = resume_at;
+    p.resume_ctx = &rs;
     p.state_path = state;
     p.scenario = argv[optind];
     nt_hist_history *hist = calloc(1, sizeof *hist);
@@ -245,6 +293,7 @@ int main(int argc, char **argv)
     if (stop_requested)
         rc = 130;
     nt_proc_close(&p);
+    nav = p.nav; /* a resume at the plant's mission state made a new one */
     if (log) {
         if (fclose(log) || rename(csv_tmp, csv)) {
             fprintf(stderr, "snake-nav: %s: %s\n", csv, strerror(errno));
@@ -261,6 +310,8 @@ int main(int argc, char **argv)
         json_object_set_new(j, "commands", json_integer(p.cmds));
         json_object_set_new(j, "late_scans", json_integer(p.late_scans));
         json_object_set_new(j, "repeats", json_integer(p.repeats));
+        json_object_set_new(j, "resumed_at", json_integer(p.resumed_from_plant >= 0 ? p.resumed_from_plant
+                                                                                    : p.wp_offset));
         if (write_json(js, j))
             rc = rc ? rc : 1;
         json_decref(j);

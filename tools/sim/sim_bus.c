@@ -348,6 +348,8 @@ typedef struct {
     bool have;            /* the command of the current step arrived */
     long want;            /* step whose command we wait for          */
     snake_nav_cmd_t cmd;  /* its content (target copied)             */
+    snake_nav_cmd_t taken; /* the last command taken: the mission state */
+    bool have_taken;
     double timeout;
 } remote_nav;
 
@@ -414,7 +416,9 @@ static int nav_command(void *self, const run_loop *L, double *hc, double *vc, ch
         if (select(fd + 1, &fs, NULL, NULL, &tv) > 0) lcm_handle(lcm);
         else if (sb_now_ns() - t_pub > 500000000LL && (double)(sb_now_ns() - t0) * 1e-9 <= r->timeout) {
             /* no answer in 0.5 s: snake-nav may have subscribed after we published (UDP
-             * keeps nothing); publish again (it answers a repeated pose again) */
+             * keeps nothing); publish again (it answers a repeated pose again), the
+             * mission state first: a restarted snake-nav starts at its waypoint */
+            if (r->have_taken) snake_nav_cmd_t_publish(lcm, "SNAKE_NAV_STATE", &r->taken);
             snake_pose_t_publish(lcm, "SNAKE_POSE", &pose);
             if (scanned) snake_range_scan_t_publish(lcm, "SNAKE_SCAN", &scan);
             t_pub = sb_now_ns();
@@ -425,6 +429,8 @@ static int nav_command(void *self, const run_loop *L, double *hc, double *vc, ch
             return -1;
         }
     }
+    r->taken = r->cmd;
+    r->have_taken = true;
     *hc = (double)r->cmd.heading;
     *vc = (double)r->cmd.speed;
     return (r->cmd.flags & 2) ? 1 : 0; /* the mission is over */
