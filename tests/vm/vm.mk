@@ -3,7 +3,8 @@
 # vcan the same script runs directly.  See docs/vcan-vm.md.
 #   make test-vm     only these tests (the kernel package is fetched by `make deps`)
 VM_TESTS := tests/vm/test_vcan_smoke.sh tests/vm/test_direct_mode.sh tests/vm/test_vcan_lockstep.sh \
-            tests/vm/test_vcan_navcmd.sh tests/vm/test_vcan_realtime.sh tests/vm/test_vcan_errors.sh
+            tests/vm/test_vcan_navcmd.sh tests/vm/test_vcan_realtime.sh tests/vm/test_vcan_errors.sh \
+            tests/vm/test_vcan_faults.sh
 SCRIPT_TESTS += $(VM_TESTS)
 
 .PHONY: test-vm
