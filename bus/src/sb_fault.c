@@ -29,6 +29,8 @@ typedef struct {
     bool have_swap;       /* reorder: a frame waiting to go after the next one */
     sw_frame swap;
     sb_fault_counts n;
+    int64_t (*clock)(void *); /* the time base (NULL: CLOCK_MONOTONIC), ns */
+    void *clock_ctx;
 } fault_impl;
 
 static int64_t mono_ns(void)
@@ -36,6 +38,11 @@ static int64_t mono_ns(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (int64_t)ts.tv_sec * 1000000000LL + ts.tv_nsec;
+}
+
+static int64_t now_of(const fault_impl *x)
+{
+    return x->clock ? x->clock(x->clock_ctx) : mono_ns();
 }
 
 /* xorshift64*: small, seeded, the same sequence on every machine. */
@@ -168,7 +175,7 @@ static int release(fault_impl *x, int64_t now)
 static int fault_send(sb_bus *b, const sw_frame *f)
 {
     fault_impl *x = b->impl;
-    const int64_t now = mono_ns();
+    const int64_t now = now_of(x);
     const double t = (double)(now - x->t0) * 1e-9;
     x->n.frames++;
     x->hist[x->n_hist++ % HIST] = *f;
@@ -222,7 +229,7 @@ static int fault_send(sb_bus *b, const sw_frame *f)
 static int fault_flush(sb_bus *b)
 {
     fault_impl *x = b->impl;
-    const int64_t now = mono_ns();
+    const int64_t now = now_of(x);
     if (x->have_swap) { /* a swapped frame does not wait beyond its period */
         x->have_swap = false;
         if (sb_send(x->inner, &x->swap)) goto fail;
@@ -243,7 +250,7 @@ fail:
 static int fault_recv(sb_bus *b, sw_frame *f, int64_t timeout_us)
 {
     fault_impl *x = b->impl;
-    if (x->n_held && release(x, mono_ns()) == 0) (void)sb_flush(x->inner);
+    if (x->n_held && release(x, now_of(x)) == 0) (void)sb_flush(x->inner);
     int r = sb_recv(x->inner, f, timeout_us);
     if (r < 0) sb_seterr(b, "%s", sb_error(x->inner));
     const sb_stats *in = sb_get_stats(x->inner);
@@ -294,6 +301,25 @@ sb_bus *sb_fault(sb_bus *inner, const char *spec, char *err, size_t errlen)
         return NULL;
     }
     return b;
+}
+
+void sb_fault_set_clock(sb_bus *b, int64_t (*now_ns)(void *ctx), void *ctx)
+{
+    if (!b || b->ops != &fault_ops) return;
+    fault_impl *x = b->impl;
+    x->clock = now_ns;
+    x->clock_ctx = ctx;
+    x->t0 = now_of(x);
+    x->burst_until = x->t0;
+}
+
+bool sb_fault_silent(const sb_bus *b)
+{
+    if (!b || b->ops != &fault_ops) return false;
+    const fault_impl *x = b->impl;
+    const double t = (double)(now_of(x) - x->t0) * 1e-9;
+    return (x->s.kill_s >= 0.0 && t >= x->s.kill_s) ||
+           (x->s.stall_s >= 0.0 && t >= x->s.stall_s && t < x->s.stall_s + x->s.stall_len_s);
 }
 
 const sb_fault_counts *sb_fault_get_counts(const sb_bus *b)

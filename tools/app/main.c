@@ -16,6 +16,7 @@
 #include "dirs.h"
 #include "atomic_file.h"
 #include "budget.h"
+#include "bus_link.h"
 #include "loop.h"
 #include "seams.h"
 #include "sweep.h" /* --sweep: cluttered-field sweeps (tools/app/sweep.c, docs/nav.md) */
@@ -30,7 +31,7 @@ static void on_signal(int sig)
 
 static void usage(FILE *f)
 {
-    fputs("Usage: snake-run SCENARIO.json --out DIR [--duration S] [--quiet]\n"
+    fputs("Usage: snake-run SCENARIO.json --out DIR [--duration S] [--faults SPEC] [--quiet]\n"
           "       snake-run --sweep SCENARIO --seeds K [--jobs J] [--shard I/N] [--resume]\n"
           "                 [--out DIR]\n"
           "       snake-run --merge DIR... --out DIR\n"
@@ -43,6 +44,11 @@ static void usage(FILE *f)
           "Options:\n"
           "  -o, --out DIR        output folder (required)\n"
           "  -d, --duration S     simulated seconds, instead of the scenario's timing.duration\n"
+          "      --faults SPEC    inject faults into the frames both ends of the in-memory bus\n"
+          "                       send (drop=P, burst=P:S, dup=P, delay=P:S, reorder=P,\n"
+          "                       corrupt=P, replay=P:N, stall=T:S, kill=T, seed=N; times in\n"
+          "                       simulated s), instead of the scenario's bus.faults; the\n"
+          "                       bus then works as in real time (docs/faults.md)\n"
           "      --sweep SCENARIO --seeds K [--jobs J]\n"
           "                       K cluttered fields of SCENARIO's obstacles.random on all\n"
           "                       cores (J workers); success rate, collisions, timeouts, time\n"
@@ -116,11 +122,12 @@ int main(int argc, char **argv)
         {"shard", required_argument, NULL, 'H'},
         {"resume", no_argument, NULL, 'R'},
         {"merge", no_argument, NULL, 'M'},
+        {"faults", required_argument, NULL, 'F'},
         {NULL, 0, NULL, 0},
     };
     const char *sweep = NULL, *seeds = NULL;
     int jobs = 0;
-    const char *out_dir = NULL;
+    const char *out_dir = NULL, *faults = NULL;
     double duration = NAN;
     int quiet = 0, c, resume = 0, merge = 0;
     long jobs_l = 0, shard_i = 0, shard_n = 0;
@@ -134,6 +141,7 @@ int main(int argc, char **argv)
             break;
         case 'q': quiet = 1; break;
         case 'S': sweep = optarg; break;
+        case 'F': faults = optarg; break; /* checked with the scenario */
         case 'K': seeds = optarg; break;
         case 'J':
             if (cli_int("--jobs", optarg, 1, 256, &jobs_l)) return 2;
@@ -150,7 +158,7 @@ int main(int argc, char **argv)
         }
     }
     if (merge) {
-        if (sweep || seeds || shard_n || resume || jobs)
+        if (sweep || seeds || shard_n || resume || jobs || faults)
             return cli_error("--merge takes the shards' folders and --out DIR only");
         if (optind >= argc) return cli_error("--merge: no folder given (the shards' --out)");
         if (!out_dir) return cli_error("--merge: --out DIR is required");
@@ -158,6 +166,7 @@ int main(int argc, char **argv)
     }
     if (sweep || seeds) {
         if (!sweep || !seeds) return cli_error("--sweep SCENARIO and --seeds K go together");
+        if (faults) return cli_error("--faults applies to one run, not to --sweep (use the scenario's bus.faults)");
         if (optind < argc) return cli_error("--sweep: unexpected argument %s", argv[optind]);
         if (shard_n && !out_dir)
             return cli_error("--shard %ld/%ld: --out DIR is required (the results to merge)",
@@ -184,6 +193,10 @@ int main(int argc, char **argv)
         if (s.analysis.settle_time >= duration) s.analysis.settle_time = 0.5 * duration;
     }
     run_fill_defaults(&s);
+    if (faults && run_bus_set_faults(&s, faults, faults, err, sizeof err)) {
+        scn_free(&s);
+        return cli_error("%s", err);
+    }
 
     run_link link;
     run_commander cmd;

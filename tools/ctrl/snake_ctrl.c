@@ -454,6 +454,8 @@ int main(int argc, char **argv)
         fprintf(stderr, "snake-ctrl: out of memory\n");
         return 1;
     }
+    /* --faults, else the scenario's bus.faults for the controller's frames */
+    if (!faults) faults = run_bus_faults(&s, 1);
     sb_fault_spec fs;
     if (faults && sb_fault_parse(faults, &fs, serr, sizeof serr)) return usage_error("%s", serr);
     p.bus = sb_open(spec, err, sizeof err);

@@ -19,6 +19,7 @@
 
 #include "cli.h"
 #include "dirs.h"
+#include "bus_link.h"
 #include "loop.h"
 #include "nav_proc.h"
 #include "nav_summary.h"
@@ -180,7 +181,13 @@ int main(int argc, char **argv)
 
     scn_scenario s;
     char err[SCN_ERR_LEN];
-    if (scn_load_file(&s, argv[optind], nt_scn_sections, nt_scn_n_sections, err, sizeof err)) {
+    /* the navigation's sections, and the bus's (its faults are the plant's and the
+     * controller's business) */
+    const scn_section *sections[8];
+    int n_sections = 0;
+    for (int i = 0; i < nt_scn_n_sections && n_sections < 7; i++) sections[n_sections++] = nt_scn_sections[i];
+    sections[n_sections++] = &run_bus_section;
+    if (scn_load_file(&s, argv[optind], sections, n_sections, err, sizeof err)) {
         fprintf(stderr, "snake-nav: %s\n", err);
         return 2;
     }

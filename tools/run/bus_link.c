@@ -5,25 +5,133 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <jansson.h>
+
 #include "snakeplant/nodes.h"
 #include "snakebus/sb_bus.h"
 #include "snakectl/sc_host.h"
 
 #define MEM_QUEUE 1024 /* frames each way; one period needs fewer than 100 */
+/* With faults: a stall's held frames (at most sb_fault's 4096) go at once */
+#define MEM_QUEUE_FAULTS 8192
 
 typedef struct {
     sb_bus *plant_end, *ctrl_end;
     sp_nodes nodes;
     sc_host cs;
     sc_input in; /* the input the controller was given this period */
+    bool lossy;  /* faults injected: real-time semantics (below)     */
+    int64_t now_ns; /* simulated time of the period, the faults' clock */
+    long ctrl_unread; /* frames sent to a stopped or dead controller   */
 } mem_link;
+
+/* ---- the scenario's "bus" section: {"faults": SPEC | {"plant": SPEC, "controller": SPEC}} */
+
+typedef struct {
+    char *spec[2]; /* plant, controller (NULL: none) */
+} bus_scn;
+
+static void bus_scn_free(void *data)
+{
+    bus_scn *b = data;
+    if (!b) return;
+    free(b->spec[0]);
+    free(b->spec[1]);
+    free(b);
+}
+
+static int bus_scn_spec(scn_ctx *ctx, const json_t *v, const char *path, const char *key, char **out)
+{
+    if (!json_is_string(v)) return scn_fail(ctx, path, key, "must be a fault spec string (docs/faults.md)");
+    const char *spec = json_string_value(v);
+    sb_fault_spec fs;
+    char e[256];
+    if (sb_fault_parse(spec, &fs, e, sizeof e))
+        return scn_fail(ctx, path, key, "%s", strncmp(e, "--faults: ", 10) == 0 ? e + 10 : e);
+    *out = strdup(spec);
+    return *out ? 0 : scn_fail(ctx, path, key, "out of memory");
+}
+
+static int bus_scn_parse(scn_ctx *ctx, const json_t *v, void **data)
+{
+    static const char *const keys[] = { "faults", NULL };
+    static const char *const sides[] = { "plant", "controller", NULL };
+    if (scn_expect_object(ctx, v, "bus") || scn_check_keys(ctx, v, "bus", keys)) return -1;
+    bus_scn *b = calloc(1, sizeof *b);
+    if (!b) return scn_fail(ctx, "bus", NULL, "out of memory");
+    *data = b;
+    const json_t *f = json_object_get(v, "faults");
+    if (!f) return 0;
+    if (json_is_object(f)) {
+        if (scn_check_keys(ctx, f, "bus.faults", sides)) return -1;
+        for (int i = 0; i < 2; i++) {
+            const json_t *side = json_object_get(f, sides[i]);
+            if (side && bus_scn_spec(ctx, side, "bus.faults", sides[i], &b->spec[i])) return -1;
+        }
+        return 0;
+    }
+    if (bus_scn_spec(ctx, f, "bus", "faults", &b->spec[0])) return -1;
+    b->spec[1] = strdup(b->spec[0]);
+    return b->spec[1] ? 0 : scn_fail(ctx, "bus", "faults", "out of memory");
+}
+
+static json_t *bus_scn_dump(const void *data)
+{
+    const bus_scn *b = data;
+    json_t *f = json_object();
+    if (b->spec[0]) json_object_set_new(f, "plant", json_string(b->spec[0]));
+    if (b->spec[1]) json_object_set_new(f, "controller", json_string(b->spec[1]));
+    return json_pack("{so}", "faults", f);
+}
+
+const scn_section run_bus_section = { "bus", bus_scn_parse, bus_scn_dump, bus_scn_free };
+
+const char *run_bus_faults(const scn_scenario *s, int ctrl_side)
+{
+    const bus_scn *b = scn_ext_data(s, "bus");
+    return b ? b->spec[ctrl_side ? 1 : 0] : NULL;
+}
+
+int run_bus_set_faults(scn_scenario *s, const char *plant, const char *ctrl, char *err, size_t errlen)
+{
+    const char *in[2] = { plant, ctrl };
+    sb_fault_spec fs;
+    for (int i = 0; i < 2; i++)
+        if (in[i] && sb_fault_parse(in[i], &fs, err, errlen)) return -1;
+    bus_scn *b = scn_ext_data(s, "bus");
+    if (!b) {
+        if (s->n_ext >= SCN_MAX_EXT || !(b = calloc(1, sizeof *b))) {
+            snprintf(err, errlen, "--faults: no room for the bus settings");
+            return -1;
+        }
+        s->ext[s->n_ext].section = &run_bus_section;
+        s->ext[s->n_ext].data = b;
+        s->n_ext++;
+    }
+    for (int i = 0; i < 2; i++) {
+        char *c = in[i] ? strdup(in[i]) : NULL;
+        if (in[i] && !c) {
+            snprintf(err, errlen, "--faults: out of memory");
+            return -1;
+        }
+        free(b->spec[i]);
+        b->spec[i] = c;
+    }
+    return 0;
+}
 
 static int drain_to_ctrl(mem_link *m, long period, char *err, size_t errlen)
 {
     sw_frame f;
     int synced = 0;
-    while (sb_recv(m->ctrl_end, &f, 0) == 1)
-        synced |= sc_host_rx(&m->cs, &f, NULL) == 1;
+    /* a stopped (stall=) or dead (kill=) controller reads nothing: what is sent to it
+     * meanwhile is lost, as in a receive queue that overflows */
+    const bool deaf = sb_fault_silent(m->ctrl_end);
+    while (sb_recv(m->ctrl_end, &f, 0) == 1) {
+        if (deaf) m->ctrl_unread++;
+        else synced |= sc_host_rx(&m->cs, &f, NULL) == 1;
+    }
+    if (m->lossy) return 0; /* a lost SYNC is a period without news, as in real time */
     if (!synced || m->cs.step != period) {
         snprintf(err, errlen, "in-memory bus: period %ld: the SYNC frame did not arrive", period);
         return -1;
@@ -35,6 +143,7 @@ static int to_ctrl(void *self, const run_sensors *s, double hc, double vc, long 
                    sc_input *in, char *err, size_t errlen)
 {
     mem_link *m = self;
+    m->now_ns = llround((double)period * m->cs.tc * 1e9);
     sw_frame f[SP_NODES_MAX_TX];
     int n = sp_nodes_sense(&m->nodes, s->phi, s->phi_rate, s->imu_yaw, s->imu_rate, s->vel, f);
     n += sp_nodes_command(&m->nodes, period, hc, vc, &f[n]);
@@ -44,8 +153,15 @@ static int to_ctrl(void *self, const run_sensors *s, double hc, double vc, long 
             snprintf(err, errlen, "%s", sb_error(m->plant_end));
             return -1;
         }
+    if (sb_flush(m->plant_end)) {
+        snprintf(err, errlen, "%s", sb_error(m->plant_end));
+        return -1;
+    }
     if (drain_to_ctrl(m, period, err, errlen)) return -1;
     sc_host_input(&m->cs, in);
+    /* with faults the controller's clock is its own (the period), as snake-ctrl
+     * --realtime's: a lost SYNC does not stop it */
+    if (m->lossy) in->t_us = sc_host_step_t_us(period, m->cs.tc);
     m->in = *in;
     return 0;
 }
@@ -61,9 +177,14 @@ static int to_plant(void *self, const sc_output *out, int nj, long period, doubl
             snprintf(err, errlen, "%s", sb_error(m->ctrl_end));
             return -1;
         }
+    if (sb_flush(m->ctrl_end)) {
+        snprintf(err, errlen, "%s", sb_error(m->ctrl_end));
+        return -1;
+    }
     sw_frame g;
     while (sb_recv(m->plant_end, &g, 0) == 1) sp_nodes_rx(&m->nodes, &g);
-    if (!sp_nodes_complete(&m->nodes, period, false)) {
+    /* with faults, the joints apply what came (held, the watchdog), as in real time */
+    if (!m->lossy && !sp_nodes_complete(&m->nodes, period, false)) {
         snprintf(err, errlen, "in-memory bus: period %ld: torque or status frames missing", period);
         return -1;
     }
@@ -95,6 +216,8 @@ void run_bus_tx_by_id_json(json_t *obj, const uint64_t tx_by_id[0x800])
     }
 }
 
+static json_t *run_bus_fault_counts_json(const sb_fault_counts *fc);
+
 static json_t *summary(void *self)
 {
     mem_link *m = self;
@@ -102,19 +225,65 @@ static json_t *summary(void *self)
     sb_bus *ends[2] = { m->plant_end, m->ctrl_end };
     for (int e = 0; e < 2; e++)
         run_bus_tx_by_id_json(tx, sb_get_stats(ends[e])->tx_by_id);
-    return json_pack("{ss so so so}", "transport", "mem", "frames_by_id", tx, "ctrl_rx",
-                     run_bus_counts_json(&m->cs.port.rx.n), "plant_rx", run_bus_counts_json(&m->nodes.rx.n));
+    json_t *j = json_pack("{ss so so so}", "transport", "mem", "frames_by_id", tx, "ctrl_rx",
+                          run_bus_counts_json(&m->cs.port.rx.n), "plant_rx",
+                          run_bus_counts_json(&m->nodes.rx.n));
+    if (m->lossy) {
+        json_t *inj = json_object();
+        const char *side[2] = { "plant", "controller" };
+        for (int e = 0; e < 2; e++) {
+            const sb_fault_counts *fc = sb_fault_get_counts(ends[e]);
+            if (fc) json_object_set_new(inj, side[e], run_bus_fault_counts_json(fc));
+        }
+        json_object_set_new(j, "faults_injected", inj);
+        json_object_set_new(j, "ctrl_unread", json_integer((json_int_t)m->ctrl_unread));
+        json_object_set_new(j, "torque_watchdog",
+                            json_pack("{sI sI}", "trips", (json_int_t)m->nodes.wd_trips,
+                                      "stopped_joint_periods", (json_int_t)m->nodes.wd_stopped));
+    }
+    return j;
+}
+
+static json_t *run_bus_fault_counts_json(const sb_fault_counts *fc)
+{
+    return json_pack("{sI sI sI sI sI sI sI sI sI sI}", "frames", (json_int_t)fc->frames, "dropped",
+                     (json_int_t)fc->dropped, "bursts", (json_int_t)fc->bursts, "duplicated",
+                     (json_int_t)fc->duplicated, "delayed", (json_int_t)fc->delayed, "reordered",
+                     (json_int_t)fc->reordered, "corrupted", (json_int_t)fc->corrupted, "replayed",
+                     (json_int_t)fc->replayed, "stalled", (json_int_t)fc->stalled, "killed",
+                     (json_int_t)fc->killed);
+}
+
+static int64_t sim_clock(void *ctx)
+{
+    return ((const mem_link *)ctx)->now_ns;
 }
 
 int run_bus_open(run_link *link, const scn_scenario *s, char *err, size_t errlen)
 {
     memset(link, 0, sizeof *link);
+    const char *spec[2] = { run_bus_faults(s, 0), run_bus_faults(s, 1) };
+    const bool lossy = spec[0] || spec[1];
     mem_link *m = calloc(1, sizeof *m);
-    if (!m || sb_mem_pair(&m->plant_end, &m->ctrl_end, MEM_QUEUE)) {
+    if (!m || sb_mem_pair(&m->plant_end, &m->ctrl_end, lossy ? MEM_QUEUE_FAULTS : MEM_QUEUE)) {
         free(m);
         snprintf(err, errlen, "in-memory bus: out of memory");
         return -1;
     }
+    /* faults on the frames each end sends, on the simulation's clock (the same scenario
+     * gives the same faults and the same bytes) */
+    sb_bus **end[2] = { &m->plant_end, &m->ctrl_end };
+    for (int e = 0; e < 2; e++) {
+        if (!spec[e]) continue;
+        *end[e] = sb_fault(*end[e], spec[e], err, errlen);
+        if (!*end[e]) {
+            sb_close(*end[1 - e]); /* sb_fault closed this one */
+            free(m);
+            return -1;
+        }
+        sb_fault_set_clock(*end[e], sim_clock, m);
+    }
+    m->lossy = lossy;
     double tc = s->timing.control_period;
     long every = lround(0.1 / tc); /* commands repeated at 10 Hz */
     sp_nodes_init(&m->nodes, s->robot.links, every < 1 ? 1 : every);

@@ -8,9 +8,26 @@
 #define SNAKE_RUN_BUS_LINK_H
 
 #include "loop.h"
+#include "scenario.h"
 #include "snakewire/sw_wire.h"
 
-/* Fills *link with the in-memory bus link for scenario s.  0, or -1 with a message. */
+/* The scenario section "bus" (docs/scenario.md): {"faults": SPEC} injects SPEC into the
+ * frames every sender sends, {"faults": {"plant": SPEC, "controller": SPEC}} per side
+ * (sb_fault's spec, checked at load).  snake-run, snake-sim and snake-ctrl list it. */
+extern const scn_section run_bus_section;
+/* The fault spec of one side (ctrl_side 0: the plant's frames, 1: the controller's), or
+ * NULL.  run_bus_set_faults replaces both (a command-line --faults wins over the file;
+ * NULL: none), adding the section when the file had none: 0, or -1 with a message (a
+ * bad spec: "--faults: ..."). */
+const char *run_bus_faults(const scn_scenario *s, int ctrl_side);
+int run_bus_set_faults(scn_scenario *s, const char *plant, const char *ctrl, char *err, size_t errlen);
+
+/* Fills *link with the in-memory bus link for scenario s.  0, or -1 with a message.
+ * With faults in the scenario (run_bus_faults) each end's frames go through sb_fault on
+ * the simulation's clock and the link works as a real-time bus does: a lost SYNC or
+ * torque is a period without news (the controller runs on its own clock, the joints hold
+ * their last command until their watchdog), a stalled or killed controller reads
+ * nothing either; without, every frame must arrive (an error otherwise). */
 int run_bus_open(run_link *link, const scn_scenario *s, char *err, size_t errlen);
 void run_bus_close(run_link *link);
 

@@ -558,7 +558,9 @@ static int run_bus(const sim_options *o)
         scn_free(&s);
         return 1;
     }
+    /* --faults, else the scenario's bus.faults for the plant's frames */
     const char *faults = sim_mode_opt(o, "faults");
+    if (!faults) faults = run_bus_faults(&s, 0);
     sb_fault_spec fs;
     if (faults && sb_fault_parse(faults, &fs, err, sizeof err)) {
         scn_free(&s);

@@ -81,6 +81,13 @@ int sb_fault_parse(const char *spec, sb_fault_spec *s, char *err, size_t errlen)
 sb_bus *sb_fault(sb_bus *inner, const char *spec, char *err, size_t errlen);
 /* The injected-fault counts of a bus made by sb_fault, else NULL. */
 const sb_fault_counts *sb_fault_get_counts(const sb_bus *b);
+/* The time base of a bus made by sb_fault (others: nothing): now_ns(ctx) in ns instead of
+ * CLOCK_MONOTONIC, e.g. a simulation's time, so that a run's faults do not depend on the
+ * host's speed; the fault times (stall, kill) count from this call. */
+void sb_fault_set_clock(sb_bus *b, int64_t (*now_ns)(void *ctx), void *ctx);
+/* True while a bus made by sb_fault is stalled or killed (stall=T:S, kill=T): a process
+ * that does not send then, stopped or dead, does not read either.  False for others. */
+bool sb_fault_silent(const sb_bus *b);
 
 /* The LCM handle of an lcm bus (for typed host messages), NULL for other backends. */
 struct _lcm_t;
