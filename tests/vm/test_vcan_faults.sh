@@ -18,8 +18,12 @@
 #  3. real time, 5 % loss on both sides: the plant runs every period and exits 0;
 #     |tau| <= tau_max always and <= tau_max / 4 (+ one wire count) in safe stop;
 #  4. real time, the controller stopped for 1 s (SIGSTOP, SIGCONT) while it runs the robot:
-#     it safe-stops (sensor timeout) and every safe-stop period's |tau| <= tau_max / 4
-#     (+ one count); the plant runs every period and exits 0.
+#     the joints drive no torque meanwhile (the plant's watchdog: a run of at least
+#     STALL_MIN_PERIODS (25) zero-torque periods after running; the emulated plant does
+#     50-250 periods in that second), every safe-stop period's |tau| <= tau_max / 4 (+ one
+#     count); the plant runs every period and exits 0.  Whether the controller safe-stops
+#     on waking depends on the frames queued in its socket meanwhile: read on waking,
+#     they count as fresh (docs/faults.md, "Limits"); it is reported.
 # The real-time runs use supervision.sensor_timeout 0.25 s (as tests/bus/test_faults.sh:
 # the emulator stalls the plant for up to 48 ms, docs/vcan-vm.md) and cmd_timeout 5 s (the
 # emulated plant runs at 0.1-0.5 x real time: its 10 Hz commands come 0.2-1 s apart on the
@@ -172,10 +176,17 @@ for d, dur, stall in (("rt_loss", float(os.environ["RT"]), False), ("rt_stall", 
     check(mx <= TAU_MAX + 1e-4, f"{d}: max |tau| {mx:.4f} N m <= tau_max {TAU_MAX}")
     check(not ss or max(ss) <= STOP, f"{d}: safe stop |tau| max {max(ss) if ss else 0:.4f} <= {STOP:.4f} ({len(ss)} periods)")
     if stall:
+        # the longest run of zero-torque periods after the robot ran
+        start = next((k for k, r in enumerate(rows) if r["mode"] == "1" and tau(r) > 0), len(rows))
+        best = cur = 0
+        for r in rows[start:]:
+            cur = cur + 1 if tau(r) == 0.0 else 0
+            best = max(best, cur)
+        check(start < len(rows) and best >= int(os.environ.get("STALL_MIN_PERIODS", "25")),
+              f"{d}: the controller ran the robot, then the joints drove no torque for {best} periods (the stall)")
         first = next((k for k, r in enumerate(rows) if r["mode"] == "2"), None)
-        ran = first is not None and any(r["mode"] == "1" for r in rows[:first])
-        check(ran, f"{d}: the controller ran the robot, then the 1 s stall put it in safe stop "
-              f"({len(ss)} periods, from t = {float(rows[first]['t']) if first is not None else -1:.3f} s simulated)")
+        print(f"{d}: on waking the controller " + (f"safe-stopped ({len(ss)} periods from t = {float(rows[first]['t']):.3f} s simulated)"
+              if first is not None else "ran on (no frame lost while it was stopped)"))
     print(f"{d}: final mode {rows[-1]['mode']}, plant dropped {inj.get('dropped', 0)} of {inj.get('frames', 0)}, "
           f"controller rx {c['rx']}, watchdog {s['bus']['torque_watchdog']['trips']} trips, "
           f"{s['bus']['deadline_misses']} plant deadline misses")
