@@ -69,17 +69,20 @@ int main(void) { sb_bus *a, *b; sw_frame f = {0}, g; if (sb_mem_pair(&a, &b, 8))
   f.id = 0x123; f.dlc = 2; f.data[0] = 7; if (sb_send(a, &f) || sb_flush(a)) return 1;
   int r = sb_recv(b, &g, 0); printf("recv %d id 0x%03x\n", r, (unsigned)g.id);
   sb_close(a); sb_close(b); return g.id == 0x123 && g.data[0] == 7 ? 0 : 1; }'
+# A build with SANITIZE=... installs sanitized libraries: the programs that use them are
+# built with the same -fsanitize (the runtime must come first), as a user of that build would.
+san=$(grep -o -- '-fsanitize=[a-z,]*' build/.config 2>/dev/null | head -n 1 || true)
 for l in $LIBS_INSTALLED; do
   printf '#include <stdio.h>\n%s\n' "${body[$l]}" > "$work/use_$l.c"
   # shared: the .so through pkg-config, found at run time by LD_LIBRARY_PATH
-  cc -std=c11 -Wall -Werror "$work/use_$l.c" $(pkg-config --cflags --libs $l) -o "$work/use_$l" \
+  cc -std=c11 -Wall -Werror $san "$work/use_$l.c" $(pkg-config --cflags --libs $l) -o "$work/use_$l" \
     || fail "$l: a program does not build against the installed headers and shared library"
   readelf -d "$work/use_$l" | grep -q "NEEDED.*lib$l.so.0" || fail "$l: program not linked to lib$l.so.0"
   out=$(LD_LIBRARY_PATH="$root/lib" "$work/use_$l") || fail "$l (shared): '$out'"
   # static: the same flags, the archives preferred
   libs=$(for f in $(pkg-config --libs $l); do
            case $f in -lsnake*) echo "-Wl,-Bstatic $f -Wl,-Bdynamic" ;; *) echo "$f" ;; esac; done)
-  cc -std=c11 -Wall -Werror "$work/use_$l.c" $(pkg-config --cflags $l) $libs -o "$work/use_${l}_static" \
+  cc -std=c11 -Wall -Werror $san "$work/use_$l.c" $(pkg-config --cflags $l) $libs -o "$work/use_${l}_static" \
     || fail "$l: a program does not build against the installed static library"
   ! readelf -d "$work/use_${l}_static" | grep -q "NEEDED.*libsnake" || fail "$l: static program needs a shared libsnake*"
   out2=$("$work/use_${l}_static") || fail "$l (static): '$out2'"
