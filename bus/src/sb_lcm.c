@@ -11,14 +11,16 @@
 #include <lcm/lcm.h>
 
 #include "lcmtypes/snake_can_batch_t.h"
+#include "snakelcm/lcm_rx.h"
 
-#define LCM_BATCH_MAX 256  /* frames per published batch (a period needs < 100) */
+#define LCM_BATCH_MAX SNAKE_RX_MAX_FRAMES /* frames per published batch (a period needs < 100) */
 #define LCM_QUEUE 8192     /* received frames waiting to be taken               */
 #define LCM_PEERS 8        /* senders whose batch sequence is tracked            */
 
 typedef struct {
     lcm_t *lcm;
-    snake_can_batch_t_subscription_t *sub;
+    snake_rx_sub *sub;
+    snake_rx_counts rx; /* batches accepted and refused (malformed) by reason */
     int64_t source;
     int32_t seq;
     snake_can_frame_t pending[LCM_BATCH_MAX];
@@ -37,11 +39,9 @@ static int64_t mono_us(void)
     return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
 }
 
-static void on_batch(const lcm_recv_buf_t *rbuf, const char *channel,
-                     const snake_can_batch_t *msg, void *user)
+/* A batch that passed the checks of snakelcm/lcm_rx.h (length, count, frame fields). */
+static void on_batch(const snake_can_batch_t *msg, void *user)
 {
-    (void)rbuf;
-    (void)channel;
     lcm_impl *l = user;
     if (msg->source == l->source) return; /* our own batch, looped back */
     /* Per sender, batch numbers only go up: a batch at or below the last one seen is a
@@ -70,8 +70,8 @@ static void on_batch(const lcm_recv_buf_t *rbuf, const char *channel,
         }
         sw_frame *f = &l->q[(l->head + l->len) % LCM_QUEUE];
         const snake_can_frame_t *c = &msg->frames[i];
-        f->id = (uint16_t)(c->id & 0x7FF);
-        f->dlc = (uint8_t)(c->dlc < 0 ? 0 : c->dlc > 8 ? 8 : c->dlc);
+        f->id = (uint16_t)c->id;
+        f->dlc = (uint8_t)c->dlc;
         memcpy(f->data, c->data, 8);
         l->len++;
     }
@@ -139,7 +139,7 @@ static int lcm_recv(sb_bus *b, sw_frame *f, int64_t timeout_us)
 static void lcm_close_bus(sb_bus *b)
 {
     lcm_impl *l = b->impl;
-    if (l->sub) snake_can_batch_t_unsubscribe(l->lcm, l->sub);
+    snake_rx_unsubscribe(l->lcm, l->sub);
     lcm_destroy(l->lcm);
     free(l);
 }
@@ -151,6 +151,13 @@ struct _lcm_t *sb_lcm(sb_bus *b)
     sb_bus *inner = sb_fault_inner(b);
     if (inner) return sb_lcm(inner);
     return b->ops == &lcm_ops ? ((lcm_impl *)b->impl)->lcm : NULL;
+}
+
+const struct snake_rx_counts *sb_lcm_rx_counts(sb_bus *b)
+{
+    sb_bus *inner = sb_fault_inner(b);
+    if (inner) return sb_lcm_rx_counts(inner);
+    return b->ops == &lcm_ops ? &((lcm_impl *)b->impl)->rx : NULL;
 }
 
 sb_bus *sb_lcm_open(const char *url, char *err, size_t errlen)
@@ -182,12 +189,12 @@ sb_bus *sb_lcm_open(const char *url, char *err, size_t errlen)
         return NULL;
     }
     l->bus = b;
-    l->sub = snake_can_batch_t_subscribe(l->lcm, SB_LCM_CHANNEL, on_batch, l);
+    l->sub = snake_rx_subscribe_can_batch(l->lcm, SB_LCM_CHANNEL, on_batch, l, &l->rx, sb_name(b));
     if (!l->sub) {
         snprintf(err, errlen, "lcm:%s: cannot subscribe to %s", url, SB_LCM_CHANNEL);
         sb_close(b);
         return NULL;
     }
-    snake_can_batch_t_subscription_set_queue_capacity(l->sub, 1000);
+    snake_rx_set_queue_capacity(l->sub, 1000);
     return b;
 }

@@ -6,7 +6,15 @@
  *                                then publishes the frames of the file FRAMES as they are,
  *                                one per line "ID DLC BYTE..." in hex, 2 ms apart
  *                                (test_reject.sh writes them with its own CRC and counters,
- *                                apart from the codec) */
+ *                                apart from the codec)
+ *   lcm-tool forge URL ROUNDS    forged and malformed LCM messages, written byte by byte
+ *                                (not through the generated encoder's checks): on the
+ *                                plant's poses 100, 300, 500, ... (ROUNDS of them) one round
+ *                                of every case of forge_round() below, on SNAKE_CAN,
+ *                                SNAKE_NAV_CMD (stamped with that pose's step, racing
+ *                                snake-nav's answer), SNAKE_POSE and SNAKE_SCAN; prints what
+ *                                it sent as JSON {CHANNEL: {REASON: N}} (test_lcm_input.sh) */
+#include <math.h>
 #include <poll.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,6 +25,10 @@
 #include <lcm/lcm.h>
 
 #include "lcmtypes/snake_can_batch_t.h"
+#include "lcmtypes/snake_nav_cmd_t.h"
+#include "lcmtypes/snake_pose_t.h"
+#include "lcmtypes/snake_range_scan_t.h"
+#include "lcmtypes/snake_status_t.h"
 #include "snakewire/sw_wire.h"
 
 static unsigned long counts[0x800], crc_bad, batches;
@@ -57,17 +69,158 @@ static void publish(lcm_t *l, const sw_frame *f)
     nanosleep(&ts, NULL);
 }
 
+/* ---- forge ---------------------------------------------------------------------- */
+enum { F_FINGERPRINT, F_COUNT, F_LENGTH, F_VALUE, F_N };
+static const char *const f_names[F_N] = { "fingerprint", "count", "length", "value" };
+enum { C_CAN, C_NAV, C_POSE, C_SCAN, C_N };
+static const char *const c_names[C_N] = { "SNAKE_CAN", "SNAKE_NAV_CMD", "SNAKE_POSE", "SNAKE_SCAN" };
+static unsigned long sent[C_N][F_N];
+static long pose_step = -1;
+
+static void on_pose(const lcm_recv_buf_t *rb, const char *ch, void *u)
+{
+    (void)ch;
+    (void)u;
+    /* the step: bytes 8..15, big-endian, after the fingerprint */
+    if (rb->data_size < 16) return;
+    const uint8_t *d = rb->data;
+    int64_t k = 0;
+    for (int i = 8; i < 16; i++) k = (k << 8) | d[i];
+    pose_step = (long)k;
+}
+
+static void put(uint8_t *b, int at, uint64_t v, int n)
+{
+    for (int i = 0; i < n; i++) b[at + i] = (uint8_t)(v >> (8 * (n - 1 - i)));
+}
+
+/* A message of type T encoded by lcm-gen, then damaged: dst gets it, returns its size. */
+#define ENC(T, msg, dst)                                                         \
+    T##_encode(dst, 0, T##_encoded_size(msg), msg)
+
+static void send_raw(lcm_t *l, int ch, int why, const uint8_t *b, int len)
+{
+    lcm_publish(l, c_names[ch], b, len);
+    sent[ch][why]++;
+    struct timespec ts = { 0, 200000 };
+    nanosleep(&ts, NULL);
+}
+
+static void forge_round(lcm_t *l, long step)
+{
+    static uint8_t b[70000];
+    int n;
+    /* SNAKE_CAN: a batch of two good-looking frames, then damaged */
+    snake_can_frame_t fr[2] = { { 0x300, 6, { 0 } }, { 0x080, 4, { 0 } } };
+    snake_can_batch_t cb = { 0, 0x5EED, 1000000 + (int32_t)step, 2, fr };
+    n = ENC(snake_can_batch_t, &cb, b);
+    put(b, 28, 0xFFFF, 2);                    /* n = -1                    */
+    send_raw(l, C_CAN, F_COUNT, b, n);
+    put(b, 28, 0x7FFF, 2);                    /* n = 32767, 2 frames sent  */
+    send_raw(l, C_CAN, F_COUNT, b, n);
+    put(b, 28, 100, 2);                       /* n = 100, 2 frames sent    */
+    send_raw(l, C_CAN, F_LENGTH, b, n);
+    put(b, 28, 2, 2);
+    send_raw(l, C_CAN, F_LENGTH, b, 12);      /* cut                       */
+    b[n] = 0;
+    send_raw(l, C_CAN, F_LENGTH, b, n + 1);   /* a byte too many           */
+    snake_status_t st = { 0 };
+    send_raw(l, C_CAN, F_FINGERPRINT, b, ENC(snake_status_t, &st, b));
+    fr[0].id = 0x7FFF;                        /* not an 11-bit identifier  */
+    send_raw(l, C_CAN, F_VALUE, b, ENC(snake_can_batch_t, &cb, b));
+    fr[0].id = 0x300;
+    fr[1].dlc = 12;                           /* DLC beyond 8              */
+    send_raw(l, C_CAN, F_VALUE, b, ENC(snake_can_batch_t, &cb, b));
+    /* SNAKE_NAV_CMD for this very step: values the CAN path would refuse */
+    const snake_nav_cmd_t good = { step, (double)step * 0.002, 0.3f, 0.1f, 0, { 1.0, 0.0 }, 0, 0 };
+    snake_nav_cmd_t c = good;
+    c.waypoint = 9999;
+    send_raw(l, C_NAV, F_VALUE, b, ENC(snake_nav_cmd_t, &c, b));
+    c = good, c.target[0] = NAN;
+    send_raw(l, C_NAV, F_VALUE, b, ENC(snake_nav_cmd_t, &c, b));
+    c = good, c.heading = NAN;
+    send_raw(l, C_NAV, F_VALUE, b, ENC(snake_nav_cmd_t, &c, b));
+    c = good, c.speed = NAN;
+    send_raw(l, C_NAV, F_VALUE, b, ENC(snake_nav_cmd_t, &c, b));
+    c = good, c.heading = 100.0f;
+    send_raw(l, C_NAV, F_VALUE, b, ENC(snake_nav_cmd_t, &c, b));
+    c = good, c.flags = 0x10;
+    send_raw(l, C_NAV, F_VALUE, b, ENC(snake_nav_cmd_t, &c, b));
+    n = ENC(snake_nav_cmd_t, &good, b);
+    send_raw(l, C_NAV, F_LENGTH, b, n - 3);
+    b[n] = 0;
+    send_raw(l, C_NAV, F_LENGTH, b, n + 1);
+    /* SNAKE_POSE (for a step far ahead: taken, it would end the mission's answers) */
+    double l0[3] = { 0, 0, 0 }, *links[2] = { l0, l0 };
+    snake_pose_t po = { 1000000 + step, 0.1, { 0, 0 }, { 0, 0 }, 0, 2, links };
+    n = ENC(snake_pose_t, &po, b);
+    put(b, 64, 0xFFFF, 2);                    /* n_links = -1              */
+    send_raw(l, C_POSE, F_COUNT, b, n);
+    put(b, 64, 30000, 2);
+    send_raw(l, C_POSE, F_COUNT, b, n);
+    put(b, 64, 2, 2);
+    send_raw(l, C_POSE, F_LENGTH, b, n - 8);
+    po.com[0] = NAN;
+    send_raw(l, C_POSE, F_VALUE, b, ENC(snake_pose_t, &po, b));
+    /* SNAKE_SCAN */
+    float r[3] = { 1.0f, 2.0f, 3.0f };
+    snake_range_scan_t sc = { 1000000 + step, 0.1, { 0, 0, 0 }, -1.0f, 0.01f, 4.0f, 3, r };
+    n = ENC(snake_range_scan_t, &sc, b);
+    put(b, 60, 0xFFFF, 2);                    /* n = -1                    */
+    send_raw(l, C_SCAN, F_COUNT, b, n);
+    put(b, 60, 5000, 2);                      /* beyond the sensor's 1081  */
+    send_raw(l, C_SCAN, F_COUNT, b, n);
+    r[1] = NAN;
+    send_raw(l, C_SCAN, F_VALUE, b, ENC(snake_range_scan_t, &sc, b));
+    r[1] = 2.0f, sc.range_max = -1.0f;
+    send_raw(l, C_SCAN, F_VALUE, b, ENC(snake_range_scan_t, &sc, b));
+}
+
+static int forge(lcm_t *l, int rounds)
+{
+    lcm_subscribe(l, "SNAKE_POSE", on_pose, NULL);
+    for (int k = 0; k < rounds; k++) {
+        long at = 100 + 200L * k;
+        struct timespec t0;
+        clock_gettime(CLOCK_MONOTONIC, &t0);
+        while (pose_step < at) {
+            struct timespec t;
+            clock_gettime(CLOCK_MONOTONIC, &t);
+            if (t.tv_sec - t0.tv_sec > 60) {
+                fprintf(stderr, "lcm-tool: no pose of step %ld in 60 s\n", at);
+                return 1;
+            }
+            if (wait_fd(l, 100) > 0) lcm_handle(l);
+        }
+        forge_round(l, pose_step);
+    }
+    printf("{");
+    for (int c = 0; c < C_N; c++) {
+        printf("%s\"%s\": {", c ? ", " : "", c_names[c]);
+        for (int f = 0; f < F_N; f++) printf("%s\"%s\": %lu", f ? ", " : "", f_names[f], sent[c][f]);
+        printf("}");
+    }
+    printf("}\n");
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
-    if (argc < 3 || (strcmp(argv[1], "count") && strcmp(argv[1], "inject")) ||
-        (!strcmp(argv[1], "inject") && argc < 4)) {
-        fprintf(stderr, "usage: lcm-tool count URL SECONDS | lcm-tool inject URL FRAMES\n");
+    if (argc < 3 || (strcmp(argv[1], "count") && strcmp(argv[1], "inject") && strcmp(argv[1], "forge")) ||
+        (strcmp(argv[1], "count") && argc < 4)) {
+        fprintf(stderr, "usage: lcm-tool count URL SECONDS | lcm-tool inject URL FRAMES | "
+                "lcm-tool forge URL ROUNDS\n");
         return 2;
     }
     lcm_t *l = lcm_create(argv[2]);
     if (!l) {
         fprintf(stderr, "lcm-tool: lcm_create(%s) failed\n", argv[2]);
         return 1;
+    }
+    if (!strcmp(argv[1], "forge")) {
+        int rc = forge(l, atoi(argv[3]));
+        lcm_destroy(l);
+        return rc;
     }
     snake_can_batch_t_subscribe(l, "SNAKE_CAN", on_batch, NULL);
     if (!strcmp(argv[1], "count")) {

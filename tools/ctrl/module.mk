@@ -3,10 +3,10 @@
 # run_loop_init, with the sections of tools/app); the bus is bus/, the controller's end of
 # a period firmware_ctrl/host/.
 CTRL_PROG := $(BIN)/snake-ctrl
-CTRL_CPPFLAGS = $(APP_CPPFLAGS) $(BUS_CPPFLAGS) $(SCHOST_CPPFLAGS) $(LCMTYPES_CPPFLAGS)
+CTRL_CPPFLAGS = $(APP_CPPFLAGS) $(BUS_CPPFLAGS) $(SCHOST_CPPFLAGS) $(LCMTYPES_CPPFLAGS) $(NAVP_CPPFLAGS)
 $(call objs,tools/ctrl/snake_ctrl.c): CPPFLAGS += $(CTRL_CPPFLAGS)
 $(call objs,tools/ctrl/snake_ctrl.c): | $$(LCMTYPES_HDRS)
-$(CTRL_PROG): $(call objs,tools/ctrl/snake_ctrl.c) $$(APP_LIBS) $$(BUS_LIBS) $$(SCHOST_LIBS)
+$(CTRL_PROG): $(call objs,tools/ctrl/snake_ctrl.c) $$(NAVP_LIB) $$(APP_LIBS) $$(BUS_LIBS) $$(SCHOST_LIBS)
 	$(link)
 $(CTRL_PROG): LDLIBS += $(APP_LDLIBS) $(BUS_LDLIBS) $(LDLIBS_M)
 PROGRAMS += $(CTRL_PROG)
@@ -26,7 +26,8 @@ SCRIPT_TESTS += tests/bus/test_lcm_lockstep.sh tests/bus/test_lcm_realtime.sh \
                 tests/bus/test_signals.sh tests/bus/test_cli.sh tests/bus/test_rt_overrun.sh \
                 tests/bus/test_layering.sh tests/bus/test_torque_watchdog.sh \
                 tests/bus/test_ctrl_stall.sh tests/bus/test_peer_lost.sh tests/bus/test_restart.sh \
-                tests/bus/test_faults.sh tests/bus/test_nav_restart.sh tests/bus/test_run_faults.sh
+                tests/bus/test_faults.sh tests/bus/test_nav_restart.sh tests/bus/test_run_faults.sh \
+                tests/bus/test_lcm_input.sh
 # 60 s real-time soak on LCM loopback: no frame may be lost.
 .PHONY: soak
 soak: all

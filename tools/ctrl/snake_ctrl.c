@@ -28,6 +28,8 @@
 #include "lcmtypes/snake_nav_cmd_t.h"
 #include "lcmtypes/snake_status_t.h"
 #include "lcmtypes/snake_torque_cmd_t.h"
+#include "nav_proc.h"
+#include "snakelcm/lcm_rx.h"
 #include "bus_link.h"
 #include "cli.h"
 #include "loop.h"
@@ -117,11 +119,10 @@ typedef struct {
     long resent;          /* lockstep: answers sent again on the plant's repeated SYNC */
 } ctrl_proc;
 
-static void on_nav(const lcm_recv_buf_t *rbuf, const char *channel, const snake_nav_cmd_t *msg,
-                   void *user)
+/* A command that passed snakelcm/lcm_rx.h's checks (heading and speed finite and in
+ * NAV_CMD's valid ranges, flags start/stop only), relayed as the NAV_CMD frame it is. */
+static void on_nav(const snake_nav_cmd_t *msg, void *user)
 {
-    (void)rbuf;
-    (void)channel;
     ctrl_proc *p = user;
     sw_frame f;
     sw_pack_nav_cmd(&p->nav_tx, &f, msg->heading, msg->speed, (uint8_t)msg->flags);
@@ -471,7 +472,20 @@ int main(int argc, char **argv)
         fprintf(stderr, "snake-ctrl: --nav-lcm and --typed need an LCM bus (--bus lcm[:URL])\n");
         return 2;
     }
-    if (nav_lcm) snake_nav_cmd_t_subscribe(p.lcm, "SNAKE_NAV_CMD", on_nav, &p);
+    static snake_rx_counts nav_rx;
+    snake_rx_sub *nav_sub = NULL;
+    if (nav_lcm) {
+        /* the controller uses heading, speed and flags; state and waypoint are any >= 0 */
+        const snake_rx_nav_limits lim = { SW_MAX_HEADING, SW_MAX_SPEED,
+                                          (int)(SW_NAV_FLAG_START | SW_NAV_FLAG_STOP), INT16_MAX,
+                                          INT16_MAX };
+        nav_sub = snake_rx_subscribe_nav_cmd(p.lcm, "SNAKE_NAV_CMD", &lim, on_nav, &p, &nav_rx,
+                                             "snake-ctrl");
+        if (!nav_sub) {
+            fprintf(stderr, "snake-ctrl: cannot subscribe to SNAKE_NAV_CMD\n");
+            return 1;
+        }
+    }
 
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
@@ -507,6 +521,11 @@ int main(int argc, char **argv)
         json_object_set_new(root, "resent", json_integer((json_int_t)p.resent));
         json_object_set_new(root, "stale_batches", json_integer((json_int_t)st->rx_stale_batches));
         json_object_set_new(root, "completed", json_boolean(rc == 0 && !stop_requested));
+        if (p.lcm) {
+            /* the LCM messages refused where they entered (snakelcm/lcm_rx.h), by reason */
+            const snake_rx_counts *rxc[2] = { sb_lcm_rx_counts(p.bus), &nav_rx };
+            json_object_set_new(root, "lcm_rx", nt_lcm_rx_json(rxc, nav_lcm ? 2 : 1));
+        }
         char tmp[4200];
         snprintf(tmp, sizeof tmp, "%s.tmp", summary_path);
         if (json_dump_file(root, tmp, JSON_INDENT(2) | JSON_SORT_KEYS) || rename(tmp, summary_path)) {
@@ -522,6 +541,7 @@ int main(int argc, char **argv)
                sb_name(p.bus), lockstep ? "lockstep" : "realtime", p.periods, wall,
                (double)med * 1e-3, (double)p99 * 1e-3, (double)mx * 1e-3, p.misses, p.stale,
                (unsigned long long)lost, n->length, n->unknown_id, n->crc, n->counter, n->range);
+    snake_rx_unsubscribe(p.lcm, nav_sub);
     sb_close(p.bus);
     sb_lat_free(&p.lat);
     run_loop_free(L);

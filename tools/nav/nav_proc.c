@@ -7,6 +7,8 @@
 
 #include <jansson.h>
 
+#include "snakenav/decision.h"
+
 int nt_proc_load_state(const char *path, const char *scenario, char *err, size_t errlen)
 {
     FILE *f = fopen(path, "r");
@@ -159,25 +161,48 @@ void nt_proc_on_state(nt_proc_state *p, const snake_nav_cmd_t *m)
         p->resumed_from_plant = m->waypoint;
 }
 
-static void h_state(const lcm_recv_buf_t *rb, const char *ch, const snake_nav_cmd_t *m, void *u)
+/* The messages that passed snakelcm/lcm_rx.h's checks (finite values, counts within the
+ * type's bounds, exact lengths); the rest are counted in rx_pose / rx_scan / rx_state. */
+_Static_assert(SNAKE_RX_MAX_BEAMS == SN_SCAN_MAX, "a checked scan fits sn_scan");
+static void h_state(const snake_nav_cmd_t *m, void *u)
 {
-    (void)rb;
-    (void)ch;
     nt_proc_on_state(u, m);
 }
 
-static void h_pose(const lcm_recv_buf_t *rb, const char *ch, const snake_pose_t *m, void *u)
+static void h_pose(const snake_pose_t *m, void *u)
 {
-    (void)rb;
-    (void)ch;
     nt_proc_on_pose(u, m);
 }
 
-static void h_scan(const lcm_recv_buf_t *rb, const char *ch, const snake_range_scan_t *m, void *u)
+static void h_scan(const snake_range_scan_t *m, void *u)
 {
-    (void)rb;
-    (void)ch;
     nt_proc_on_scan(u, m);
+}
+
+static json_t *reasons_json(const uint64_t *r)
+{
+    json_t *j = json_object();
+    for (int i = 1; i < SNAKE_RX_N_REASONS; i++)
+        json_object_set_new(j, snake_rx_reason_name((snake_rx_reason)i), json_integer((json_int_t)r[i]));
+    return j;
+}
+
+json_t *nt_lcm_rx_json(const snake_rx_counts *const *c, int n)
+{
+    uint64_t acc = 0, rej = 0, by[SNAKE_RX_N_REASONS] = { 0 };
+    json_t *ch = json_object();
+    for (int k = 0; k < n; k++) {
+        if (!c[k]) continue;
+        acc += c[k]->accepted;
+        rej += snake_rx_rejected(c[k]);
+        for (int i = 1; i < SNAKE_RX_N_REASONS; i++) by[i] += c[k]->rejected[i];
+        json_object_set_new(ch, c[k]->channel ? c[k]->channel : "?",
+                            json_pack("{sI sI so}", "accepted", (json_int_t)c[k]->accepted, "rejected",
+                                      (json_int_t)snake_rx_rejected(c[k]), "reasons",
+                                      reasons_json(c[k]->rejected)));
+    }
+    return json_pack("{sI sI so so}", "accepted", (json_int_t)acc, "rejected", (json_int_t)rej,
+                     "reasons", reasons_json(by), "channels", ch);
 }
 
 int nt_proc_open(nt_proc_state *p, lcm_t *lcm, sn_nav *nav, long nav_every, long scan_every, FILE *log)
@@ -195,20 +220,20 @@ int nt_proc_open(nt_proc_state *p, lcm_t *lcm, sn_nav *nav, long nav_every, long
     p->log = log;
     if (log)
         fputs("step,t,heading_cmd,speed_cmd,target_x,target_y,nav_state,waypoint\n", log);
-    p->sub_pose = snake_pose_t_subscribe(lcm, NVP_CH_POSE, h_pose, p);
-    p->sub_scan = snake_range_scan_t_subscribe(lcm, NVP_CH_SCAN, h_scan, p);
-    p->sub_state = snake_nav_cmd_t_subscribe(lcm, NVP_CH_STATE, h_state, p);
+    p->sub_pose = snake_rx_subscribe_pose(lcm, NVP_CH_POSE, h_pose, p, &p->rx_pose, "snake-nav");
+    p->sub_scan = snake_rx_subscribe_range_scan(lcm, NVP_CH_SCAN, h_scan, p, &p->rx_scan, "snake-nav");
+    /* the plant's mission state is a navigation command: NAV_CMD's ranges, a decision
+     * state, a waypoint of a mission (resume() refuses one beyond this scenario's) */
+    const snake_rx_nav_limits lim = { 32.0f, 1.0f, 3, SN_N_STATES, SN_MAX_WAYPOINTS };
+    p->sub_state = snake_rx_subscribe_nav_cmd(lcm, NVP_CH_STATE, &lim, h_state, p, &p->rx_state, "snake-nav");
     return p->sub_pose && p->sub_scan && p->sub_state ? 0 : -1;
 }
 
 void nt_proc_close(nt_proc_state *p)
 {
-    if (p->sub_pose)
-        snake_pose_t_unsubscribe(p->lcm, p->sub_pose);
-    if (p->sub_scan)
-        snake_range_scan_t_unsubscribe(p->lcm, p->sub_scan);
-    if (p->sub_state)
-        snake_nav_cmd_t_unsubscribe(p->lcm, p->sub_state);
+    snake_rx_unsubscribe(p->lcm, p->sub_pose);
+    snake_rx_unsubscribe(p->lcm, p->sub_scan);
+    snake_rx_unsubscribe(p->lcm, p->sub_state);
     p->sub_state = NULL;
     p->sub_pose = NULL;
     p->sub_scan = NULL;

@@ -25,6 +25,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include <jansson.h>
 #include <lcm/lcm.h>
 
 #include "lcmtypes/snake_nav_cmd_t.h"
@@ -32,6 +33,7 @@
 #include "lcmtypes/snake_range_scan_t.h"
 #include "map_history.h"
 #include "snakenav/nav.h"
+#include "snakelcm/lcm_rx.h"
 
 #define NVP_CH_POSE "SNAKE_POSE"
 #define NVP_CH_SCAN "SNAKE_SCAN"
@@ -68,9 +70,8 @@ typedef struct {
     void *resume_ctx;
     long plant_states;           /* SNAKE_NAV_STATE messages received             */
     int resumed_from_plant;      /* the waypoint resumed at from one, -1: none     */
-    snake_pose_t_subscription_t *sub_pose;
-    snake_range_scan_t_subscription_t *sub_scan;
-    snake_nav_cmd_t_subscription_t *sub_state;
+    snake_rx_sub *sub_pose, *sub_scan, *sub_state; /* checked (snakelcm/lcm_rx.h) */
+    snake_rx_counts rx_pose, rx_scan, rx_state;   /* taken, and refused by reason */
 } nt_proc_state;
 
 /* Mission progress across a restart (snake-nav --state FILE): FILE is JSON
@@ -84,6 +85,11 @@ int nt_proc_load_state(const char *path, const char *scenario, char *err, size_t
  * step,t,heading_cmd,speed_cmd,target_x,target_y,nav_state,waypoint. */
 int nt_proc_open(nt_proc_state *p, lcm_t *lcm, sn_nav *nav, long nav_every, long scan_every, FILE *log);
 void nt_proc_close(nt_proc_state *p);
+
+/* The summary's "lcm_rx" of what the checked subscriptions c[0..n) received:
+ * {"accepted", "rejected", "reasons": {"fingerprint", "count", "length", "value"},
+ *  "channels": {CHANNEL: {"accepted", "rejected", "reasons"}}}; NULL entries skipped. */
+json_t *nt_lcm_rx_json(const snake_rx_counts *const *c, int n);
 
 /* The handlers' work, callable directly (tests): a pose, a scan. */
 void nt_proc_on_pose(nt_proc_state *p, const snake_pose_t *m);

@@ -319,6 +319,8 @@ int main(int argc, char **argv)
         json_object_set_new(j, "repeats", json_integer(p.repeats));
         json_object_set_new(j, "resumed_at", json_integer(p.resumed_from_plant >= 0 ? p.resumed_from_plant
                                                                                     : p.wp_offset));
+        const snake_rx_counts *rxc[3] = { &p.rx_pose, &p.rx_scan, &p.rx_state };
+        json_object_set_new(j, "lcm_rx", nt_lcm_rx_json(rxc, 3));
         if (write_json(js, j))
             rc = rc ? rc : 1;
         json_decref(j);

@@ -7,10 +7,10 @@ SNAKE_SIM_CPPFLAGS = -Itools/sim $(TOOLS_COMMON_CPPFLAGS) $(KERNEL_CPPFLAGS)
 $(call objs,$(SNAKE_SIM_SRCS)): CPPFLAGS += $(SNAKE_SIM_CPPFLAGS)
 # --bus (sim_bus.c, docs/processes.md): snake-run's loop, the plant's nodes, the bus.
 $(call objs,tools/sim/sim_bus.c): CPPFLAGS += $(APP_CPPFLAGS) $(BUS_CPPFLAGS) $(SCHOST_CPPFLAGS) \
-                                             $(LCMTYPES_CPPFLAGS)
+                                             $(LCMTYPES_CPPFLAGS) $(NAVP_CPPFLAGS)
 $(call objs,tools/sim/sim_bus.c): | $$(LCMTYPES_HDRS)
 
-$(BIN)/snake-sim: $(call objs,$(SNAKE_SIM_SRCS)) $$(APP_LIBS) $$(BUS_LIBS) $$(TOOLS_COMMON_LIBS) \
+$(BIN)/snake-sim: $(call objs,$(SNAKE_SIM_SRCS)) $$(NAVP_LIB) $$(APP_LIBS) $$(BUS_LIBS) $$(TOOLS_COMMON_LIBS) \
                   $$(KERNEL_LIBS)
 	$(link)
 $(BIN)/snake-sim: LDLIBS += $(APP_LDLIBS) $(BUS_LDLIBS) $(LDLIBS_M)

@@ -29,6 +29,9 @@
 #include "lcmtypes/snake_pose_t.h"
 #include "lcmtypes/snake_range_scan_t.h"
 #include "lcmtypes/snake_sensors_t.h"
+#include "nav_proc.h"
+#include "snakelcm/lcm_rx.h"
+#include "snakenav/decision.h"
 #include "snakeplant/range_sensor.h"
 #include "scenario_nav.h"
 #include "loop.h"
@@ -351,14 +354,16 @@ typedef struct {
     snake_nav_cmd_t taken; /* the last command taken: the mission state */
     bool have_taken;
     double timeout;
+    snake_rx_counts rx;   /* SNAKE_NAV_CMD messages taken and refused */
+    snake_rx_sub *sub;
 } remote_nav;
 
 static const char *const nav_cols[] = { "target_x", "target_y", "nav_state", "waypoint" };
 
-static void on_nav_cmd(const lcm_recv_buf_t *rb, const char *ch, const snake_nav_cmd_t *m, void *u)
+/* A command that passed snakelcm/lcm_rx.h's checks: heading and speed in NAV_CMD's valid
+ * ranges, flags start/stop only, a decision state, a waypoint of this scenario. */
+static void on_nav_cmd(const snake_nav_cmd_t *m, void *u)
 {
-    (void)rb;
-    (void)ch;
     remote_nav *r = u;
     if (m->step != r->want) return; /* an old answer */
     r->cmd = *m;
@@ -464,7 +469,12 @@ static int remote_nav_open(remote_nav *r, bus_link *b, const scn_scenario *s, ru
     }
     long k = lround(1.0 / (r->setup.sensor_rate * s->timing.control_period));
     r->scan_every = k < 1 ? 1 : k;
-    if (!snake_nav_cmd_t_subscribe(sb_lcm(b->bus), "SNAKE_NAV_CMD", on_nav_cmd, r)) {
+    const snake_rx_nav_limits lim = { SW_MAX_HEADING, SW_MAX_SPEED,
+                                      (int)(SW_NAV_FLAG_START | SW_NAV_FLAG_STOP), SN_N_STATES,
+                                      r->setup.nav.n_waypoints };
+    r->sub = snake_rx_subscribe_nav_cmd(sb_lcm(b->bus), "SNAKE_NAV_CMD", &lim, on_nav_cmd, r, &r->rx,
+                                        "snake-sim");
+    if (!r->sub) {
         snprintf(err, errlen, "cannot subscribe to SNAKE_NAV_CMD");
         return -1;
     }
@@ -663,6 +673,11 @@ static int run_bus(const sim_options *o)
     json_object_set_new(root, "settings", scn_settings_json(&s));
     json_object_set_new(root, "metrics", run_metrics(L));
     json_object_set_new(root, "bus", bus_summary(&b, misses, &cyc));
+    if (sb_lcm(b.bus)) {
+        /* the LCM messages refused where they entered (snakelcm/lcm_rx.h), by reason */
+        const snake_rx_counts *rxc[2] = { sb_lcm_rx_counts(b.bus), &rn.rx };
+        json_object_set_new(root, "lcm_rx", nt_lcm_rx_json(rxc, cmdp ? 2 : 1));
+    }
     int werr = json_dumpf(root, sum.f, JSON_INDENT(2) | JSON_REAL_PRECISION(15)) != 0;
     werr |= fputc('\n', sum.f) == EOF;
     if (!quiet) {
@@ -681,6 +696,7 @@ static int run_bus(const sim_options *o)
     json_decref(root);
     run_loop_free(L);
     free(L);
+    if (cmdp) snake_rx_unsubscribe(sb_lcm(b.bus), rn.sub);
     sb_close(b.bus);
     sim_bus_free(&b, &cyc);
     scn_free(&s);

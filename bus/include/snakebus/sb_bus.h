@@ -92,6 +92,10 @@ bool sb_fault_silent(const sb_bus *b);
 /* The LCM handle of an lcm bus (for typed host messages), NULL for other backends. */
 struct _lcm_t;
 struct _lcm_t *sb_lcm(sb_bus *b);
+/* What an lcm bus refused of the SNAKE_CAN batches it received (snakelcm/lcm_rx.h: malformed
+ * or with impossible frame fields; counted by reason, never queued), NULL for other backends. */
+struct snake_rx_counts;
+const struct snake_rx_counts *sb_lcm_rx_counts(sb_bus *b);
 
 /* The LCM URL allowed for spec "lcm[:URL]": NULL with a message when URL is not the
  * ttl=0 multicast default or memq://. */
