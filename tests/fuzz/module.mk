@@ -39,6 +39,29 @@ $(eval $(call fuzz_target,render_csv,tests/fuzz/fuzz_render_csv.c tools/render/r
 $(eval $(call fuzz_target,render_summary,tests/fuzz/fuzz_render_summary.c tools/render/runlog.c,$(RENDER_FUZZ_FLAGS),$(RENDER_FUZZ_LIBS)))
 $(eval $(call fuzz_target,render_lcmlog,tests/fuzz/fuzz_render_lcmlog.c tools/render/lcmlog.c tools/render/runlog.c $(GEN)/lcmtypes/snake_pose_t.c,$(RENDER_FUZZ_FLAGS),$(RENDER_FUZZ_LIBS)))
 
+# The sources are named here, not through the other modules' variables: this file may be
+# read before them (MODULE_ORDER=reverse).
+FUZZ_WIRE_SRCS   := wire/src/sw_wire.c
+FUZZ_SC_SRCS     := $(sort $(wildcard firmware_ctrl/src/*.c)) $(FUZZ_WIRE_SRCS)
+FUZZ_KERNEL_SRCS := $(sort $(wildcard kernel/src/*.c))
+FUZZ_LCM_SRCS    := $(patsubst lcmtypes/%.lcm,$(GEN)/lcmtypes/snake_%.c,$(sort $(wildcard lcmtypes/*.lcm))) \
+                    lcmtypes/src/lcm_rx.c
+FUZZ_TOOLS_FLAGS := -Itools/common -Ikernel/include -Ifirmware_ctrl/include -Iwire/include $(JANSSON_CFLAGS) \
+                    -DSNAKE_VERSION='"$(VERSION)"'
+
+# the CAN frame codec: decode(encode(x)) and encode(decode(f)) on valid frames
+$(eval $(call fuzz_target,wire,tests/fuzz/fuzz_wire.c $(FUZZ_WIRE_SRCS),-Iwire/include,-lm))
+# the controller's bus port: a rejected frame changes nothing
+$(eval $(call fuzz_target,ctrl_port,tests/fuzz/fuzz_ctrl_port.c $(FUZZ_SC_SRCS),-Ifirmware_ctrl/include -Iwire/include,-lm))
+# the LCM handlers' checks and lcm-gen's decoders
+$(eval $(call fuzz_target,lcm_rx,tests/fuzz/fuzz_lcm_rx.c $(FUZZ_LCM_SRCS),-I$(GEN) -Ilcmtypes/include $(LCM_CFLAGS),$(LCM_LIBS) -lm))
+# the scenario loader (JSON text in)
+$(eval $(call fuzz_target,scenario,tests/fuzz/fuzz_scenario.c tools/common/scenario.c $(FUZZ_KERNEL_SRCS) $(FUZZ_SC_SRCS),$(FUZZ_TOOLS_FLAGS),$(JANSSON_LIBS) -lm))
+# snake-sim's torque CSV reader (tools/common/csv.c under it)
+$(eval $(call fuzz_target,torque_csv,tests/fuzz/fuzz_torque_csv.c tools/sim/sim_options.c tools/common/csv.c tools/common/atomic_file.c tools/common/cli.c $(FUZZ_KERNEL_SRCS),$(FUZZ_TOOLS_FLAGS) -Itools/sim,$(JANSSON_LIBS) -lm))
+# snake-canframe's candump / cansend line parser
+$(eval $(call fuzz_target,canframe,tests/fuzz/fuzz_canframe.c wire/busload/sw_busload.c tools/common/cli.c $(FUZZ_WIRE_SRCS),$(FUZZ_TOOLS_FLAGS),-lm))
+
 # (after the targets: the lists above are complete here)
 FUZZ ?= $(FUZZ_NAMES)
 .PHONY: fuzz fuzz-build

@@ -703,6 +703,15 @@ static int finish_load(scn_scenario *s, json_t *root, const char *name,
     return rc;
 }
 
+/* A message stays one line whatever the file holds (a key, or the text near a syntax
+ * error, quoted with a newline or another control character in it): those become '?'. */
+static int one_line(int rc, char *err)
+{
+    for (char *p = err; rc != 0 && *p; p++)
+        if ((unsigned char)*p < 0x20 || *p == 0x7F) *p = '?';
+    return rc;
+}
+
 int scn_load_file(scn_scenario *s, const char *path, const scn_section *const *ext,
                   int n_ext, char *err, size_t errlen)
 {
@@ -714,9 +723,9 @@ int scn_load_file(scn_scenario *s, const char *path, const scn_section *const *e
             snprintf(err, errlen, "%s:%d:%d: %s", path, je.line, je.column, je.text);
         else
             snprintf(err, errlen, "%s: %s", path, je.text);
-        return -1;
+        return one_line(-1, err);
     }
-    return finish_load(s, root, path, ext, n_ext, err, errlen);
+    return one_line(finish_load(s, root, path, ext, n_ext, err, errlen), err);
 }
 
 int scn_load_string(scn_scenario *s, const char *text, const char *name,
@@ -727,9 +736,9 @@ int scn_load_string(scn_scenario *s, const char *text, const char *name,
     json_t *root = json_loads(text, JSON_REJECT_DUPLICATES, &je);
     if (!root) {
         snprintf(err, errlen, "%s:%d:%d: %s", name, je.line, je.column, je.text);
-        return -1;
+        return one_line(-1, err);
     }
-    return finish_load(s, root, name, ext, n_ext, err, errlen);
+    return one_line(finish_load(s, root, name, ext, n_ext, err, errlen), err);
 }
 
 void scn_free(scn_scenario *s)

@@ -219,11 +219,29 @@ void sw_pack_rejects(sw_tx *tx, sw_frame *f, const sw_counts *c)
     sw_protect(tx, f);
 }
 
+/* The yaw in counts of SW_RES_YAW, reduced modulo 2^16 before it is converted, so that any
+ * float converts (a yaw of 1e30 rad overflowed int32_t).  Exact: a float of magnitude
+ * 2^30 or more is a whole multiple of 2^7, and from 2^39 on a multiple of 2^16 (count 0);
+ * NaN and infinities give 0. */
+static int32_t yaw_counts(float yaw)
+{
+    float q = yaw / SW_RES_YAW;
+    int32_t c = 0;
+    if ((q == q) && (q < 1.0e12f) && (q > -1.0e12f)) {
+        if ((q >= 1073741824.0f) || (q <= -1073741824.0f)) {
+            const float wraps = (float)(int32_t)(q / 65536.0f); /* |q| / 2^16 < 2^24 */
+            q -= wraps * 65536.0f;
+        }
+        c = round_f(q);
+    }
+    return c;
+}
+
 void sw_pack_imu(sw_tx *tx, sw_frame *f, float yaw, float rate)
 {
     start(f, SW_ID_IMU, SW_DLC_IMU, 0);
     /* Binary angle: the count modulo 2^16 is the yaw modulo 2 pi. */
-    int32_t raw = (yaw == yaw) ? round_f(yaw / SW_RES_YAW) : 0;
+    int32_t raw = yaw_counts(yaw);
     put16(&f->data[2], (int32_t)(uint16_t)(uint32_t)raw);
     put16(&f->data[4], scale(rate, SW_RES_RATE, SW_MAX_RATE));
     sw_protect(tx, f);
