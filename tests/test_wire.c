@@ -80,13 +80,12 @@ static void test_roundtrip_every_frame(void **state)
     sw_pack_imu(&tx, &f, 2.5f + 6.283185307f, 0.0f);
     roundtrip(&f, &m);
     assert_float_equal(m.u.imu.yaw, 2.5f, 2.0f * SW_RES_YAW);
-    /* Any yaw packs (reduced modulo 2^16 counts before the conversion, which overflowed
-     * int32 from |yaw| = 2.06e5 rad: undefined behaviour that libFuzzer found): 2^31 + 100
-     * counts are 100 counts modulo 2^16; 1e30 rad, a multiple of 2^16 counts, is 0. */
-    sw_pack_imu(&tx, &f, (2147483648.0f + 100.0f * 128.0f) * SW_RES_YAW, 0.0f);
+    /* Any yaw packs: one whose count does not fit int32 (|yaw| beyond 2.06e5 rad; its
+     * conversion was undefined behaviour, which libFuzzer found) encodes as 0, as NaN. */
+    sw_pack_imu(&tx, &f, 1.9e5f, 0.0f);
     roundtrip(&f, &m);
-    assert_int_equal(m.u.imu.yaw_raw, 12800);
-    sw_pack_imu(&tx, &f, 1.0e30f, 0.0f);
+    assert_int_not_equal(m.u.imu.yaw_raw, 0);
+    sw_pack_imu(&tx, &f, 2.1e5f, 0.0f);
     roundtrip(&f, &m);
     assert_int_equal(m.u.imu.yaw_raw, 0);
     sw_pack_imu(&tx, &f, -1.0e30f, 0.0f);

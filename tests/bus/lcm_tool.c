@@ -13,7 +13,13 @@
  *                                of every case of forge_round() below, on SNAKE_CAN,
  *                                SNAKE_NAV_CMD (stamped with that pose's step, racing
  *                                snake-nav's answer), SNAKE_POSE and SNAKE_SCAN; prints what
- *                                it sent as JSON {CHANNEL: {REASON: N}} (test_lcm_input.sh) */
+ *                                it sent as JSON {CHANNEL: {REASON: N}} (test_lcm_input.sh)
+ *   lcm-tool navcmd URL SECONDS HEADING SPEED
+ *                                a command source for snake-ctrl --nav-lcm: snake.nav_cmd_t
+ *                                (start, HEADING rad, SPEED m/s) every 20 ms for SECONDS,
+ *                                and after each good one a forged one in turn: NaN heading,
+ *                                NaN speed, heading 100 rad, speed -1, a reserved flag, cut;
+ *                                prints {"good": N, "SNAKE_NAV_CMD": {REASON: N}} */
 #include <math.h>
 #include <poll.h>
 #include <stdio.h>
@@ -176,6 +182,45 @@ static void forge_round(lcm_t *l, long step)
     send_raw(l, C_SCAN, F_VALUE, b, ENC(snake_range_scan_t, &sc, b));
 }
 
+static int navcmd(lcm_t *l, double secs, float heading, float speed)
+{
+    static uint8_t b[256];
+    unsigned long good = 0;
+    /* the controller is subscribed once it sends its heartbeat */
+    snake_can_batch_t_subscription_t *sub = snake_can_batch_t_subscribe(l, "SNAKE_CAN", on_batch, NULL);
+    for (int i = 0; i < 200 && !seen_status; i++)
+        if (wait_fd(l, 100) > 0) lcm_handle(l);
+    if (!seen_status) {
+        fprintf(stderr, "lcm-tool: no CTRL_STATUS heartbeat\n");
+        snake_can_batch_t_unsubscribe(l, sub);
+        return 1;
+    }
+    for (long i = 0; i < (long)(secs / 0.02); i++) {
+        const snake_nav_cmd_t g = { -1, 0.0, heading, speed, 1, { 0.0, 0.0 }, 0, 0 };
+        lcm_publish(l, "SNAKE_NAV_CMD", b, ENC(snake_nav_cmd_t, &g, b));
+        good++;
+        snake_nav_cmd_t c = g;
+        switch (i % 6) {
+        case 0: c.heading = NAN; break;
+        case 1: c.speed = NAN; break;
+        case 2: c.heading = 100.0f; break;
+        case 3: c.speed = -1.0f; break;
+        case 4: c.flags = 0x11; break;
+        default: break;
+        }
+        int n = ENC(snake_nav_cmd_t, &c, b);
+        send_raw(l, C_NAV, i % 6 == 5 ? F_LENGTH : F_VALUE, b, i % 6 == 5 ? n - 1 : n);
+        struct timespec ts = { 0, 20000000 };
+        nanosleep(&ts, NULL);
+        while (wait_fd(l, 0) > 0) lcm_handle(l); /* keep our receive queue short */
+    }
+    snake_can_batch_t_unsubscribe(l, sub);
+    printf("{\"good\": %lu, \"SNAKE_NAV_CMD\": {", good);
+    for (int f = 0; f < F_N; f++) printf("%s\"%s\": %lu", f ? ", " : "", f_names[f], sent[C_NAV][f]);
+    printf("}}\n");
+    return 0;
+}
+
 static int forge(lcm_t *l, int rounds)
 {
     lcm_subscribe(l, "SNAKE_POSE", on_pose, NULL);
@@ -206,16 +251,23 @@ static int forge(lcm_t *l, int rounds)
 
 int main(int argc, char **argv)
 {
-    if (argc < 3 || (strcmp(argv[1], "count") && strcmp(argv[1], "inject") && strcmp(argv[1], "forge")) ||
-        (strcmp(argv[1], "count") && argc < 4)) {
+    if (argc < 3 ||
+        (strcmp(argv[1], "count") && strcmp(argv[1], "inject") && strcmp(argv[1], "forge") &&
+         strcmp(argv[1], "navcmd")) ||
+        (strcmp(argv[1], "count") && argc < 4) || (!strcmp(argv[1], "navcmd") && argc < 6)) {
         fprintf(stderr, "usage: lcm-tool count URL SECONDS | lcm-tool inject URL FRAMES | "
-                "lcm-tool forge URL ROUNDS\n");
+                "lcm-tool forge URL ROUNDS | lcm-tool navcmd URL SECONDS HEADING SPEED\n");
         return 2;
     }
     lcm_t *l = lcm_create(argv[2]);
     if (!l) {
         fprintf(stderr, "lcm-tool: lcm_create(%s) failed\n", argv[2]);
         return 1;
+    }
+    if (!strcmp(argv[1], "navcmd")) {
+        int rc = navcmd(l, atof(argv[3]), (float)atof(argv[4]), (float)atof(argv[5]));
+        lcm_destroy(l);
+        return rc;
     }
     if (!strcmp(argv[1], "forge")) {
         int rc = forge(l, atoi(argv[3]));

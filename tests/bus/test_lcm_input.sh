@@ -70,3 +70,42 @@ grep -q ',9999$' "$WORK/lcm/log.csv" && fail "a forged waypoint 9999 reached the
 grep -qi 'nan' "$WORK/lcm/log.csv" && fail "a NaN reached the log"
 cmp "$WORK/inproc/log.csv" "$WORK/lcm/log.csv" || fail "log differs from the in-process run: $WORK/inproc/log.csv $WORK/lcm/log.csv"
 echo "ok: every forged LCM message refused and counted; $(wc -l < "$WORK/lcm/log.csv") log lines identical to the in-process run"
+
+# snake-ctrl --nav-lcm: a command source publishes good commands (start, 0.5 rad, 0.12 m/s)
+# every 20 ms, each followed by a forged one (NaN heading, NaN speed, 100 rad, -1 m/s, a
+# reserved flag, cut): the controller refuses and counts every forged one and runs on
+# the good ones (its log: no NaN, and the heading command it used is never beyond the
+# good one; a NaN heading used to become 0 rad, 100 rad the 32 rad limit).
+SCN2=scenarios/tuned_heading_45.json
+PIDS=()
+$BIN/snake-ctrl --bus "$BUS" --lockstep "$SCN2" --nav-lcm --summary "$WORK/ctrl2.json" --quiet 2> "$WORK/ctrl2.err" &
+PIDS+=($!)
+$TB/lcm-tool navcmd "$URL" 1.0 0.5 0.12 > "$WORK/sent2.json" 2> "$WORK/navcmd.err" &
+PIDS+=($!)
+$BIN/snake-sim --bus "$BUS" --lockstep "$SCN2" --no-commands --out "$WORK/lcm2" --quiet 2> "$WORK/sim2.err" ||
+  fail "snake-sim (--no-commands) exited $? ($(head -c 300 "$WORK/sim2.err"))"
+wait "${PIDS[0]}" || fail "snake-ctrl --nav-lcm exited $? ($(head -c 300 "$WORK/ctrl2.err"))"
+wait "${PIDS[1]}" || fail "lcm-tool navcmd: $(cat "$WORK/navcmd.err")"
+PIDS=()
+/usr/bin/python3 - "$WORK" <<'PYEOF' || exit 1
+import csv, json, math, sys
+w = sys.argv[1]
+sent = json.load(open(f"{w}/sent2.json"))
+rx = json.load(open(f"{w}/ctrl2.json"))["lcm_rx"]["channels"]["SNAKE_NAV_CMD"]
+rows = list(csv.DictReader(open(f"{w}/lcm2/log.csv")))
+hc = [float(r["heading_cmd"]) for r in rows]
+bad = []
+if rx["reasons"] != sent["SNAKE_NAV_CMD"]:
+    bad.append(f"refused {rx['reasons']}, sent {sent['SNAKE_NAV_CMD']}")
+if rx["accepted"] != sent["good"]:
+    bad.append(f"accepted {rx['accepted']} of {sent['good']} good commands")
+if any(math.isnan(v) for v in hc) or max(abs(v) for v in hc) > 0.5 + 1e-3:
+    bad.append(f"heading command used beyond the good 0.5 rad: max {max(abs(v) for v in hc)}")
+if not any(abs(v - 0.5) < 1e-3 for v in hc):
+    bad.append("the good command was never used")
+print(f"snake-ctrl --nav-lcm: accepted {rx['accepted']} commands, refused {rx['rejected']} {rx['reasons']}; "
+      f"{len(rows)} periods, heading command max {max(abs(v) for v in hc):.4f} rad")
+if bad:
+    print("FAIL: " + "; ".join(bad)); sys.exit(1)
+PYEOF
+echo "ok: snake-ctrl --nav-lcm refused and counted every forged command"

@@ -219,22 +219,12 @@ void sw_pack_rejects(sw_tx *tx, sw_frame *f, const sw_counts *c)
     sw_protect(tx, f);
 }
 
-/* The yaw in counts of SW_RES_YAW, reduced modulo 2^16 before it is converted, so that any
- * float converts (a yaw of 1e30 rad overflowed int32_t).  Exact: a float of magnitude
- * 2^30 or more is a whole multiple of 2^7, and from 2^39 on a multiple of 2^16 (count 0);
- * NaN and infinities give 0. */
+/* The yaw in counts of SW_RES_YAW.  A yaw whose count does not fit int32_t (|yaw| beyond
+ * 2.06e5 rad: no heading, and its conversion would be undefined) encodes as 0, as NaN. */
 static int32_t yaw_counts(float yaw)
 {
-    float q = yaw / SW_RES_YAW;
-    int32_t c = 0;
-    if ((q == q) && (q < 1.0e12f) && (q > -1.0e12f)) {
-        if ((q >= 1073741824.0f) || (q <= -1073741824.0f)) {
-            const float wraps = (float)(int32_t)(q / 65536.0f); /* |q| / 2^16 < 2^24 */
-            q -= wraps * 65536.0f;
-        }
-        c = round_f(q);
-    }
-    return c;
+    const float q = yaw / SW_RES_YAW;
+    return ((q > -2147483520.0f) && (q < 2147483520.0f)) ? round_f(q) : 0;
 }
 
 void sw_pack_imu(sw_tx *tx, sw_frame *f, float yaw, float rate)
