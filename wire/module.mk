@@ -9,6 +9,10 @@ WIRE_DBC  := wire/snake.dbc
 # The same portable-core flags as the controller library (last, so they win over C11).
 WIRE_CFLAGS := -std=c99 -ffreestanding -Wdouble-promotion -Wfloat-conversion
 
+# The CAN FD layout's packed frames (snakewire/sw_fd.h): freestanding like the codec, a
+# unit of its own outside wire/src, so the classic MCU image does not take it.
+WIRE_FD_SRCS := wire/fd/sw_fd.c
+WIRE_SRCS += $(WIRE_FD_SRCS)
 $(call objs,$(WIRE_SRCS)): CPPFLAGS += $(WIRE_CPPFLAGS)
 $(call objs,$(WIRE_SRCS)): CFLAGS += $(WIRE_CFLAGS)
 # The bus-load report (host-side, double precision): in the host library only, not in
@@ -19,7 +23,8 @@ $(WIRE_LIB): $(call objs,$(WIRE_SRCS) $(WIRE_HOST_SRCS))
 	$(archive)
 $(eval $(call installed_lib,snakewire,$(WIRE_SRCS) $(WIRE_HOST_SRCS),WIRE_CPPFLAGS,WIRE_CFLAGS,,))
 LIBS += $(WIRE_LIB)
-INSTALL_HEADERS += wire/include/snakewire/sw_wire.h wire/include/snakewire/sw_busload.h
+INSTALL_HEADERS += wire/include/snakewire/sw_wire.h wire/include/snakewire/sw_busload.h \
+    wire/include/snakewire/sw_fd.h
 PC_snakewire_DESC := Snake robot CAN wire protocol (frame codec, CRC-8, alive counters)
 PC_snakewire_LIBS :=
 
