@@ -41,3 +41,10 @@ $(call objs,tests/bus/wire_codec.c): CPPFLAGS += $(WIRE_CPPFLAGS)
 $(TESTBIN)/wire-codec: $(call objs,tests/bus/wire_codec.c) $$(WIRE_LIBS)
 	$(link)
 SCRIPT_TESTS += tests/bus/test_dbc.sh
+
+# The CAN FD layout's codec and frame times (cmocka).
+TESTS += $(TESTBIN)/test_wire_fd
+$(call objs,tests/test_wire_fd.c): CPPFLAGS += $(WIRE_CPPFLAGS) $(CMOCKA_CFLAGS)
+$(TESTBIN)/test_wire_fd: $(call objs,tests/test_wire_fd.c) $$(WIRE_LIBS)
+	$(link)
+$(TESTBIN)/test_wire_fd: LDLIBS += $(CMOCKA_LIBS) $(LDLIBS_M)
