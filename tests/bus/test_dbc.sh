@@ -30,3 +30,17 @@ print(f"13 links: {len(joints)} joint frames, torque frames {torque}, {len(mux)}
 sys.exit(0 if ok else 1)
 PY
 "$venv/bin/python" tests/bus/dbc_check.py wire/snake.dbc build/tests/wire-codec
+# The CAN FD layout's DBC (16 links): committed = generated, every frame FD with BRS in
+# cantools, the packed frames both ways; a 32-link robot's: 3 joint and 2 torque frames.
+build/bin/snake-canframe dbc --links 16 --fd | cmp - wire/snake_fd.dbc ||
+  { echo "wire/snake_fd.dbc differs from snake-canframe dbc --links 16 --fd"; exit 1; }
+"$venv/bin/python" tests/bus/dbc_fd_check.py wire/snake_fd.dbc build/tests/wire-codec || exit 1
+build/bin/snake-canframe dbc --links 32 --fd > "$tmp/snake32fd.dbc"
+"$venv/bin/python" - "$tmp/snake32fd.dbc" <<'PY' || exit 1
+import sys, cantools
+db = cantools.database.load_file(sys.argv[1])
+fd = sorted((x.frame_id, x.length) for x in db.messages if "_FD_" in x.name)
+ok = fd == [(0x140, 64), (0x141, 5), (0x340, 64), (0x341, 64), (0x342, 7)] and all(m.is_fd for m in db.messages)
+print(f"32 links, CAN FD: packed frames {[(hex(i), n) for i, n in fd]}:", "ok" if ok else "WRONG")
+sys.exit(0 if ok else 1)
+PY

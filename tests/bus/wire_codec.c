@@ -1,11 +1,15 @@
 /* wire_codec.c: the C codec as a filter, for the DBC cross-check (test_dbc.sh).
  *   wire-codec encode   stdin: "MSG Sig=value ..."   stdout: "ID DLC HEX"
  *   wire-codec decode   stdin: "ID DLC HEX"          stdout: "ok MSG Sig=value ..." or "reject N"
- * Message and signal names are those of wire/snake.dbc (5 joints). */
+ *   wire-codec fd-encode  stdin: "MSG Sig=value ..."   stdout: "ID LEN HEX"   (packed frames)
+ *   wire-codec fd-decode  stdin: "ID LEN HEX"          stdout: "ok MSG Sig=value ..." or "reject N"
+ * Message and signal names are those of wire/snake.dbc (5 joints), for fd-* those of
+ * wire/snake_fd.dbc's packed frames (15 joints). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "snakewire/sw_fd.h"
 #include "snakewire/sw_wire.h"
 
 #define NJ 5
@@ -131,19 +135,91 @@ static int decode(const char *line)
     return 0;
 }
 
+#define NJ_FD 15 /* joints of wire/snake_fd.dbc's 16-link robot */
+
+static int fd_encode(const char *line)
+{
+    char name[64], key[32];
+    if (sscanf(line, "%63s", name) != 1 || strlen(name) < 2)
+        return -1;
+    const uint8_t g = (uint8_t)(name[strlen(name) - 1] - 'A');
+    sw_fd_tx tx;
+    sw_fd_tx_init(&tx);
+    sw_fdframe f;
+    float a[30], b[30];
+    const int joints = !strncmp(name, "JOINT_STATES_FD_", 16);
+    if (!joints && strncmp(name, "TORQUE_CMD_FD_", 14)) {
+        fprintf(stderr, "wire-codec: unknown message %s\n", name);
+        return -1;
+    }
+    const int per = joints ? 15 : 30, first = g * per;
+    const int k = NJ_FD - first < per ? NJ_FD - first : per;
+    for (int i = 0; i < k; i++) {
+        snprintf(key, sizeof key, joints ? "Angle%d" : "Tau%d", first + i + 1);
+        a[i] = (float)get(line, key);
+        snprintf(key, sizeof key, "Rate%d", first + i + 1);
+        b[i] = joints ? (float)get(line, key) : 0.0f;
+    }
+    const int alive = (int)get(line, "Alive");
+    for (int n = 0; n <= alive; n++) {
+        if (joints) sw_fd_pack_joints(&tx, &f, g, a, b, (uint8_t)k);
+        else sw_fd_pack_torque(&tx, &f, g, a, (uint8_t)k);
+    }
+    printf("%03X %u ", f.id, f.len);
+    for (int i = 0; i < f.len; i++) printf("%02X", f.data[i]);
+    printf("\n");
+    return 0;
+}
+
+static int fd_decode(const char *line)
+{
+    unsigned id, len;
+    char hex[140];
+    if (sscanf(line, "%x %u %139s", &id, &len, hex) != 3 || len > 64 || strlen(hex) != 2 * len)
+        return -1;
+    sw_fdframe f = { .id = (uint16_t)id, .len = (uint8_t)len, .flags = SW_FD_FDF | SW_FD_BRS };
+    for (unsigned i = 0; i < len; i++) {
+        unsigned v;
+        sscanf(hex + 2 * i, "%2x", &v);
+        f.data[i] = (uint8_t)v;
+    }
+    sw_fd_rx rx;
+    sw_fd_rx_init(&rx);
+    sw_fdmsg m;
+    sw_result r = sw_fd_rx_accept(&rx, &f, NJ_FD, &m);
+    if (r != SW_OK) {
+        printf("reject %d\n", (int)r);
+        return 0;
+    }
+    printf("ok %s_%c Alive=%u", m.type == SW_FD_T_JOINTS ? "JOINT_STATES_FD" : "TORQUE_CMD_FD",
+           'A' + m.group, m.counter);
+    for (int i = 0; i < m.n; i++) {
+        if (m.type == SW_FD_T_JOINTS)
+            printf(" Angle%d=%.9g Rate%d=%.9g", m.first + i + 1, m.a[i], m.first + i + 1, m.b[i]);
+        else
+            printf(" Tau%d=%.9g", m.first + i + 1, m.a[i]);
+    }
+    printf("\n");
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
-    if (argc != 2 || (strcmp(argv[1], "encode") && strcmp(argv[1], "decode"))) {
-        fprintf(stderr, "usage: wire-codec encode|decode < lines\n");
+    static const char *modes[] = { "encode", "decode", "fd-encode", "fd-decode" };
+    int mode = -1;
+    for (int i = 0; argc == 2 && i < 4; i++)
+        if (!strcmp(argv[1], modes[i])) mode = i;
+    if (mode < 0) {
+        fprintf(stderr, "usage: wire-codec encode|decode|fd-encode|fd-decode < lines\n");
         return 2;
     }
-    int enc = !strcmp(argv[1], "encode");
+    int (*const fn[4])(const char *) = { encode, decode, fd_encode, fd_decode };
     char line[1024];
     int lineno = 0;
     while (fgets(line, sizeof line, stdin)) {
         lineno++;
         line[strcspn(line, "\n")] = ' ';
-        if ((enc ? encode(line) : decode(line)) != 0) {
+        if (fn[mode](line) != 0) {
             fprintf(stderr, "wire-codec: stdin:%d: bad line\n", lineno);
             return 2;
         }

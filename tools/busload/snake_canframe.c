@@ -7,9 +7,10 @@
  *       (identifier, length, CRC, alive counter per identifier, range) and is printed
  *       with its verdict; a last line counts the verdicts.  Exit 0 when all were
  *       accepted, 1 when some were rejected, 2 on bad input.
- *   snake-canframe dbc [--links N]
+ *   snake-canframe dbc [--links N] [--fd]
  *       prints the DBC of the protocol for an N-link robot, from the codec's table
- *       (wire/snake.dbc is the output for 6 links). */
+ *       (wire/snake.dbc is the output for 6 links); --fd: the CAN FD layout's
+ *       (wire/snake_fd.dbc is the output for 16 links). */
 #include <errno.h>
 #include <getopt.h>
 #include <stdio.h>
@@ -17,13 +18,15 @@
 #include <string.h>
 
 #include "cli.h"
+#include "snakewire/sw_fd.h"
 #include "snakewire/sw_wire.h"
 
 static void usage(FILE *f)
 {
     fputs("Usage: snake-canframe nav --heading RAD --speed M/S [--counter N] [--start] [--stop]\n"
           "       snake-canframe decode [--links N] [--quiet] [FRAME ...]   (FRAME: ID#HEX; stdin if none)\n"
-          "       snake-canframe dbc [--links N]     the DBC for an N-link robot (default 6)\n"
+          "       snake-canframe dbc [--links N] [--fd]  the DBC for an N-link robot (default 6);\n"
+          "                                      --fd: of the CAN FD layout\n"
           "Makes NAV_CMD frames for cansend and decodes the snake robot's frames (docs/wire.md).\n"
           "  -q, --quiet     decode: no totals line (the exit status tells)\n"
           "  -h, --help      this text\n"
@@ -138,8 +141,76 @@ static void e2e(const char *rx, const char *flags, int flags_max)
     if (flags) printf(" SG_ %s : 12|4@1+ (1,0) [0|%d] \"\" %s\n", flags, flags_max, rx);
 }
 
-/* snake.dbc for a robot of n_links links; for 6 links it is wire/snake.dbc. */
-static void print_dbc(int n_links)
+/* The packed frames of the CAN FD layout (sw_fd.h): CRC-16 and counter, then the joints. */
+static void fd_e2e(const char *rx)
+{
+    printf(" SG_ CRC16 : 0|16@1+ (1,0) [0|65535] \"\" %s\n", rx);
+    printf(" SG_ Alive : 16|4@1+ (1,0) [0|15] \"\" %s\n", rx);
+}
+
+static void print_fd_torque(int nj)
+{
+    for (int g = 0; g < sw_fd_torque_groups((uint8_t)nj); g++) {
+        unsigned id = SW_FD_ID_TORQUE_BASE + (unsigned)g;
+        printf("BO_ %u TORQUE_CMD_FD_%c: %u CTRL\n", id, 'A' + g, sw_fd_packed_len((uint16_t)id, (uint8_t)nj));
+        fd_e2e("PLANT");
+        for (int i = 0; i < (int)SW_FD_TORQUE_PER_FRAME && 30 * g + i < nj; i++)
+            printf(" SG_ Tau%d : %d|16@1- (0.0001,0) [-3|3] \"N.m\" PLANT\n", 30 * g + i + 1, 24 + 16 * i);
+        printf("\n");
+    }
+}
+
+static void print_fd_joints(int nj)
+{
+    for (int g = 0; g < sw_fd_joint_groups((uint8_t)nj); g++) {
+        unsigned id = SW_FD_ID_JOINTS_BASE + (unsigned)g;
+        printf("BO_ %u JOINT_STATES_FD_%c: %u PLANT\n", id, 'A' + g, sw_fd_packed_len((uint16_t)id, (uint8_t)nj));
+        fd_e2e("CTRL");
+        for (int i = 0; i < (int)SW_FD_JOINTS_PER_FRAME && 15 * g + i < nj; i++)
+            printf(" SG_ Angle%d : %d|16@1- (0.0001,0) [-3.1416|3.1416] \"rad\" CTRL\n"
+                   " SG_ Rate%d : %d|16@1- (0.001,0) [-30|30] \"rad/s\" CTRL\n",
+                   15 * g + i + 1, 24 + 32 * i, 15 * g + i + 1, 40 + 32 * i);
+        printf("\n");
+    }
+}
+
+/* The frame attributes of a CAN FD DBC as cantools and CANdb++ read them: every frame an
+ * FD frame (VFrameFormat 14, StandardCAN_FD) with the bit-rate switch. */
+static void print_fd_attributes(int nj)
+{
+    unsigned ids[8 + SW_FD_SLOTS];
+    int n = 0;
+    ids[n++] = SW_ID_NAV_CMD;
+    ids[n++] = SW_ID_SYNC;
+    for (int g = 0; g < sw_fd_torque_groups((uint8_t)nj); g++) ids[n++] = SW_FD_ID_TORQUE_BASE + (unsigned)g;
+    ids[n++] = SW_ID_STATUS;
+    ids[n++] = SW_ID_REJECTS;
+    ids[n++] = SW_ID_IMU;
+    ids[n++] = SW_ID_BODY_VEL;
+    for (int g = 0; g < sw_fd_joint_groups((uint8_t)nj); g++) ids[n++] = SW_FD_ID_JOINTS_BASE + (unsigned)g;
+    ids[n++] = SW_ID_TELEM;
+    printf("BA_DEF_ BO_  \"VFrameFormat\" ENUM  \"StandardCAN\",\"ExtendedCAN\",\"reserved\",\"J1939PG\","
+           "\"reserved\",\"reserved\",\"reserved\",\"reserved\",\"reserved\",\"reserved\",\"reserved\","
+           "\"reserved\",\"reserved\",\"reserved\",\"StandardCAN_FD\",\"ExtendedCAN_FD\";\n");
+    printf("BA_DEF_ BO_  \"CANFD_BRS\" ENUM  \"0\",\"1\";\n");
+    printf("BA_DEF_  \"BusType\" STRING ;\n");
+    printf("BA_DEF_  \"Baudrate\" INT 0 10485760;\n");
+    printf("BA_DEF_  \"BaudrateCANFD\" INT 0 16000000;\n");
+    printf("BA_DEF_DEF_  \"VFrameFormat\" \"StandardCAN\";\n");
+    printf("BA_DEF_DEF_  \"CANFD_BRS\" \"1\";\n");
+    printf("BA_DEF_DEF_  \"BusType\" \"CAN FD\";\n");
+    printf("BA_DEF_DEF_  \"Baudrate\" 1000000;\n");
+    printf("BA_DEF_DEF_  \"BaudrateCANFD\" 5000000;\n");
+    printf("BA_ \"BusType\" \"CAN FD\";\n");
+    printf("BA_ \"Baudrate\" 1000000;\n");
+    printf("BA_ \"BaudrateCANFD\" 5000000;\n");
+    for (int i = 0; i < n; i++) printf("BA_ \"VFrameFormat\" BO_ %u 14;\n", ids[i]);
+    for (int i = 0; i < n; i++) printf("BA_ \"CANFD_BRS\" BO_ %u 1;\n", ids[i]);
+}
+
+/* snake.dbc for a robot of n_links links; for 6 links it is wire/snake.dbc.  fd: the
+ * CAN FD layout's (packed joint and torque frames, FD attributes). */
+static void print_dbc(int n_links, int fd)
 {
     int nj = n_links - 1, groups = sw_torque_groups((uint8_t)nj);
     static const char *tel[] = { "Heading", "HeadingCmd", "Speed", "SpeedCmd", "GammaC", "OmegaC" };
@@ -154,7 +225,8 @@ static void print_dbc(int n_links)
     printf("BO_ %u SYNC: %d PLANT\n", SW_ID_SYNC, SW_DLC_SYNC);
     e2e("CTRL", "Flags", 1);
     printf(" SG_ Step : 16|16@1+ (1,0) [0|65535] \"\" CTRL\n\n");
-    for (int g = 0; g < groups; g++) {
+    if (fd) print_fd_torque(nj);
+    for (int g = 0; !fd && g < groups; g++) {
         int k = nj - 3 * g > 3 ? 3 : nj - 3 * g;
         printf("BO_ %u TORQUE_CMD_%c: %d CTRL\n", SW_ID_TORQUE_BASE + (unsigned)g, 'A' + g, 2 + 2 * k);
         e2e("PLANT", NULL, 0);
@@ -180,7 +252,8 @@ static void print_dbc(int n_links)
     e2e("CTRL", NULL, 0);
     printf(" SG_ Vx : 16|16@1- (0.0001,0) [-3|3] \"m/s\" CTRL\n"
            " SG_ Vy : 32|16@1- (0.0001,0) [-3|3] \"m/s\" CTRL\n\n");
-    for (int j = 0; j < nj; j++) {
+    if (fd) print_fd_joints(nj);
+    for (int j = 0; !fd && j < nj; j++) {
         printf("BO_ %u JOINT_STATE_%d: %d PLANT\n", SW_ID_JOINT_BASE + (unsigned)j, j + 1, SW_DLC_JOINT);
         e2e("CTRL", NULL, 0);
         printf(" SG_ Angle : 16|16@1- (0.0001,0) [-3.1416|3.1416] \"rad\" CTRL\n"
@@ -199,19 +272,30 @@ static void print_dbc(int n_links)
     printf("\n\n");
     printf("CM_ BO_ %u \"Navigation command: desired heading (not wrapped) and forward speed. Flags bit0 start, bit1 stop.\";\n", SW_ID_NAV_CMD);
     printf("CM_ BO_ %u \"End of the sensor frames of plant step k (low 16 bits). Flags bit0: the run is over, no step k follows.\";\n", SW_ID_SYNC);
-    for (int g = 0; g < groups; g++) {
+    for (int g = 0; !fd && g < groups; g++) {
         int k = nj - 3 * g > 3 ? 3 : nj - 3 * g;
         printf("CM_ BO_ %u \"Torque commands, joints %d..%d.\";\n", SW_ID_TORQUE_BASE + (unsigned)g, 3 * g + 1, 3 * g + k);
     }
+    for (int g = 0; fd && g < sw_fd_torque_groups((uint8_t)nj); g++)
+        printf("CM_ BO_ %u \"Torque commands, joints %d..%d (CAN FD, packed).\";\n", SW_FD_ID_TORQUE_BASE + (unsigned)g,
+               30 * g + 1, 30 * g + 30 < nj ? 30 * g + 30 : nj);
     printf("CM_ BO_ %u \"Controller heartbeat: mode, fault bits, step of the sensor data the torques were computed from.\";\n", SW_ID_STATUS);
     printf("CM_ BO_ %u \"Rejected-frame counters by kind, saturating at 255; sent at 10 Hz.\";\n", SW_ID_REJECTS);
     printf("CM_ BO_ %u \"IMU on the robot: absolute yaw of its link (binary angle, wraps) and yaw rate.\";\n", SW_ID_IMU);
     printf("CM_ BO_ %u \"Centre-of-mass velocity, world frame.\";\n", SW_ID_BODY_VEL);
-    for (int j = 0; j < nj; j++)
+    for (int j = 0; !fd && j < nj; j++)
         printf("CM_ BO_ %u \"Joint node %d: joint angle phi_%d = theta_%d - theta_%d and its rate.\";\n",
                SW_ID_JOINT_BASE + (unsigned)j, j + 1, j + 1, j + 1, j + 2);
+    for (int g = 0; fd && g < sw_fd_joint_groups((uint8_t)nj); g++)
+        printf("CM_ BO_ %u \"Joint segment node %c: angles phi_i = theta_i - theta_i+1 and rates of joints %d..%d (CAN FD, packed).\";\n",
+               SW_FD_ID_JOINTS_BASE + (unsigned)g, 'A' + g, 15 * g + 1, 15 * g + 15 < nj ? 15 * g + 15 : nj);
     printf("CM_ BO_ %u \"Controller internal signals for the log (float32), multiplexed by Index; lockstep runs only.\";\n", SW_ID_TELEM);
     printf("CM_ SG_ %u CRC \"CRC-8 SAE J1850 (poly 0x1D, init 0xFF, xorout 0xFF) over id low byte, id high byte, bytes 1..DLC-1\";\n", SW_ID_NAV_CMD);
+    if (fd) {
+        printf("CM_ SG_ %u CRC16 \"CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF, xorout 0) over id low byte, id high byte, bytes 2..len-1; padding bytes 0\";\n",
+               SW_FD_ID_TORQUE_BASE);
+        print_fd_attributes(nj);
+    }
     printf("VAL_ %u Mode 0 \"idle\" 1 \"running\" 2 \"safe_stop\" ;\n", SW_ID_STATUS);
     for (int i = 0; i < SW_TEL_COUNT(nj); i++) {
         if (i < SW_TEL_PHI_REF) printf("SIG_VALTYPE_ %u %s : 1;\n", SW_ID_TELEM, tel[i]);
@@ -222,11 +306,12 @@ static void print_dbc(int n_links)
 int main(int argc, char **argv)
 {
     double heading = 0, speed = 0;
-    int counter = 0, start = 0, stop = 0, links = 6, have_h = 0, have_s = 0, quiet = 0, c;
+    int counter = 0, start = 0, stop = 0, links = 6, have_h = 0, have_s = 0, quiet = 0, fd = 0, c;
     static const struct option opts[] = {
         { "heading", required_argument, 0, 'H' }, { "speed", required_argument, 0, 'S' },
         { "counter", required_argument, 0, 'c' }, { "start", no_argument, 0, 'a' },
         { "stop", no_argument, 0, 'z' },          { "links", required_argument, 0, 'n' },
+        { "fd", no_argument, 0, 'F' },
         CLI_COMMON_OPTIONS,                        { 0, 0, 0, 0 }
     };
     cli_init("snake-canframe");
@@ -240,6 +325,7 @@ int main(int argc, char **argv)
         case 'a': start = 1; break;
         case 'z': stop = 1; break;
         case 'n': links = whole("links", optarg, 2, SW_MAX_JOINTS + 1); break;
+        case 'F': fd = 1; break;
         case 'q': quiet = 1; break;
         case 'h': usage(stdout); return 0;
         case CLI_OPT_VERSION: return cli_print_version();
@@ -264,7 +350,7 @@ int main(int argc, char **argv)
     }
     if (!strcmp(cmd, "dbc")) {
         if (optind != argc) return cli_error("dbc: unexpected argument '%s'", argv[optind]);
-        print_dbc(links);
+        print_dbc(links, fd);
         return 0;
     }
     if (strcmp(cmd, "decode")) return cli_error("unknown command '%s' (nav, decode or dbc)", cmd);
