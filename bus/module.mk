@@ -6,7 +6,7 @@ BUS_LIB  := $(LIB)/libsnakebus.a
 BUS_LIBS = $(BUS_LIB) $(LCMTYPES_LIBS) $(WIRE_LIBS)
 BUS_LDLIBS = $(LCM_LIBS)
 BUS_SRCS := bus/src/sb_rt.c bus/src/sb_bus.c bus/src/sb_open.c bus/src/sb_can.c bus/src/sb_slcan.c \
-            bus/src/sb_lcm.c bus/src/sb_fault.c
+            bus/src/sb_lcm.c bus/src/sb_fault.c bus/src/sb_fd.c
 
 $(call objs,$(BUS_SRCS)): CPPFLAGS += $(BUS_CPPFLAGS) -Ibus/src $(LCMTYPES_CPPFLAGS)
 $(call objs,$(BUS_SRCS)): | $$(LCMTYPES_HDRS)

@@ -26,7 +26,7 @@ void sb_seterr(sb_bus *b, const char *fmt, ...)
 int sb_send(sb_bus *b, const sw_frame *f)
 {
     int r = b->ops->send(b, f);
-    if (r == 0) {
+    if (r == 0 && !b->own_stats) {
         b->stats.tx_frames++;
         b->stats.tx_by_id[f->id & 0x7FF]++;
     }
@@ -38,6 +38,41 @@ int sb_flush(sb_bus *b) { return b->ops->flush ? b->ops->flush(b) : 0; }
 int sb_recv(sb_bus *b, sw_frame *f, int64_t timeout_us)
 {
     int r = b->ops->recv(b, f, timeout_us);
+    if (r == 1) b->stats.rx_frames++;
+    return r;
+}
+
+int sb_enable_fd(sb_bus *b)
+{
+    if (!b->ops->enable_fd) {
+        sb_seterr(b, "%s carries classic CAN frames only, not the CAN FD layout (use can:IFACE "
+                  "or the in-memory bus)", b->name);
+        return -1;
+    }
+    return b->ops->enable_fd(b);
+}
+
+int sb_send_fd(sb_bus *b, const sw_fdframe *f)
+{
+    if (!b->ops->send_fd) {
+        sb_seterr(b, "%s: no CAN FD", b->name);
+        return -1;
+    }
+    int r = b->ops->send_fd(b, f);
+    if (r == 0 && !b->own_stats) {
+        b->stats.tx_frames++;
+        b->stats.tx_by_id[f->id & 0x7FF]++;
+    }
+    return r;
+}
+
+int sb_recv_fd(sb_bus *b, sw_fdframe *f, int64_t timeout_us)
+{
+    if (!b->ops->recv_fd) {
+        sb_seterr(b, "%s: no CAN FD", b->name);
+        return -1;
+    }
+    int r = b->ops->recv_fd(b, f, timeout_us);
     if (r == 1) b->stats.rx_frames++;
     return r;
 }
@@ -56,7 +91,7 @@ void sb_close(sb_bus *b)
 /* ---- in-memory: two ends, a ring each way ----------------------------------------- */
 
 typedef struct {
-    sw_frame *q;
+    sw_fdframe *q; /* classic frames have flags 0 */
     size_t cap, head, len;
     int refs;
 } mem_ring;
@@ -65,7 +100,7 @@ typedef struct {
     mem_ring *in, *out;
 } mem_end;
 
-static int mem_send(sb_bus *b, const sw_frame *f)
+static int mem_send_fd(sb_bus *b, const sw_fdframe *f)
 {
     mem_end *e = b->impl;
     mem_ring *r = e->out;
@@ -78,7 +113,17 @@ static int mem_send(sb_bus *b, const sw_frame *f)
     return 0;
 }
 
-static int mem_recv(sb_bus *b, sw_frame *f, int64_t timeout_us)
+static int mem_send(sb_bus *b, const sw_frame *f)
+{
+    sw_fdframe g;
+    memset(&g, 0, sizeof g);
+    g.id = f->id;
+    g.len = f->dlc > 8 ? 8 : f->dlc;
+    memcpy(g.data, f->data, g.len);
+    return mem_send_fd(b, &g);
+}
+
+static int mem_recv_fd(sb_bus *b, sw_fdframe *f, int64_t timeout_us)
 {
     (void)timeout_us; /* one process: nothing can arrive while waiting */
     mem_end *e = b->impl;
@@ -88,6 +133,26 @@ static int mem_recv(sb_bus *b, sw_frame *f, int64_t timeout_us)
     r->head = (r->head + 1) % r->cap;
     r->len--;
     return 1;
+}
+
+static int mem_recv(sb_bus *b, sw_frame *f, int64_t timeout_us)
+{
+    sw_fdframe g;
+    int r = mem_recv_fd(b, &g, timeout_us);
+    if (r != 1) return r;
+    memset(f, 0, sizeof *f);
+    /* an FD frame longer than 8 bytes is no classic frame: an unknown identifier for the
+     * receiver (as the SocketCAN backend hands over what it cannot represent) */
+    f->id = g.len > 8 ? 0x7FF : g.id;
+    f->dlc = g.len > 8 ? 8 : g.len;
+    memcpy(f->data, g.data, f->dlc);
+    return 1;
+}
+
+static int mem_enable_fd(sb_bus *b)
+{
+    (void)b;
+    return 0;
 }
 
 static void ring_unref(mem_ring *r)
@@ -106,7 +171,8 @@ static void mem_close(sb_bus *b)
     free(e);
 }
 
-static const sb_ops mem_ops = { mem_send, NULL, mem_recv, mem_close };
+static const sb_ops mem_ops = { mem_send, NULL, mem_recv, mem_close,
+                                mem_enable_fd, mem_send_fd, mem_recv_fd };
 
 static mem_ring *ring_new(size_t cap)
 {

@@ -267,7 +267,7 @@ static void fault_close(sb_bus *b)
     free(x);
 }
 
-static const sb_ops fault_ops = { fault_send, fault_flush, fault_recv, fault_close };
+static const sb_ops fault_ops = { fault_send, fault_flush, fault_recv, fault_close, NULL, NULL, NULL };
 
 sb_bus *sb_fault_inner(sb_bus *b)
 {

@@ -144,11 +144,12 @@ static void lcm_close_bus(sb_bus *b)
     free(l);
 }
 
-static const sb_ops lcm_ops = { lcm_send_frame, lcm_flush, lcm_recv, lcm_close_bus };
+static const sb_ops lcm_ops = { lcm_send_frame, lcm_flush, lcm_recv, lcm_close_bus, NULL, NULL, NULL };
 
 struct _lcm_t *sb_lcm(sb_bus *b)
 {
     sb_bus *inner = sb_fault_inner(b);
+    if (!inner) inner = sb_fd_inner(b);
     if (inner) return sb_lcm(inner);
     return b->ops == &lcm_ops ? ((lcm_impl *)b->impl)->lcm : NULL;
 }

@@ -17,7 +17,7 @@
 
 const scn_section *const app_sections[] = {
     &nt_scn_waypoints_section, &nt_scn_obstacles_section, &nt_scn_sensor_section, &nt_scn_nav_section,
-    &run_bus_section, /* bus: fault injection (tools/run/bus_link.h, docs/faults.md) */
+    &run_bus_section, /* bus: fault injection (docs/faults.md), frame layout and bit rates (docs/wire.md); tools/run/bus_link.h */
     NULL, /* keeps the array non-empty; entries before it are the sections */
 };
 const int app_n_sections = (int)(sizeof app_sections / sizeof app_sections[0]) - 1;

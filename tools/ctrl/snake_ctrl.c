@@ -460,8 +460,12 @@ int main(int argc, char **argv)
     if (!faults) faults = run_bus_faults(&s, 1);
     sb_fault_spec fs;
     if (faults && sb_fault_parse(faults, &fs, serr, sizeof serr)) return usage_error("%s", serr);
+    if (faults && run_bus_settings(&s).fd)
+        return usage_error("--faults: not with the CAN FD layout (bus.layout \"fd\"): the fault "
+                           "injection works on classic frames");
     p.bus = sb_open(spec, err, sizeof err);
     if (p.bus && faults) p.bus = sb_fault(p.bus, faults, err, sizeof err);
+    p.bus = run_bus_apply_layout(&s, p.bus, err, sizeof err);
     if (!p.bus) {
         fprintf(stderr, "snake-ctrl: %s\n", err);
         return 1;

@@ -10,6 +10,7 @@
 #include "snakeplant/nodes.h"
 #include "snakebus/sb_bus.h"
 #include "snakectl/sc_host.h"
+#include "snakewire/sw_busload.h"
 
 #define MEM_QUEUE 1024 /* frames each way; one period needs fewer than 100 */
 /* With faults: a stall's held frames (at most sb_fault's 4096) go at once */
@@ -29,6 +30,7 @@ typedef struct {
 
 typedef struct {
     char *spec[2]; /* plant, controller (NULL: none) */
+    run_bus_cfg cfg; /* layout and bit rates (bitrate 0: the defaults) */
 } bus_scn;
 
 static void bus_scn_free(void *data)
@@ -38,6 +40,13 @@ static void bus_scn_free(void *data)
     free(b->spec[0]);
     free(b->spec[1]);
     free(b);
+}
+
+/* The layout and rates of a section (the defaults where it set none: --faults alone). */
+static run_bus_cfg run_bus_settings_of(const bus_scn *b)
+{
+    run_bus_cfg d = { 0, SW_BUSLOAD_BITRATE, SW_BUSLOAD_FD_DATA_BITRATE };
+    return (b && b->cfg.bitrate > 0.0) ? b->cfg : d;
 }
 
 static int bus_scn_spec(scn_ctx *ctx, const json_t *v, const char *path, const char *key, char **out)
@@ -54,13 +63,25 @@ static int bus_scn_spec(scn_ctx *ctx, const json_t *v, const char *path, const c
 
 static int bus_scn_parse(scn_ctx *ctx, const json_t *v, void **data)
 {
-    static const char *const keys[] = { "faults", NULL };
+    static const char *const keys[] = { "faults", "layout", "bitrate", "data_bitrate", NULL };
     static const char *const sides[] = { "plant", "controller", NULL };
+    static const char *const layouts[] = { "classic", "fd", NULL };
     if (scn_expect_object(ctx, v, "bus") || scn_check_keys(ctx, v, "bus", keys)) return -1;
     bus_scn *b = calloc(1, sizeof *b);
     if (!b) return scn_fail(ctx, "bus", NULL, "out of memory");
     *data = b;
+    b->cfg.bitrate = SW_BUSLOAD_BITRATE;
+    b->cfg.data_bitrate = SW_BUSLOAD_FD_DATA_BITRATE;
+    if (scn_get_enum(ctx, v, "bus", "layout", layouts, &b->cfg.fd) ||
+        scn_get_number(ctx, v, "bus", "bitrate", 1e4, 1e6, &b->cfg.bitrate) ||
+        scn_get_number(ctx, v, "bus", "data_bitrate", 1e5, 1.6e7, &b->cfg.data_bitrate))
+        return -1;
+    if (!b->cfg.fd && json_object_get(v, "data_bitrate"))
+        return scn_fail(ctx, "bus", "data_bitrate", "is a CAN FD setting: give \"layout\": \"fd\" too");
     const json_t *f = json_object_get(v, "faults");
+    if (f && b->cfg.fd)
+        return scn_fail(ctx, "bus", "faults", "not with the CAN FD layout (the fault injection "
+                        "works on classic frames)");
     if (!f) return 0;
     if (json_is_object(f)) {
         if (scn_check_keys(ctx, f, "bus.faults", sides)) return -1;
@@ -81,7 +102,11 @@ static json_t *bus_scn_dump(const void *data)
     json_t *f = json_object();
     if (b->spec[0]) json_object_set_new(f, "plant", json_string(b->spec[0]));
     if (b->spec[1]) json_object_set_new(f, "controller", json_string(b->spec[1]));
-    return json_pack("{so}", "faults", f);
+    const run_bus_cfg c = run_bus_settings_of(b);
+    json_t *o = json_pack("{so ss sf}", "faults", f, "layout", c.fd ? "fd" : "classic",
+                          "bitrate", c.bitrate);
+    if (c.fd) json_object_set_new(o, "data_bitrate", json_real(c.data_bitrate));
+    return o;
 }
 
 const scn_section run_bus_section = { "bus", bus_scn_parse, bus_scn_dump, bus_scn_free };
@@ -99,6 +124,11 @@ int run_bus_set_faults(scn_scenario *s, const char *plant, const char *ctrl, cha
     for (int i = 0; i < 2; i++)
         if (in[i] && sb_fault_parse(in[i], &fs, err, errlen)) return -1;
     bus_scn *b = scn_ext_data(s, "bus");
+    if ((plant || ctrl) && run_bus_settings_of(b).fd) {
+        snprintf(err, errlen, "--faults: not with the CAN FD layout (bus.layout \"fd\"): the "
+                 "fault injection works on classic frames");
+        return -1;
+    }
     if (!b) {
         if (s->n_ext >= SCN_MAX_EXT || !(b = calloc(1, sizeof *b))) {
             snprintf(err, errlen, "--faults: no room for the bus settings");
@@ -228,6 +258,12 @@ static json_t *summary(void *self)
     json_t *j = json_pack("{ss so so so}", "transport", "mem", "frames_by_id", tx, "ctrl_rx",
                           run_bus_counts_json(&m->cs.port.rx.n), "plant_rx",
                           run_bus_counts_json(&m->nodes.rx.n));
+    const sw_counts *pc = sb_fd_get_counts(m->plant_end), *cc = sb_fd_get_counts(m->ctrl_end);
+    if (pc && cc) {
+        json_object_set_new(j, "layout", json_string("fd"));
+        json_object_set_new(j, "ctrl_rx_fd", run_bus_counts_json(cc));
+        json_object_set_new(j, "plant_rx_fd", run_bus_counts_json(pc));
+    }
     if (m->lossy) {
         json_t *inj = json_object();
         const char *side[2] = { "plant", "controller" };
@@ -259,6 +295,18 @@ static int64_t sim_clock(void *ctx)
     return ((const mem_link *)ctx)->now_ns;
 }
 
+run_bus_cfg run_bus_settings(const scn_scenario *s)
+{
+    return run_bus_settings_of(scn_ext_data(s, "bus"));
+}
+
+sb_bus *run_bus_apply_layout(const scn_scenario *s, sb_bus *b, char *err, size_t errlen)
+{
+    if (!b || !run_bus_settings(s).fd) return b;
+    int nj = s->robot.links - 1;
+    return sb_fd_layout(b, (uint8_t)(nj > SW_MAX_JOINTS ? SW_MAX_JOINTS : nj), err, errlen);
+}
+
 int run_bus_open(run_link *link, const scn_scenario *s, char *err, size_t errlen)
 {
     memset(link, 0, sizeof *link);
@@ -284,6 +332,17 @@ int run_bus_open(run_link *link, const scn_scenario *s, char *err, size_t errlen
         sb_fault_set_clock(*end[e], sim_clock, m);
     }
     m->lossy = lossy;
+    if (run_bus_settings(s).fd) {
+        /* the CAN FD layout on both ends (each owns its end from here) */
+        m->plant_end = run_bus_apply_layout(s, m->plant_end, err, errlen);
+        m->ctrl_end = run_bus_apply_layout(s, m->ctrl_end, err, errlen);
+        if (!m->plant_end || !m->ctrl_end) {
+            sb_close(m->plant_end);
+            sb_close(m->ctrl_end);
+            free(m);
+            return -1;
+        }
+    }
     double tc = s->timing.control_period;
     long every = lround(0.1 / tc); /* commands repeated at 10 Hz */
     sp_nodes_init(&m->nodes, s->robot.links, every < 1 ? 1 : every);

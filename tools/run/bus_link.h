@@ -11,10 +11,27 @@
 #include "scenario.h"
 #include "snakewire/sw_wire.h"
 
+typedef struct sb_bus sb_bus; /* snakebus/sb_bus.h */
+
+/* The bus section's frame layout and the bit rates the budget is computed for.
+ *   layout        "classic" (default) or "fd" (the CAN FD layout, docs/wire.md)
+ *   bitrate       bit/s, classic or FD arbitration rate (default 1e6; 1e4 .. 1e6)
+ *   data_bitrate  bit/s, FD data phase (default 5e6; 1e5 .. 1.6e7; "fd" only) */
+typedef struct {
+    int fd;
+    double bitrate, data_bitrate;
+} run_bus_cfg;
 /* The scenario section "bus" (docs/scenario.md): {"faults": SPEC} injects SPEC into the
  * frames every sender sends, {"faults": {"plant": SPEC, "controller": SPEC}} per side
- * (sb_fault's spec, checked at load).  snake-run, snake-sim and snake-ctrl list it. */
+ * (sb_fault's spec, checked at load); "layout", "bitrate", "data_bitrate" choose the
+ * frame layout and the bit rates (run_bus_cfg below).  snake-run, snake-sim and
+ * snake-ctrl list it. */
 extern const scn_section run_bus_section;
+/* The settings of s (the defaults when it has no bus section). */
+run_bus_cfg run_bus_settings(const scn_scenario *s);
+/* b with the scenario's layout: b itself (classic), or sb_fd_layout(b) (fd; NULL with a
+ * message, b closed, when b cannot carry CAN FD). */
+sb_bus *run_bus_apply_layout(const scn_scenario *s, sb_bus *b, char *err, size_t errlen);
 /* The fault spec of one side (ctrl_side 0: the plant's frames, 1: the controller's), or
  * NULL.  run_bus_set_faults replaces both (a command-line --faults wins over the file;
  * NULL: none), adding the section when the file had none: 0, or -1 with a message (a

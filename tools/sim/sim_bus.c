@@ -577,8 +577,14 @@ static int run_bus(const sim_options *o)
         sim_bus_free(&b, &cyc);
         return sim_usage_error("%s", err);
     }
+    if (faults && run_bus_settings(&s).fd) {
+        scn_free(&s);
+        return sim_usage_error("--faults: not with the CAN FD layout (bus.layout \"fd\"): the "
+                               "fault injection works on classic frames");
+    }
     b.bus = sb_open(spec, err, sizeof err);
     if (b.bus && faults) b.bus = sb_fault(b.bus, faults, err, sizeof err);
+    b.bus = run_bus_apply_layout(&s, b.bus, err, sizeof err);
     if (!b.bus) {
         fprintf(stderr, "snake-sim: %s\n", err);
         scn_free(&s);

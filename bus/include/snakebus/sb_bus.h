@@ -18,6 +18,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "snakewire/sw_fd.h"
 #include "snakewire/sw_wire.h"
 
 typedef struct sb_bus sb_bus;
@@ -45,6 +46,26 @@ int sb_flush(sb_bus *b);                    /* 0, or -1            */
  * -1 error (sb_error). */
 int sb_recv(sb_bus *b, sw_frame *f, int64_t timeout_us);
 const char *sb_error(const sb_bus *b);
+
+/* CAN FD frames (sw_fd.h) on a backend that carries them (in-memory, can:IFACE with an
+ * interface of MTU 72): sb_enable_fd first (can: CAN_RAW_FD_FRAMES and the MTU check;
+ * -1 with a message saying what to do), then sb_send_fd / sb_recv_fd as sb_send /
+ * sb_recv.  A classic frame received by sb_recv_fd has flags 0. */
+int sb_enable_fd(sb_bus *b);
+int sb_send_fd(sb_bus *b, const sw_fdframe *f);
+int sb_recv_fd(sb_bus *b, sw_fdframe *f, int64_t timeout_us);
+
+/* The CAN FD layout (docs/wire.md, "CAN FD layout") over inner, which must carry FD
+ * frames (it owns inner from then on; NULL, inner closed, with a message otherwise).
+ * Above it the nodes speak the classic frames; on inner, the joint states and torque
+ * commands of a period travel packed (sw_fd_pack_*), as their groups complete, every
+ * other frame as an FD frame of the same bytes.  A packed frame received is checked
+ * (sw_fd_rx_accept): a rejected one is counted and dropped, an accepted one is handed up
+ * as the classic frames it stands for, protected afresh by this end.  tx_by_id counts
+ * the frames on inner (FD identifiers). */
+sb_bus *sb_fd_layout(sb_bus *inner, uint8_t n_joints, char *err, size_t errlen);
+/* The FD layout's receive counts of a bus made by sb_fd_layout, else NULL. */
+const sw_counts *sb_fd_get_counts(const sb_bus *b);
 const char *sb_name(const sb_bus *b);       /* "mem", "can:vcan0", "lcm:udpm://..." */
 const sb_stats *sb_get_stats(const sb_bus *b);
 void sb_close(sb_bus *b);
