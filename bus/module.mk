@@ -27,3 +27,10 @@ $(call objs,tests/test_wire_bus.c): | $$(LCMTYPES_HDRS)
 $(TESTBIN)/test_wire_bus: $(call objs,tests/test_wire_bus.c) $$(BUS_LIBS) $$(SCHOST_LIBS)
 	$(link)
 $(TESTBIN)/test_wire_bus: LDLIBS += $(CMOCKA_LIBS) $(BUS_LDLIBS) $(LDLIBS_M)
+
+# cmocka: the CAN FD layout over a bus (sb_fd_layout on the in-memory FD bus).
+TESTS += $(TESTBIN)/test_bus_fd
+$(call objs,tests/test_bus_fd.c): CPPFLAGS += $(BUS_CPPFLAGS) $(CMOCKA_CFLAGS)
+$(TESTBIN)/test_bus_fd: $(call objs,tests/test_bus_fd.c) $$(BUS_LIBS)
+	$(link)
+$(TESTBIN)/test_bus_fd: LDLIBS += $(CMOCKA_LIBS) $(BUS_LDLIBS) $(LDLIBS_M)

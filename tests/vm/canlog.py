@@ -2,7 +2,7 @@
 """Reads a `candump -L` log with python-can and checks its frame counts.
 
 usage: canlog.py LOG [--counts FILE] [--busload JSON --cycles N [--multiplexed NAME]...
-                 [--less HEXID=N]...] [--json]
+                 [--less HEXID=N]...] [--fd] [--json]
 
   LOG             candump -L log (python-can: can.LogReader, which picks CanutilsLogReader)
   --counts FILE   frame counts per identifier counted independently (lines "HEXID COUNT",
@@ -11,6 +11,9 @@ usage: canlog.py LOG [--counts FILE] [--busload JSON --cycles N [--multiplexed N
   --cycles N      the run's control periods: the frames counted per frame type must be the
                   report's frames per second times N periods / rate, the identifiers on
                   the bus must all be in the report
+  --fd            every frame must be a CAN FD frame with the bit-rate switch (the CAN FD
+                  layout, docs/wire.md); the FD frames per identifier and their lengths
+                  are printed
   --json          print the counts as one JSON object {"HEXID": count, ...}
 
 Exit 0 when every check holds, 1 when one fails (each failure is one line), 2 on bad input.
@@ -32,6 +35,9 @@ except ImportError:
 LOW_RATE_SLACK = 1
 
 
+FD_SEEN = {}  # identifier -> (FD frames with BRS, set of lengths); classic frames: not counted
+
+
 def read_counts(path):
     counts = {}
     n = 0
@@ -40,6 +46,9 @@ def read_counts(path):
             if msg.is_error_frame:
                 raise ValueError("error frame in the log")
             counts[msg.arbitration_id] = counts.get(msg.arbitration_id, 0) + 1
+            if msg.is_fd and msg.bitrate_switch:
+                k, lens = FD_SEEN.get(msg.arbitration_id, (0, set()))
+                FD_SEEN[msg.arbitration_id] = (k + 1, lens | {msg.dlc})
             n += 1
     except (OSError, ValueError) as e:
         print(f"canlog.py: {path}: {e}", file=sys.stderr)
@@ -71,6 +80,7 @@ def main():
     ap.add_argument("--cycles", type=int)
     ap.add_argument("--multiplexed", action="append", default=[])
     ap.add_argument("--less", action="append", default=[])
+    ap.add_argument("--fd", action="store_true")
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args()
     if (a.busload is None) != (a.cycles is None):
@@ -83,6 +93,14 @@ def main():
     else:
         print(f"canlog.py: {a.log}: {total} frames, {len(counts)} identifiers (python-can {can.__version__})")
 
+    if a.fd:
+        for i in sorted(counts):
+            k, lens = FD_SEEN.get(i, (0, set()))
+            if k != counts[i]:
+                bad.append(f"id {i:03X}: {counts[i] - k} of {counts[i]} frames are not CAN FD "
+                           f"frames with the bit-rate switch")
+            elif not a.json:
+                print(f"canlog.py: id {i:03X}: {k} CAN FD frames (BRS), length {sorted(lens)}")
     if a.counts:
         want = read_count_file(a.counts)
         for i in sorted(set(want) | set(counts)):

@@ -4,7 +4,7 @@
 #   make test-vm     only these tests (the kernel package is fetched by `make deps`)
 VM_TESTS := tests/vm/test_vcan_smoke.sh tests/vm/test_direct_mode.sh tests/vm/test_vcan_lockstep.sh \
             tests/vm/test_vcan_navcmd.sh tests/vm/test_vcan_realtime.sh tests/vm/test_vcan_errors.sh \
-            tests/vm/test_vcan_faults.sh
+            tests/vm/test_vcan_faults.sh tests/vm/test_vcan_fd.sh
 SCRIPT_TESTS += $(VM_TESTS)
 
 .PHONY: test-vm
