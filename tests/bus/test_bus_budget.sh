@@ -53,3 +53,37 @@ out=$($BIN/snake-run "$WORK/n6.json" --out "$WORK/r6" --quiet 2>&1) || fail "sna
 [ -z "$out" ] || fail "snake-run n6 printed: $out"
 [ "$(json "$WORK/r6/summary.json" "'bus_budget' in d")" = "False" ] || fail "bus_budget for a fitting run"
 echo "ok: snake-run warns at 10 links, not at 6"
+
+# The CAN FD layout (bus.layout "fd"): the load from the FD frame list, recomputed here
+# (arbitration phase 34 bits at 1 Mbit/s; data phase ESI, DLC, data, the dynamic stuff
+# bits after BRS, stuff count and CRC-17/21 with their fixed stuff bits, at 5 Mbit/s).
+$BIN/snake-busload --fd --links 16 --rate 1000 --json > "$WORK/fd16.json" || fail "16 links at 1 kHz over CAN FD does not fit"
+/usr/bin/python3 - "$WORK/fd16.json" <<'PY' || fail "snake-busload --fd's total is not the frames' sum"
+import json, sys
+d = json.load(open(sys.argv[1]))
+def fd_time(n):
+    arb = 1 + 11 + 1 + 1 + 1 + 1 + 1 + 4 + 1 + 1 + 1 + 7 + 3   # SOF..BRS, their stuff bits, CRC delim, ACK, EOF, IFS
+    stuff = (22 + 8 * n - 1) // 4 - 4
+    crc = 4 + (17 if n <= 16 else 21)
+    data = 1 + 4 + 8 * n + stuff + crc + -(-crc // 4)
+    return arb / d["bitrate"] + data / d["data_bitrate"]
+busy = sum(f["frames_per_s"] * fd_time(f["dlc"]) for f in d["frames"])
+assert d["layout"] == "fd" and abs(busy - d["load"]) < 1e-9, (busy, d["load"])
+assert {f["name"]: f["dlc"] for f in d["frames"]}["JOINT_STATES_FD"] == 64
+print(f"ok: 16 links at 1 kHz over CAN FD: {100 * d['load']:.1f} % from the frame list")
+PY
+printf '{ "preset": "tuned", "robot": { "links": 16 }, "timing": { "duration": 0.2, "control_period": 0.001 }, "bus": { "layout": "fd" } }\n' > "$WORK/fd16.json"
+printf '{ "preset": "tuned", "robot": { "links": 32 }, "timing": { "duration": 0.2, "control_period": 0.001 }, "bus": { "layout": "fd" } }\n' > "$WORK/fd32.json"
+out=$($BIN/snake-run "$WORK/fd16.json" --out "$WORK/rf16" --quiet 2>&1) || fail "snake-run fd16: $out"
+echo "$out" | grep -q "load" && fail "16 links at 1 kHz over CAN FD (51.5 %) flagged: $out"
+[ "$(json "$WORK/rf16/summary.json" "'bus_budget' in d, d['bus']['layout'], d['bus']['frames_by_id'].get('0x340'), d['bus']['frames_by_id'].get('0x300')")" = "False fd 200 None" ] ||
+  fail "snake-run fd16: summary: $(json "$WORK/rf16/summary.json" "d['bus']")"
+out=$($BIN/snake-run "$WORK/fd32.json" --out "$WORK/rf32" --quiet 2>&1) || fail "snake-run fd32: $out"
+echo "$out" | grep -q "warning: .*worst-case CAN FD load 82.1 % of 1e+06/5e+06 bit/s" || fail "snake-run fd32: no CAN FD bus warning: $out"
+[ "$(json "$WORK/rf32/summary.json" "d['bus_budget']['layout'], d['bus_budget']['fits']")" = "fd False" ] ||
+  fail "snake-run fd32: summary.json bus_budget: $(json "$WORK/rf32/summary.json" "d.get('bus_budget')")"
+echo "ok: CAN FD layout: 16 links at 1 kHz fit (packed frames on the bus), 32 links at 1 kHz are flagged at 82.1 %"
+# A bus that carries classic frames only is refused for the FD layout, with the reason.
+out=$($BIN/snake-ctrl --bus "lcm:$URL" --lockstep "$WORK/fd16.json" --timeout 0.3 2>&1); rc=$?
+[ $rc -eq 1 ] && echo "$out" | grep -q "classic CAN frames only" || fail "snake-ctrl over LCM with the FD layout: exit $rc: $out"
+echo "ok: the FD layout on a classic-only transport is refused: $out"
