@@ -155,15 +155,19 @@ static void test_bad_packed_frames_change_nothing(void **state)
     sb_close(y);
 }
 
+/* The fault injection works on classic frames: the FD layout over it is refused. */
 static void test_classic_only_bus_refused(void **state)
 {
     (void)state;
     char err[256];
-    sb_bus *l = sb_open("lcm:memq://", err, sizeof err);
-    assert_non_null(l);
+    sb_bus *a, *b;
+    assert_int_equal(sb_mem_pair(&a, &b, 16), 0);
+    a = sb_fault(a, "drop=0", err, sizeof err);
+    assert_non_null(a);
     err[0] = 0;
-    assert_null(sb_fd_layout(l, NJ, err, sizeof err));
+    assert_null(sb_fd_layout(a, NJ, err, sizeof err));
     assert_non_null(strstr(err, "classic CAN frames only"));
+    sb_close(b);
 }
 
 int main(void)

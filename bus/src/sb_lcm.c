@@ -11,6 +11,7 @@
 #include <lcm/lcm.h>
 
 #include "lcmtypes/snake_can_batch_t.h"
+#include "lcmtypes/snake_canfd_batch_t.h"
 #include "snakelcm/lcm_rx.h"
 
 #define LCM_BATCH_MAX SNAKE_RX_MAX_FRAMES /* frames per published batch (a period needs < 100) */
@@ -25,7 +26,11 @@ typedef struct {
     int32_t seq;
     snake_can_frame_t pending[LCM_BATCH_MAX];
     int n_pending;
-    sw_frame q[LCM_QUEUE];
+    /* CAN FD (sb_enable_fd): batches of snake.canfd_batch_t on SNAKE_CANFD instead */
+    int fd;
+    snake_canfd_batch_t_subscription_t *fd_sub;
+    snake_canfd_frame_t fd_pending[LCM_BATCH_MAX];
+    sw_fdframe q[LCM_QUEUE]; /* classic frames have flags 0 */
     size_t head, len;
     sb_bus *bus;
     struct { int64_t source; int32_t seq; } peer[LCM_PEERS]; /* last batch per sender */
@@ -39,20 +44,19 @@ static int64_t mono_us(void)
     return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
 }
 
-/* A batch that passed the checks of snakelcm/lcm_rx.h (length, count, frame fields). */
-static void on_batch(const snake_can_batch_t *msg, void *user)
+/* Per sender, batch numbers only go up: a batch at or below the last one seen is a
+ * replay or a late duplicate, dropped whole (counted); a gap is a lost batch.  1 to take
+ * the batch. */
+static int batch_fresh(lcm_impl *l, int64_t source, int32_t seq)
 {
-    lcm_impl *l = user;
-    if (msg->source == l->source) return; /* our own batch, looped back */
-    /* Per sender, batch numbers only go up: a batch at or below the last one seen is a
-     * replay or a late duplicate, dropped whole (counted); a gap is a lost batch. */
+    if (source == l->source) return 0; /* our own batch, looped back */
     int i = 0;
-    while (i < l->n_peers && l->peer[i].source != msg->source) i++;
+    while (i < l->n_peers && l->peer[i].source != source) i++;
     if (i < l->n_peers) {
-        const int32_t d = (int32_t)((uint32_t)msg->seq - (uint32_t)l->peer[i].seq);
+        const int32_t d = (int32_t)((uint32_t)seq - (uint32_t)l->peer[i].seq);
         if (d <= 0) {
             l->bus->stats.rx_stale_batches++;
-            return;
+            return 0;
         }
         if (d != 1) l->bus->stats.rx_dropped += 1; /* a batch of the peer went missing */
     } else if (l->n_peers < LCM_PEERS) {
@@ -61,25 +65,82 @@ static void on_batch(const snake_can_batch_t *msg, void *user)
         i = l->evict;
         l->evict = (l->evict + 1) % LCM_PEERS;
     }
-    l->peer[i].source = msg->source;
-    l->peer[i].seq = msg->seq;
-    for (i = 0; i < msg->n; i++) {
-        if (l->len == LCM_QUEUE) {
-            l->bus->stats.rx_dropped++;
-            continue;
-        }
-        sw_frame *f = &l->q[(l->head + l->len) % LCM_QUEUE];
+    l->peer[i].source = source;
+    l->peer[i].seq = seq;
+    return 1;
+}
+
+/* The next free queue slot, NULL (counted) when the queue is full. */
+static sw_fdframe *queue_slot(lcm_impl *l)
+{
+    if (l->len == LCM_QUEUE) {
+        l->bus->stats.rx_dropped++;
+        return NULL;
+    }
+    sw_fdframe *f = &l->q[(l->head + l->len) % LCM_QUEUE];
+    l->len++;
+    memset(f, 0, sizeof *f);
+    return f;
+}
+
+/* A batch that passed the checks of snakelcm/lcm_rx.h (length, count, frame fields). */
+static void on_batch(const snake_can_batch_t *msg, void *user)
+{
+    lcm_impl *l = user;
+    if (!batch_fresh(l, msg->source, msg->seq)) return;
+    for (int i = 0; i < msg->n; i++) {
+        sw_fdframe *f = queue_slot(l);
+        if (!f) continue;
         const snake_can_frame_t *c = &msg->frames[i];
         f->id = (uint16_t)c->id;
-        f->dlc = (uint8_t)c->dlc;
+        f->len = (uint8_t)c->dlc;
         memcpy(f->data, c->data, 8);
-        l->len++;
     }
+}
+
+static void on_fd_batch(const lcm_recv_buf_t *rbuf, const char *channel,
+                        const snake_canfd_batch_t *msg, void *user)
+{
+    (void)rbuf;
+    (void)channel;
+    lcm_impl *l = user;
+    if (!batch_fresh(l, msg->source, msg->seq)) return;
+    for (int i = 0; i < msg->n; i++) {
+        sw_fdframe *f = queue_slot(l);
+        if (!f) continue;
+        const snake_canfd_frame_t *c = &msg->frames[i];
+        f->id = (uint16_t)(c->id & 0x7FF);
+        f->flags = (uint8_t)(c->flags & (SW_FD_FDF | SW_FD_BRS));
+        const int max = (f->flags & SW_FD_FDF) ? 64 : 8;
+        f->len = (uint8_t)(c->len < 0 ? 0 : c->len > max ? max : c->len);
+        memcpy(f->data, c->data, f->len);
+    }
+}
+
+static int lcm_send_fd(sb_bus *b, const sw_fdframe *f)
+{
+    lcm_impl *l = b->impl;
+    if (l->n_pending == LCM_BATCH_MAX && b->ops->flush(b)) return -1;
+    snake_canfd_frame_t *c = &l->fd_pending[l->n_pending++];
+    c->id = (int16_t)f->id;
+    c->len = (int8_t)(f->len > 64 ? 64 : f->len);
+    c->flags = (int8_t)f->flags;
+    memset(c->data, 0, sizeof c->data);
+    memcpy(c->data, f->data, (size_t)c->len);
+    return 0;
 }
 
 static int lcm_send_frame(sb_bus *b, const sw_frame *f)
 {
     lcm_impl *l = b->impl;
+    if (l->fd) { /* on the FD channel: a classic frame among the FD ones */
+        sw_fdframe g;
+        memset(&g, 0, sizeof g);
+        g.id = f->id;
+        g.len = f->dlc > 8 ? 8 : f->dlc;
+        memcpy(g.data, f->data, g.len);
+        return lcm_send_fd(b, &g);
+    }
     if (l->n_pending == LCM_BATCH_MAX && b->ops->flush(b)) return -1;
     snake_can_frame_t *c = &l->pending[l->n_pending++];
     c->id = (int16_t)f->id;
@@ -93,10 +154,18 @@ static int lcm_flush(sb_bus *b)
 {
     lcm_impl *l = b->impl;
     if (l->n_pending == 0) return 0;
-    snake_can_batch_t m = { .utime = mono_us(), .source = l->source, .seq = l->seq++,
-                            .n = (int16_t)l->n_pending, .frames = l->pending };
+    int bad;
+    if (l->fd) {
+        snake_canfd_batch_t m = { .utime = mono_us(), .source = l->source, .seq = l->seq++,
+                                  .n = (int16_t)l->n_pending, .frames = l->fd_pending };
+        bad = snake_canfd_batch_t_publish(l->lcm, SB_LCM_FD_CHANNEL, &m) != 0;
+    } else {
+        snake_can_batch_t m = { .utime = mono_us(), .source = l->source, .seq = l->seq++,
+                                .n = (int16_t)l->n_pending, .frames = l->pending };
+        bad = snake_can_batch_t_publish(l->lcm, SB_LCM_CHANNEL, &m) != 0;
+    }
     l->n_pending = 0;
-    if (snake_can_batch_t_publish(l->lcm, SB_LCM_CHANNEL, &m) != 0) {
+    if (bad) {
         sb_seterr(b, "%s: lcm publish failed", b->name);
         return -1;
     }
@@ -104,7 +173,7 @@ static int lcm_flush(sb_bus *b)
     return 0;
 }
 
-static int lcm_recv(sb_bus *b, sw_frame *f, int64_t timeout_us)
+static int lcm_recv_fd(sb_bus *b, sw_fdframe *f, int64_t timeout_us)
 {
     lcm_impl *l = b->impl;
     int64_t deadline = timeout_us < 0 ? -1 : mono_us() + timeout_us;
@@ -136,15 +205,49 @@ static int lcm_recv(sb_bus *b, sw_frame *f, int64_t timeout_us)
     return 1;
 }
 
+static int lcm_recv(sb_bus *b, sw_frame *f, int64_t timeout_us)
+{
+    sw_fdframe g;
+    int r = lcm_recv_fd(b, &g, timeout_us);
+    if (r != 1) return r;
+    memset(f, 0, sizeof *f);
+    /* longer than a classic frame: an identifier no table has (as the SocketCAN backend) */
+    f->id = g.len > 8 ? 0x7FF : g.id;
+    f->dlc = g.len > 8 ? 8 : g.len;
+    memcpy(f->data, g.data, f->dlc);
+    return 1;
+}
+
+/* The FD layout's batches on their own channel; the classic channel is left, so that a
+ * classic node on the same LCM group is not mixed in. */
+static int lcm_enable_fd(sb_bus *b)
+{
+    lcm_impl *l = b->impl;
+    if (l->fd) return 0;
+    if (l->n_pending && b->ops->flush(b)) return -1;
+    l->fd_sub = snake_canfd_batch_t_subscribe(l->lcm, SB_LCM_FD_CHANNEL, on_fd_batch, l);
+    if (!l->fd_sub) {
+        sb_seterr(b, "%s: cannot subscribe to %s", b->name, SB_LCM_FD_CHANNEL);
+        return -1;
+    }
+    snake_canfd_batch_t_subscription_set_queue_capacity(l->fd_sub, 1000);
+    if (l->sub) snake_rx_unsubscribe(l->lcm, l->sub);
+    l->sub = NULL;
+    l->fd = 1;
+    return 0;
+}
+
 static void lcm_close_bus(sb_bus *b)
 {
     lcm_impl *l = b->impl;
-    snake_rx_unsubscribe(l->lcm, l->sub);
+    if (l->fd_sub) snake_canfd_batch_t_unsubscribe(l->lcm, l->fd_sub);
+    if (l->sub) snake_rx_unsubscribe(l->lcm, l->sub);
     lcm_destroy(l->lcm);
     free(l);
 }
 
-static const sb_ops lcm_ops = { lcm_send_frame, lcm_flush, lcm_recv, lcm_close_bus, NULL, NULL, NULL };
+static const sb_ops lcm_ops = { lcm_send_frame, lcm_flush, lcm_recv, lcm_close_bus,
+                                lcm_enable_fd, lcm_send_fd, lcm_recv_fd };
 
 struct _lcm_t *sb_lcm(sb_bus *b)
 {
@@ -157,6 +260,7 @@ struct _lcm_t *sb_lcm(sb_bus *b)
 const struct snake_rx_counts *sb_lcm_rx_counts(sb_bus *b)
 {
     sb_bus *inner = sb_fault_inner(b);
+    if (!inner) inner = sb_fd_inner(b);
     if (inner) return sb_lcm_rx_counts(inner);
     return b->ops == &lcm_ops ? &((lcm_impl *)b->impl)->rx : NULL;
 }

@@ -83,7 +83,7 @@ echo "$out" | grep -q "warning: .*worst-case CAN FD load 82.1 % of 1e+06/5e+06 b
 [ "$(json "$WORK/rf32/summary.json" "d['bus_budget']['layout'], d['bus_budget']['fits']")" = "fd False" ] ||
   fail "snake-run fd32: summary.json bus_budget: $(json "$WORK/rf32/summary.json" "d.get('bus_budget')")"
 echo "ok: CAN FD layout: 16 links at 1 kHz fit (packed frames on the bus), 32 links at 1 kHz are flagged at 82.1 %"
-# A bus that carries classic frames only is refused for the FD layout, with the reason.
-out=$($BIN/snake-ctrl --bus "lcm:$URL" --lockstep "$WORK/fd16.json" --timeout 0.3 2>&1); rc=$?
-[ $rc -eq 1 ] && echo "$out" | grep -q "classic CAN frames only" || fail "snake-ctrl over LCM with the FD layout: exit $rc: $out"
-echo "ok: the FD layout on a classic-only transport is refused: $out"
+# The fault injection works on classic frames: refused with the FD layout, saying why.
+out=$($BIN/snake-ctrl --bus "lcm:$URL" --lockstep "$WORK/fd16.json" --faults drop=0.1 --timeout 0.3 2>&1); rc=$?
+[ $rc -eq 2 ] && echo "$out" | grep -q "not with the CAN FD layout" || fail "snake-ctrl --faults with the FD layout: exit $rc: $out"
+echo "ok: --faults with the FD layout is refused: $(echo "$out" | head -1)"

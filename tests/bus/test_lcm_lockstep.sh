@@ -66,3 +66,18 @@ if sent:
 sys.exit(1 if bad else 0)
 PY
 echo "ok: frame counts match the bus-load report"
+
+# The CAN FD layout over LCM (snake.canfd_batch_t on SNAKE_CANFD): a 16-link robot at
+# 1 kHz, 1 s, byte for byte the in-process log; the packed frames on the bus, no classic
+# joint or torque frame.
+FD=scenarios/fd_16link_1khz.json
+$BIN/snake-run "$FD" --duration 1 --out "$WORK/fd/inproc" --quiet || fail "snake-run $FD"
+$BIN/snake-ctrl --bus "$BUS" --lockstep "$FD" --duration 1 --summary "$WORK/fd/ctrl.json" --quiet &
+cp=$!; PIDS+=($cp)
+$BIN/snake-sim --bus "$BUS" --lockstep "$FD" --duration 1 --out "$WORK/fd/lcm" --quiet || fail "snake-sim $FD"
+wait "$cp" || fail "snake-ctrl $FD"
+PIDS=()
+cmp "$WORK/fd/inproc/log.csv" "$WORK/fd/lcm/log.csv" || fail "logs differ for $FD over LCM"
+[ "$(json "$WORK/fd/lcm/summary.json" "d['bus']['frames_by_id'].get('0x340'), d['bus']['frames_by_id'].get('0x300')") $(json "$WORK/fd/ctrl.json" "d['tx_by_id'].get('0x140'), d['tx_by_id'].get('0x100')")" = "1000 None 1000 None" ] ||
+  fail "$FD over LCM: not the packed frames: $(json "$WORK/fd/lcm/summary.json" "d['bus']['frames_by_id']") $(json "$WORK/fd/ctrl.json" "d['tx_by_id']")"
+echo "ok: lockstep over LCM with the CAN FD layout: $FD (1 s, 1 kHz): identical to the in-process log, packed frames 0x340 and 0x140"

@@ -4,7 +4,8 @@
  *   can:IFACE   SocketCAN raw socket (vcan0, can0)
  *   slcan:DEV   serial-line CAN (Lawicel ASCII) on a tty or a unix socket (a USB-CAN
  *               adapter, an emulated board's UART)
- *   lcm[:URL]   the frames of a period as one snake.can_batch_t on channel SNAKE_CAN;
+ *   lcm[:URL]   the frames of a period as one snake.can_batch_t on channel SNAKE_CAN
+ *               (CAN FD: snake.canfd_batch_t on SNAKE_CANFD);
  *               URL is udpm://239.255.76.67:7667?ttl=0 (the default) or memq://
  *
  * Every backend carries exactly the codec's frames (wire/); a node does not
@@ -47,8 +48,8 @@ int sb_flush(sb_bus *b);                    /* 0, or -1            */
 int sb_recv(sb_bus *b, sw_frame *f, int64_t timeout_us);
 const char *sb_error(const sb_bus *b);
 
-/* CAN FD frames (sw_fd.h) on a backend that carries them (in-memory, can:IFACE with an
- * interface of MTU 72): sb_enable_fd first (can: CAN_RAW_FD_FRAMES and the MTU check;
+/* CAN FD frames (sw_fd.h) on a backend that carries them (in-memory, LCM, can:IFACE with an
+ * interface of MTU 72; not slcan): sb_enable_fd first (can: CAN_RAW_FD_FRAMES and the MTU check;
  * -1 with a message saying what to do), then sb_send_fd / sb_recv_fd as sb_send /
  * sb_recv.  A classic frame received by sb_recv_fd has flags 0. */
 int sb_enable_fd(sb_bus *b);
@@ -124,5 +125,6 @@ const char *sb_lcm_url(const char *spec, char *err, size_t errlen);
 
 #define SB_LCM_DEFAULT_URL "udpm://239.255.76.67:7667?ttl=0"
 #define SB_LCM_CHANNEL "SNAKE_CAN"
+#define SB_LCM_FD_CHANNEL "SNAKE_CANFD" /* the CAN FD layout's batches (snake.canfd_batch_t) */
 
 #endif
