@@ -579,6 +579,7 @@ static int run_bus(const sim_options *o)
     }
     if (faults && run_bus_settings(&s).fd) {
         scn_free(&s);
+        sim_bus_free(&b, &cyc);
         return sim_usage_error("--faults: not with the CAN FD layout (bus.layout \"fd\"): the "
                                "fault injection works on classic frames");
     }
