@@ -60,7 +60,7 @@ $(eval $(call fuzz_target,scenario,tests/fuzz/fuzz_scenario.c tools/common/scena
 # snake-sim's torque CSV reader (tools/common/csv.c under it)
 $(eval $(call fuzz_target,torque_csv,tests/fuzz/fuzz_torque_csv.c tools/sim/sim_options.c tools/common/csv.c tools/common/atomic_file.c tools/common/cli.c $(FUZZ_KERNEL_SRCS),$(FUZZ_TOOLS_FLAGS) -Itools/sim,$(JANSSON_LIBS) -lm))
 # snake-canframe's candump / cansend line parser
-$(eval $(call fuzz_target,canframe,tests/fuzz/fuzz_canframe.c wire/busload/sw_busload.c tools/common/cli.c $(FUZZ_WIRE_SRCS),$(FUZZ_TOOLS_FLAGS),-lm))
+$(eval $(call fuzz_target,canframe,tests/fuzz/fuzz_canframe.c wire/busload/sw_busload.c tools/common/cli.c $(FUZZ_WIRE_SRCS) wire/fd/sw_fd.c,$(FUZZ_TOOLS_FLAGS),-lm))
 
 # (after the targets: the lists above are complete here)
 FUZZ ?= $(FUZZ_NAMES)
