@@ -28,6 +28,56 @@ static void test_crc_check_value(void **state)
     assert_int_equal(sw_crc8(b, 3), 0x37);
 }
 
+/* Reference CRC-8 (poly 0x1D, MSB first) as a serial shift register, one message bit at a
+ * time: independent of the library's byte loop and of its host table (SW_CRC_TABLE). */
+static uint8_t crc8_serial(uint8_t crc, const uint8_t *p, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        for (int b = 7; b >= 0; b--) {
+            const unsigned fb = ((unsigned)(crc >> 7) ^ ((unsigned)p[i] >> b)) & 1u;
+            crc = (uint8_t)((unsigned)(crc << 1) ^ (fb ? 0x1Du : 0u));
+        }
+    return crc;
+}
+
+static uint32_t xs32(uint32_t *s)
+{
+    *s ^= *s << 13;
+    *s ^= *s >> 17;
+    *s ^= *s << 5;
+    return *s;
+}
+
+static void test_crc_matches_serial_reference(void **state)
+{
+    (void)state;
+    /* Every register value with every byte: the whole of a byte step (a table or a loop
+     * that agrees here agrees on every message, the CRC being one byte step after another). */
+    for (unsigned c = 0; c < 256; c++)
+        for (unsigned v = 0; v < 256; v++) {
+            const uint8_t byte = (uint8_t)v;
+            assert_int_equal(sw_crc8_update((uint8_t)c, &byte, 1), crc8_serial((uint8_t)c, &byte, 1));
+        }
+    /* Random messages of 0..16 bytes from random start values, and random frames. */
+    uint32_t seed = 0x12345678u;
+    for (int k = 0; k < 20000; k++) {
+        uint8_t buf[16];
+        const size_t n = xs32(&seed) % 17u;
+        for (size_t i = 0; i < n; i++) buf[i] = (uint8_t)xs32(&seed);
+        const uint8_t c0 = (uint8_t)xs32(&seed);
+        assert_int_equal(sw_crc8_update(c0, buf, n), crc8_serial(c0, buf, n));
+        assert_int_equal(sw_crc8(buf, n), (uint8_t)(crc8_serial(0xFFu, buf, n) ^ 0xFFu));
+        sw_frame f;
+        f.id = (uint16_t)(xs32(&seed) & 0x7FFu);
+        f.dlc = (uint8_t)(xs32(&seed) % 9u);
+        for (int i = 0; i < 8; i++) f.data[i] = (uint8_t)xs32(&seed);
+        uint8_t msg[9] = { (uint8_t)(f.id & 0xFFu), (uint8_t)(f.id >> 8) };
+        const size_t m = f.dlc > 1 ? (size_t)f.dlc - 1 : 0;
+        memcpy(&msg[2], &f.data[1], m);
+        assert_int_equal(sw_frame_crc(&f), (uint8_t)(crc8_serial(0xFFu, msg, 2 + m) ^ 0xFFu));
+    }
+}
+
 static void test_crc_covers_data_id(void **state)
 {
     (void)state;
@@ -632,6 +682,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_crc_check_value),
         cmocka_unit_test(test_crc_covers_data_id),
+        cmocka_unit_test(test_crc_matches_serial_reference),
         cmocka_unit_test(test_roundtrip_every_frame),
         cmocka_unit_test(test_saturation_and_nan),
         cmocka_unit_test(test_counter_sequence),

@@ -7,7 +7,9 @@ WIRE_LIBS = $(WIRE_LIB)
 WIRE_SRCS := wire/src/sw_wire.c
 WIRE_DBC  := wire/snake.dbc
 # The same portable-core flags as the controller library (last, so they win over C11).
-WIRE_CFLAGS := -std=c99 -ffreestanding -Wdouble-promotion -Wfloat-conversion
+# SW_CRC_TABLE: the CRC-8 by a 256-byte table on the host (the MCU build, which does not
+# use these flags, keeps the bitwise loop; sw_wire.c).
+WIRE_CFLAGS := -std=c99 -ffreestanding -Wdouble-promotion -Wfloat-conversion -DSW_CRC_TABLE=1
 
 # The CAN FD layout's packed frames (snakewire/sw_fd.h): freestanding like the codec, a
 # unit of its own outside wire/src, so the classic MCU image does not take it.

@@ -20,8 +20,8 @@ sk_data *sk_data_new(const sk_model *m)
     sk_data_alloc *a = calloc(1, sizeof *a);
     if (!a)
         return NULL;
-    /* q qd qdd, tau, fext ffric, ws: wext, 7 RK4 vectors, 3 diagnostics' trig vectors */
-    const size_t total = 3 * nq + (n - 1) + 6 * n + 3 * n + 7 * nq + 3 * n;
+    /* q qd qdd, tau, fext ffric, ws: wext, 7 RK4 vectors, the diagnostics' key and centres */
+    const size_t total = 3 * nq + (n - 1) + 6 * n + 3 * n + 7 * nq + (2 * nq + n) + 6 * n;
     a->block = calloc(total, sizeof(double));
     a->links = calloc(n, sizeof(sk_link_ws));
     if (!a->block || !a->links) {
@@ -49,10 +49,9 @@ sk_data *sk_data_new(const sk_model *m)
     ws->dq = b, b += nq;
     ws->dqd = b, b += nq;
     ws->acc = b, b += nq;
-    ws->trig_q = b, b += n;
-    ws->trig_c = b, b += n;
-    ws->trig_s = b, b += n;
-    ws->trig_valid = 0;
+    ws->diag_key = b, b += 2 * nq + n;
+    ws->diag_cs = b, b += 6 * n;
+    ws->diag_valid = 0;
     d->ws = ws;
     sk_reset(m, d);
     return d;

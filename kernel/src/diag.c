@@ -4,64 +4,64 @@
 
 #include "kernel_internal.h"
 
-/* Walks the chain tail to head: the rear joint point of the next link and its velocity. */
-typedef struct {
-    double jx, jy, jvx, jvy;
-    int i;
-    const double *c, *s; /* cos, sin of every link angle (diag_trig) */
-} walker;
-
 typedef struct {
     double x, y, th, vx, vy, w; /* centre position, angle; centre velocity, rate */
 } centre;
 
-/* cos and sin of the link angles of d->q, kept in the workspace and recomputed only when
- * an angle changed (bit for bit): the diagnostics are called several times per state. */
-static void diag_trig(const sk_model *m, const sk_data *d, const double **c, const double **s)
+/* The link centre states of d's q and qd, kept in the workspace and recomputed only when
+ * q, qd or a half length changed (compared bit for bit): the diagnostics are called several
+ * times per state.  Tail to head, from the rear joint point of each link and its velocity;
+ * cos and sin by libm. */
+static const double *diag_centres(const sk_model *m, const sk_data *d)
 {
     sk_workspace *ws = d->ws;
-    const size_t bytes = (size_t)m->n * sizeof(double);
-    if (!ws->trig_valid || memcmp(ws->trig_q, d->q + 2, bytes) != 0) {
-        for (int i = 0; i < m->n; i++) {
-            const double th = d->q[2 + i];
-            ws->trig_c[i] = cos(th);
-            ws->trig_s[i] = sin(th);
-        }
-        memcpy(ws->trig_q, d->q + 2, bytes);
-        ws->trig_valid = 1;
+    const int n = m->n, nq = n + 2;
+    double *key = ws->diag_key, *cs = ws->diag_cs;
+    const size_t qb = (size_t)nq * sizeof(double), lb = (size_t)n * sizeof(double);
+    if (ws->diag_valid && memcmp(key, d->q, qb) == 0 && memcmp(key + nq, d->qd, qb) == 0 &&
+        memcmp(key + 2 * nq, m->half_len, lb) == 0)
+        return cs;
+    double jx = d->q[0], jy = d->q[1], jvx = d->qd[0], jvy = d->qd[1];
+    for (int i = 0; i < n; i++) {
+        const double th = d->q[2 + i], w = d->qd[2 + i];
+        const double c = cos(th), s = sin(th), l = m->half_len[i];
+        double *r = cs + 6 * i;
+        r[0] = jx + l * c;
+        r[1] = jy + l * s;
+        r[2] = th;
+        r[3] = jvx - w * l * s;
+        r[4] = jvy + w * l * c;
+        r[5] = w;
+        jx += 2.0 * l * c;
+        jy += 2.0 * l * s;
+        jvx -= 2.0 * w * l * s;
+        jvy += 2.0 * w * l * c;
     }
-    *c = ws->trig_c;
-    *s = ws->trig_s;
+    memcpy(key, d->q, qb);
+    memcpy(key + nq, d->qd, qb);
+    memcpy(key + 2 * nq, m->half_len, lb);
+    ws->diag_valid = 1;
+    return cs;
 }
 
-static walker walk_start(const sk_model *m, const sk_data *d)
+const double *sk_link_states(const sk_model *m, const sk_data *d)
 {
-    walker k = {d->q[0], d->q[1], d->qd[0], d->qd[1], 0, NULL, NULL};
-    diag_trig(m, d, &k.c, &k.s);
-    return k;
+    return diag_centres(m, d);
 }
 
-/* Centre state of link k->i, then advance to the next link. */
-static centre walk_next(const sk_model *m, const sk_data *d, walker *k)
+static centre centre_at(const double *cs, int i)
 {
-    const int i = k->i;
-    const double th = d->q[2 + i], w = d->qd[2 + i];
-    const double c = k->c[i], s = k->s[i], l = m->half_len[i];
-    centre r = {k->jx + l * c, k->jy + l * s, th, k->jvx - w * l * s, k->jvy + w * l * c, w};
-    k->jx += 2.0 * l * c;
-    k->jy += 2.0 * l * s;
-    k->jvx -= 2.0 * w * l * s;
-    k->jvy += 2.0 * w * l * c;
-    k->i++;
-    return r;
+    const double *r = cs + 6 * i;
+    const centre c = {r[0], r[1], r[2], r[3], r[4], r[5]};
+    return c;
 }
 
 double sk_kinetic_energy(const sk_model *m, const sk_data *d)
 {
     double e = 0.0;
-    walker k = walk_start(m, d);
+    const double *cs = diag_centres(m, d);
     for (int i = 0; i < m->n; i++) {
-        const centre c = walk_next(m, d, &k);
+        const centre c = centre_at(cs, i);
         e += 0.5 * (m->mass[i] * (c.vx * c.vx + c.vy * c.vy) + m->inertia[i] * c.w * c.w);
     }
     return e;
@@ -70,9 +70,9 @@ double sk_kinetic_energy(const sk_model *m, const sk_data *d)
 void sk_momentum(const sk_model *m, const sk_data *d, double p[2], double *lz)
 {
     double px = 0.0, py = 0.0, l = 0.0;
-    walker k = walk_start(m, d);
+    const double *cs = diag_centres(m, d);
     for (int i = 0; i < m->n; i++) {
-        const centre c = walk_next(m, d, &k);
+        const centre c = centre_at(cs, i);
         const double mx = m->mass[i] * c.vx, my = m->mass[i] * c.vy;
         px += mx;
         py += my;
@@ -89,9 +89,9 @@ void sk_momentum(const sk_model *m, const sk_data *d, double p[2], double *lz)
 void sk_com(const sk_model *m, const sk_data *d, double com[2], double comd[2])
 {
     double mt = 0.0, x = 0.0, y = 0.0, vx = 0.0, vy = 0.0;
-    walker k = walk_start(m, d);
+    const double *cs = diag_centres(m, d);
     for (int i = 0; i < m->n; i++) {
-        const centre c = walk_next(m, d, &k);
+        const centre c = centre_at(cs, i);
         const double mi = m->mass[i];
         mt += mi;
         x += mi * c.x;
@@ -113,10 +113,7 @@ void sk_link_pose(const sk_model *m, const sk_data *d, int idx, double pose[3], 
 {
     if (idx < 0 || idx >= m->n)
         return;
-    walker k = walk_start(m, d);
-    centre c = walk_next(m, d, &k);
-    for (int i = 1; i <= idx; i++)
-        c = walk_next(m, d, &k);
+    const centre c = centre_at(diag_centres(m, d), idx);
     if (pose) {
         pose[0] = c.x;
         pose[1] = c.y;
@@ -131,9 +128,9 @@ void sk_link_pose(const sk_model *m, const sk_data *d, int idx, double pose[3], 
 
 void sk_link_centres(const sk_model *m, const sk_data *d, double *xy, double *vxy)
 {
-    walker k = walk_start(m, d);
+    const double *cs = diag_centres(m, d);
     for (int i = 0; i < m->n; i++) {
-        const centre c = walk_next(m, d, &k);
+        const centre c = centre_at(cs, i);
         if (xy) {
             xy[2 * i] = c.x;
             xy[2 * i + 1] = c.y;

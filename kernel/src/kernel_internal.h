@@ -32,9 +32,9 @@ struct sk_workspace {
     double *qs, *qds;   /* (N+2) RK4: stage state                                    */
     double *dq, *dqd;   /* (N+2) RK4: weighted sum of stage slopes                   */
     double *acc;        /* (N+2) RK4: stage acceleration                             */
-    double *trig_q;     /* (N) diagnostics: the link angles trig_c, trig_s belong to  */
-    double *trig_c, *trig_s; /* (N) their cos, sin (libm)                             */
-    int trig_valid;     /* trig_q holds angles (0 after sk_data_new)                 */
+    double *diag_key;   /* (3N+4) diagnostics: the q, qd and half lengths diag_cs is of */
+    double *diag_cs;    /* (6N) link centre states [x, y, th, vx, vy, w] (sk_link_states) */
+    int diag_valid;     /* diag_key holds a state (0 after sk_data_new)              */
 };
 
 /* Forward dynamics at an arbitrary state (the integrators' stages): friction (per

@@ -72,11 +72,12 @@ int sp_range_init(sp_range_sensor *s, const sp_range_cfg *cfg, char *err, size_t
     return 0;
 }
 
-double sp_ray_circle(const double o[2], double a, const sp_circle *c)
+/* sp_ray_circle with the beam direction's cos and sin given (ca, sa = cos a, sin a). */
+static double ray_circle_cs(const double o[2], double ca, double sa, const sp_circle *c)
 {
     /* |o + t u - c|^2 = r^2, u = (cos a, sin a): t^2 + 2 b t + k = 0 */
     double wx = o[0] - c->x, wy = o[1] - c->y;
-    double b = cos(a) * wx + sin(a) * wy;
+    double b = ca * wx + sa * wy;
     double k = wx * wx + wy * wy - c->r * c->r;
     if (k <= 0.0)
         return 0.0; /* inside (or on) the circle */
@@ -87,15 +88,21 @@ double sp_ray_circle(const double o[2], double a, const sp_circle *c)
     return k / (-b + sqrt(disc));
 }
 
+double sp_ray_circle(const double o[2], double a, const sp_circle *c)
+{
+    return ray_circle_cs(o, cos(a), sin(a), c);
+}
+
 int sp_range_scan_pose(sp_range_sensor *s, const double pose[3], const sp_circle *obs,
                        int n_obs, double *ranges)
 {
     const double o[2] = {pose[0], pose[1]};
     for (int i = 0; i < s->n_beams; i++) {
         double a = pose[2] + s->angle_min + i * s->cfg.resolution;
+        const double ca = cos(a), sa = sin(a); /* once per beam, for every obstacle */
         double best = INFINITY;
         for (int k = 0; k < n_obs; k++) {
-            double t = sp_ray_circle(o, a, &obs[k]);
+            double t = ray_circle_cs(o, ca, sa, &obs[k]);
             if (t < best)
                 best = t;
         }
@@ -115,9 +122,8 @@ int sp_range_scan_pose(sp_range_sensor *s, const double pose[3], const sp_circle
 
 void sp_range_pose(const sp_range_sensor *s, const sk_model *m, const sk_data *d, double pose[3])
 {
-    double lp[3], lv[3];
     int head = m->n - 1;
-    sk_link_pose(m, d, head, lp, lv);
+    const double *lp = sk_link_states(m, d) + 6 * head; /* x, y, theta of the head's centre */
     double mount = isnan(s->cfg.mount) ? m->half_len[head] : s->cfg.mount;
     pose[0] = lp[0] + mount * cos(lp[2]);
     pose[1] = lp[1] + mount * sin(lp[2]);
@@ -134,12 +140,13 @@ int sp_range_scan(sp_range_sensor *s, const sk_model *m, const sk_data *d,
     return sp_range_scan_pose(s, p, obs, n_obs, ranges);
 }
 
-double sp_rect_circle_distance(const double c[2], double th, double hl, double hw,
-                               const sp_circle *o)
+/* sp_rect_circle_distance with the axis' cos and sin given (ct, st = cos th, sin th). */
+static double rect_circle_cs(const double c[2], double ct, double st, double hl, double hw,
+                             const sp_circle *o)
 {
     /* the circle's centre in the rectangle's frame */
     double dx = o->x - c[0], dy = o->y - c[1];
-    double u = fabs(cos(th) * dx + sin(th) * dy), v = fabs(-sin(th) * dx + cos(th) * dy);
+    double u = fabs(ct * dx + st * dy), v = fabs(-st * dx + ct * dy);
     double ex = u - hl, ey = v - hw;
     double d;
     if (ex > 0.0 || ey > 0.0)
@@ -149,16 +156,43 @@ double sp_rect_circle_distance(const double c[2], double th, double hl, double h
     return d - o->r;
 }
 
+double sp_rect_circle_distance(const double c[2], double th, double hl, double hw,
+                               const sp_circle *o)
+{
+    return rect_circle_cs(c, cos(th), sin(th), hl, hw, o);
+}
+
+/* Every link's centre from the kernel's per-state cache (sk_link_states: one walk of the
+ * chain per state, not one per link).  A pair is skipped when a lower bound of its
+ * distance, |centre - obstacle| - (half diagonal) - r, exceeds the best so far by more than
+ * BOUND_MARGIN: it could not have become the smallest, so the result (value, link,
+ * obstacle) is the same as comparing every pair. */
+#define BOUND_MARGIN 1e-9 /* m; far above the rounding of the bound and of the distance */
 double sp_body_clearance(const sk_model *m, const sk_data *d, const sp_circle *obs, int n_obs,
                          int *link, int *obstacle)
 {
     double best = INFINITY;
     int bl = -1, bo = -1;
-    for (int i = 0; i < m->n; i++) {
-        double lp[3], lv[3];
-        sk_link_pose(m, d, i, lp, lv);
+    const double *ls = n_obs > 0 ? sk_link_states(m, d) : NULL;
+    for (int i = 0; i < m->n && n_obs > 0; i++) {
+        const double *lp = ls + 6 * i;
+        const double hl = m->half_len[i], hw = m->half_wid[i];
+        const double diag = sqrt(hl * hl + hw * hw);
+        double ct = 0.0, st = 0.0;
+        int have_trig = 0;
         for (int k = 0; k < n_obs; k++) {
-            double dist = sp_rect_circle_distance(lp, lp[2], m->half_len[i], m->half_wid[i], &obs[k]);
+            const double lim = best + diag + obs[k].r + BOUND_MARGIN;
+            if (lim > 0.0) { /* best finite here, else lim is +inf and nothing is skipped */
+                const double dx = obs[k].x - lp[0], dy = obs[k].y - lp[1];
+                if (dx * dx + dy * dy > lim * lim)
+                    continue;
+            }
+            if (!have_trig) {
+                ct = cos(lp[2]);
+                st = sin(lp[2]);
+                have_trig = 1;
+            }
+            double dist = rect_circle_cs(lp, ct, st, hl, hw, &obs[k]);
             if (dist < best) {
                 best = dist;
                 bl = i;

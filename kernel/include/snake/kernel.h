@@ -132,15 +132,19 @@ sk_status sk_step(const sk_model *m, sk_data *d, double h, sk_integrator integ);
  * RK4 0.25 ms, semi-implicit Euler 0.0625 ms, IMPLICIT 1 ms (all divide 1 ms and 2 ms). */
 double sk_default_dt(sk_integrator integ);
 
-/* Diagnostics for the current q, qd.  They keep the link angles' cos and sin in d's
- * workspace (recomputed when an angle changes): not for one sk_data from two threads at
- * once. */
+/* Diagnostics for the current q, qd.  They keep every link's centre state in d's
+ * workspace (recomputed when q, qd or a half length changes): not for one sk_data from
+ * two threads at once. */
 double sk_kinetic_energy(const sk_model *m, const sk_data *d);
 void sk_momentum(const sk_model *m, const sk_data *d, double p[2], double *lz); /* about origin */
 void sk_com(const sk_model *m, const sk_data *d, double com[2], double comd[2]);
 /* Link i (0-based) centre pose: x, y, theta, and its velocity vx, vy, omega. */
 void sk_link_pose(const sk_model *m, const sk_data *d, int i, double pose[3], double vel[3]);
 /* All link centres: xy (2N) and velocities (2N); either may be NULL. */
+/* Every link's centre state, 6 doubles per link i at 6 i: x, y, theta, vx, vy, omega (the
+ * values of sk_link_pose), from the workspace's cache: valid until q, qd or the model
+ * changes, or d is freed. */
+const double *sk_link_states(const sk_model *m, const sk_data *d);
 void sk_link_centres(const sk_model *m, const sk_data *d, double *xy, double *vxy);
 
 /* Human-readable text of a warning: "non-finite state at step 123, link 4". */
