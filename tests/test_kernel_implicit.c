@@ -32,6 +32,7 @@
 /* Frictionless, torque-free chain, 10 s at h = 1 ms: kinetic energy within 1e-4
  * relative (second-order drift; measured 1.6e-5, docs/kernel-step.md). */
 #define ENERGY_REL_TOL 1e-4
+#define SK_MAX_TEST_Q 10 /* coordinates of the largest chain of the composition test */
 
 /* Generalized force of the link wrenches w (3N): with qd = 0 and tau = 0 the reference
  * solves M qdd = Q(w), so Q = M qdd. */
@@ -185,6 +186,74 @@ static void test_implicit_order(void **st)
     }
 }
 
+/* One SK_IMPLICIT step (which reuses the kinematics of its first half step for its full
+ * step) against the same extrapolation composed from sk_forward_damped calls, bit for bit:
+ * Coulomb and viscous friction, with link wrenches, random bent and moving states. */
+static void test_implicit_step_composition(void **st)
+{
+    (void)st;
+    uint32_t seed = 12345u;
+    for (int fr = 0; fr < 2; fr++)
+        for (int trial = 0; trial < 50; trial++) {
+            const int n = 2 + trial % 7, nq = n + 2;
+            sk_model *m = sk_model_new(n);
+            m->friction = fr ? SK_FRICTION_VISCOUS : SK_FRICTION_COULOMB;
+            sk_data *d = sk_data_new(m), *r = sk_data_new(m);
+            for (int k = 0; k < nq; k++) {
+                seed = seed * 1664525u + 1013904223u;
+                d->q[k] = ((double)(seed >> 8) / 16777216.0 - 0.5) * 2.0;
+                seed = seed * 1664525u + 1013904223u;
+                d->qd[k] = ((double)(seed >> 8) / 16777216.0 - 0.5) * 0.02; /* a few v_eps */
+            }
+            for (int j = 0; j < n - 1; j++) d->tau[j] = 0.01 * (j - 1);
+            for (int k = 0; k < 3 * n; k++) d->fext[k] = 0.001 * (k % 5) - 0.002;
+            const double h = 2e-3;
+            double q0[SK_MAX_TEST_Q], v0[SK_MAX_TEST_Q], qa[SK_MAX_TEST_Q], va[SK_MAX_TEST_Q];
+            double qb[SK_MAX_TEST_Q], vb[SK_MAX_TEST_Q], ff[3 * SK_MAX_TEST_Q];
+            memcpy(q0, d->q, nq * sizeof(double));
+            memcpy(v0, d->qd, nq * sizeof(double));
+            memcpy(r->tau, d->tau, (n - 1) * sizeof(double));
+            memcpy(r->fext, d->fext, 3 * n * sizeof(double));
+            /* two half steps */
+            memcpy(r->q, q0, nq * sizeof(double));
+            memcpy(r->qd, v0, nq * sizeof(double));
+            sk_forward_damped(m, r, 0.5 * h);
+            memcpy(ff, r->ffric, 3 * n * sizeof(double));
+            for (int k = 0; k < nq; k++) {
+                va[k] = v0[k] + 0.5 * h * r->qdd[k];
+                qa[k] = q0[k] + 0.5 * h * va[k];
+            }
+            memcpy(r->q, qa, nq * sizeof(double));
+            memcpy(r->qd, va, nq * sizeof(double));
+            sk_forward_damped(m, r, 0.5 * h);
+            for (int k = 0; k < nq; k++) {
+                va[k] = va[k] + 0.5 * h * r->qdd[k];
+                qa[k] = qa[k] + 0.5 * h * va[k];
+            }
+            /* one full step */
+            memcpy(r->q, q0, nq * sizeof(double));
+            memcpy(r->qd, v0, nq * sizeof(double));
+            sk_forward_damped(m, r, h);
+            for (int k = 0; k < nq; k++) {
+                vb[k] = v0[k] + h * r->qdd[k];
+                qb[k] = q0[k] + h * vb[k];
+            }
+            sk_step(m, d, h, SK_IMPLICIT);
+            const double inv_h = 1.0 / h;
+            for (int k = 0; k < nq; k++) {
+                const double q = 2.0 * qa[k] - qb[k], v = 2.0 * va[k] - vb[k];
+                const double a = (v - v0[k]) * inv_h;
+                assert_memory_equal(&d->q[k], &q, sizeof q);
+                assert_memory_equal(&d->qd[k], &v, sizeof v);
+                assert_memory_equal(&d->qdd[k], &a, sizeof a);
+            }
+            assert_memory_equal(d->ffric, ff, 3 * n * sizeof(double));
+            sk_data_free(d);
+            sk_data_free(r);
+            sk_model_free(m);
+        }
+}
+
 /* A 2-link rod launched along or across its axis stops after v0^2 / (2 mu g). */
 static void test_implicit_stiff_stop(void **st)
 {
@@ -241,6 +310,7 @@ int main(void)
         cmocka_unit_test(test_damped_forward),
         cmocka_unit_test(test_damped_reduces),
         cmocka_unit_test(test_implicit_order),
+        cmocka_unit_test(test_implicit_step_composition),
         cmocka_unit_test(test_implicit_stiff_stop),
         cmocka_unit_test(test_implicit_energy),
     };

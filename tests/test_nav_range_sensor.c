@@ -170,6 +170,93 @@ static void test_on_the_plant(void **st)
     sk_model_free(m);
 }
 
+static uint32_t xs32(uint32_t *s)
+{
+    *s ^= *s << 13;
+    *s ^= *s >> 17;
+    *s ^= *s << 5;
+    return *s;
+}
+
+static double uni(uint32_t *s, double lo, double hi)
+{
+    return lo + (hi - lo) * (double)xs32(s) / 4294967296.0;
+}
+
+/* sp_body_clearance (one walk, pairs skipped by a bounding circle) and sp_range_scan (one
+ * cos and sin per beam) against every pair and every beam, bit for bit: random bodies and
+ * fields, obstacles repeated so that equal distances occur (the first pair must win). */
+static void test_clearance_and_scan_match_every_pair(void **st)
+{
+    (void)st;
+    sk_model *m = sk_model_new(6);
+    char err[128];
+    assert_non_null(m);
+    assert_int_equal(sk_model_finish(m, err, sizeof err), 0);
+    sk_data *d = sk_data_new(m);
+    assert_non_null(d);
+    sp_range_cfg cfg;
+    sp_range_cfg_default(&cfg);
+    cfg.noise_sd = 0;
+    sp_range_sensor s;
+    assert_int_equal(sp_range_init(&s, &cfg, err, sizeof err), 0);
+    uint32_t seed = 0x9e3779b9u;
+    int ties = 0;
+    for (int trial = 0; trial < 3000; trial++) {
+        d->q[0] = uni(&seed, -1, 1);
+        d->q[1] = uni(&seed, -1, 1);
+        d->q[2] = uni(&seed, -PI, PI);
+        for (int i = 1; i < 6; i++) d->q[2 + i] = d->q[1 + i] + uni(&seed, -1, 1);
+        sp_circle obs[12];
+        const int n = 1 + (int)(xs32(&seed) % 12u);
+        for (int k = 0; k < n; k++) {
+            if (k > 0 && xs32(&seed) % 4u == 0) {
+                obs[k] = obs[xs32(&seed) % (uint32_t)k]; /* a repeat: equal distances */
+                continue;
+            }
+            obs[k].x = uni(&seed, -2, 2);
+            obs[k].y = uni(&seed, -2, 2);
+            obs[k].r = uni(&seed, 0.02, 0.3);
+        }
+        double best = INFINITY;
+        int bl = -1, bo = -1;
+        for (int i = 0; i < 6; i++) {
+            double lp[3];
+            sk_link_pose(m, d, i, lp, NULL);
+            for (int k = 0; k < n; k++) {
+                const double dist = sp_rect_circle_distance(lp, lp[2], m->half_len[i], m->half_wid[i], &obs[k]);
+                ties += dist == best;
+                if (dist < best) {
+                    best = dist;
+                    bl = i;
+                    bo = k;
+                }
+            }
+        }
+        int link = -2, ob = -2;
+        const double cl = sp_body_clearance(m, d, obs, n, &link, &ob);
+        assert_memory_equal(&cl, &best, sizeof cl);
+        assert_int_equal(link, bl);
+        assert_int_equal(ob, bo);
+
+        double pose[3], r[SP_RANGE_MAX_BEAMS];
+        const int nb = sp_range_scan(&s, m, d, obs, n, pose, r);
+        for (int b = 0; b < nb; b++) {
+            const double a = pose[2] + s.angle_min + b * s.cfg.resolution;
+            double t = INFINITY;
+            for (int k = 0; k < n; k++) {
+                const double tk = sp_ray_circle(pose, a, &obs[k]);
+                if (tk < t) t = tk;
+            }
+            const double want = t < cfg.range_max ? t : cfg.range_max;
+            assert_memory_equal(&r[b], &want, sizeof want);
+        }
+    }
+    assert_true(ties > 0); /* the repeats did make equal distances */
+    sk_data_free(d);
+    sk_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -177,6 +264,7 @@ int main(void)
         cmocka_unit_test(test_fan_and_noise),
         cmocka_unit_test(test_bad_settings),
         cmocka_unit_test(test_on_the_plant),
+        cmocka_unit_test(test_clearance_and_scan_match_every_pair),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -108,7 +108,10 @@ static int mem_send_fd(sb_bus *b, const sw_fdframe *f)
         sb_seterr(b, "%s: in-memory bus full (%zu frames)", b->name, r->cap);
         return -1;
     }
-    r->q[(r->head + r->len) % r->cap] = *f;
+    size_t tail = r->head + r->len; /* < 2 cap: one wrap at most, no division */
+    if (tail >= r->cap)
+        tail -= r->cap;
+    r->q[tail] = *f;
     r->len++;
     return 0;
 }
@@ -130,7 +133,8 @@ static int mem_recv_fd(sb_bus *b, sw_fdframe *f, int64_t timeout_us)
     mem_ring *r = e->in;
     if (r->len == 0) return 0;
     *f = r->q[r->head];
-    r->head = (r->head + 1) % r->cap;
+    if (++r->head == r->cap)
+        r->head = 0;
     r->len--;
     return 1;
 }

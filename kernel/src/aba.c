@@ -149,7 +149,7 @@ static SK_INLINE void friction_force(const fric_par *m, sk_friction mode, int i,
 static SK_INLINE void aba_run(const sk_model *m, sk_workspace *ws, const double *q,
                               const double *qd, const double *tau, int has_wext,
                               const double *wext, sk_friction mode, double *ffric,
-                              int implicit, double hd, double *qdd)
+                              int implicit, int again, double hd, double *qdd)
 {
     const int n = m->n;
     sk_link_ws *restrict L = ws->link;
@@ -158,8 +158,10 @@ static SK_INLINE void aba_run(const sk_model *m, sk_workspace *ws, const double 
 
     /* Pass 1, tail to head (eq. 1): velocities, velocity-product terms, rigid-body
      * inertias and bias forces p_i = v_i x* I_i v_i - f_i^ext. */
+    /* again (a constant at every call): the trigonometry and the kinematics below are
+     * those of the last call on ws, at the same q and qd; only hd differs. */
     /* The trigonometry first, in a loop of its own (sk_sincos.h). */
-    {
+    if (!again) {
         int i = 0;
 #if defined(__GNUC__)
         for (; i + 1 < n; i += 2) { /* two angles per vector */
@@ -185,7 +187,7 @@ static SK_INLINE void aba_run(const sk_model *m, sk_workspace *ws, const double 
      * overlaps across the iterations of this short loop). */
     double vx = qd[0], vy = qd[1]; /* velocity of the joint point P_i */
     double wprev = 0.0;
-    for (int i = 0; i < n; i++) {
+    for (int i = 0; i < n && !again; i++) {
         sk_link_ws *k = &L[i];
         const double c = k->c, s = k->s;
         const double li = half_len[i], w = qd[2 + i];
@@ -199,7 +201,7 @@ static SK_INLINE void aba_run(const sk_model *m, sk_workspace *ws, const double 
         k->vcy = vcy;
         k->vd = vx * cx + vy * cy;
         if (implicit && mode == SK_FRICTION_COULOMB)
-            friction_slip_jac(&fp, c, s, vcx, vcy, &k->zt, &k->zn, &k->ia[3], &k->ia[4]);
+            friction_slip_jac(&fp, c, s, vcx, vcy, &k->zt, &k->zn, &k->dzt, &k->dzn);
         else if (mode != SK_FRICTION_NONE)
             friction_slip(&fp, mode, c, s, vcx, vcy, &k->zt, &k->zn);
         /* the next joint point: r = P_{i+1} - P_i = 2 l e_i (past the head: unused) */
@@ -248,12 +250,12 @@ static SK_INLINE void aba_run(const sk_model *m, sk_workspace *ws, const double 
         k->pa[2] = mw * k->vcx - fy;
         if (implicit) {
             /* Damping of the friction in the link frame, hd diag(kt, kn): Coulomb
-             * mu m g sgn_eps'(v) (pass 1 left sgn_eps' in ia[3], ia[4]); viscous c. */
+             * mu m g sgn_eps'(v) (pass 1 left sgn_eps' in dzt, dzn); viscous c. */
             double kt, kn;
             if (mode == SK_FRICTION_COULOMB) {
                 const double mg = mass[i] * fp.g;
-                kt = hd * (fp.mu_t[i] * mg) * k->ia[3];
-                kn = hd * (fp.mu_n[i] * mg) * k->ia[4];
+                kt = hd * (fp.mu_t[i] * mg) * k->dzt;
+                kn = hd * (fp.mu_n[i] * mg) * k->dzn;
             } else if (mode == SK_FRICTION_VISCOUS) {
                 kt = hd * fp.c_t[i];
                 kn = hd * fp.c_n[i];
@@ -384,27 +386,27 @@ static SK_INLINE void aba_run(const sk_model *m, sk_workspace *ws, const double 
 static void aba_wext(const sk_model *m, sk_workspace *ws, const double *q, const double *qd,
                      const double *tau, const double *wext, double *qdd)
 {
-    aba_run(m, ws, q, qd, tau, 1, wext, SK_FRICTION_NONE, NULL, 0, 0.0, qdd);
+    aba_run(m, ws, q, qd, tau, 1, wext, SK_FRICTION_NONE, NULL, 0, 0, 0.0, qdd);
 }
 
 static void aba_nowext(const sk_model *m, sk_workspace *ws, const double *q,
                        const double *qd, const double *tau, double *qdd)
 {
-    aba_run(m, ws, q, qd, tau, 0, NULL, SK_FRICTION_NONE, NULL, 0, 0.0, qdd);
+    aba_run(m, ws, q, qd, tau, 0, NULL, SK_FRICTION_NONE, NULL, 0, 0, 0.0, qdd);
 }
 
 static void aba_coulomb(const sk_model *m, sk_workspace *ws, const double *q,
                         const double *qd, const double *tau, const double *wext,
                         double *ffric, double *qdd)
 {
-    aba_run(m, ws, q, qd, tau, 1, wext, SK_FRICTION_COULOMB, ffric, 0, 0.0, qdd);
+    aba_run(m, ws, q, qd, tau, 1, wext, SK_FRICTION_COULOMB, ffric, 0, 0, 0.0, qdd);
 }
 
 static void aba_viscous(const sk_model *m, sk_workspace *ws, const double *q,
                         const double *qd, const double *tau, const double *wext,
                         double *ffric, double *qdd)
 {
-    aba_run(m, ws, q, qd, tau, 1, wext, SK_FRICTION_VISCOUS, ffric, 0, 0.0, qdd);
+    aba_run(m, ws, q, qd, tau, 1, wext, SK_FRICTION_VISCOUS, ffric, 0, 0, 0.0, qdd);
 }
 
 void sk_aba(const sk_model *m, sk_workspace *ws, const double *q, const double *qd,
@@ -428,9 +430,9 @@ void sk__forward_at(const sk_model *m, sk_workspace *ws, const double *q, const 
         return;
     }
     if (m->friction == SK_FRICTION_COULOMB)
-        aba_run(m, ws, q, qd, tau, 0, NULL, SK_FRICTION_COULOMB, ffric, 0, 0.0, qdd);
+        aba_run(m, ws, q, qd, tau, 0, NULL, SK_FRICTION_COULOMB, ffric, 0, 0, 0.0, qdd);
     else if (m->friction == SK_FRICTION_VISCOUS)
-        aba_run(m, ws, q, qd, tau, 0, NULL, SK_FRICTION_VISCOUS, ffric, 0, 0.0, qdd);
+        aba_run(m, ws, q, qd, tau, 0, NULL, SK_FRICTION_VISCOUS, ffric, 0, 0, 0.0, qdd);
     else
         sk_aba(m, ws, q, qd, tau, fext, qdd);
     if (m->friction == SK_FRICTION_NONE && ffric) {
@@ -444,11 +446,23 @@ void sk__forward_implicit(const sk_model *m, sk_workspace *ws, const double *q,
                           double *ffric, double *qdd)
 {
     if (m->friction == SK_FRICTION_COULOMB)
-        aba_run(m, ws, q, qd, tau, fext != NULL, fext, SK_FRICTION_COULOMB, ffric, 1, h, qdd);
+        aba_run(m, ws, q, qd, tau, fext != NULL, fext, SK_FRICTION_COULOMB, ffric, 1, 0, h, qdd);
     else if (m->friction == SK_FRICTION_VISCOUS)
-        aba_run(m, ws, q, qd, tau, fext != NULL, fext, SK_FRICTION_VISCOUS, ffric, 1, h, qdd);
+        aba_run(m, ws, q, qd, tau, fext != NULL, fext, SK_FRICTION_VISCOUS, ffric, 1, 0, h, qdd);
     else
         sk__forward_at(m, ws, q, qd, tau, fext, ffric, qdd); /* no damping: explicit */
+}
+
+void sk__forward_implicit_again(const sk_model *m, sk_workspace *ws, const double *q,
+                                const double *qd, const double *tau, const double *fext,
+                                double h, double *qdd)
+{
+    if (m->friction == SK_FRICTION_COULOMB)
+        aba_run(m, ws, q, qd, tau, fext != NULL, fext, SK_FRICTION_COULOMB, NULL, 1, 1, h, qdd);
+    else if (m->friction == SK_FRICTION_VISCOUS)
+        aba_run(m, ws, q, qd, tau, fext != NULL, fext, SK_FRICTION_VISCOUS, NULL, 1, 1, h, qdd);
+    else
+        sk__forward_at(m, ws, q, qd, tau, fext, NULL, qdd); /* explicit: nothing to reuse */
 }
 
 void sk_forward(const sk_model *m, sk_data *d)

@@ -21,7 +21,7 @@ sk_data *sk_data_new(const sk_model *m)
     if (!a)
         return NULL;
     /* q qd qdd, tau, fext ffric, ws: wext, 7 RK4 vectors, the diagnostics' key and centres */
-    const size_t total = 3 * nq + (n - 1) + 6 * n + 3 * n + 7 * nq + (2 * nq + n) + 6 * n;
+    const size_t total = 3 * nq + (n - 1) + 6 * n + 3 * n + 7 * nq + (2 * nq + n) + SK_LINK_STATE * n;
     a->block = calloc(total, sizeof(double));
     a->links = calloc(n, sizeof(sk_link_ws));
     if (!a->block || !a->links) {
@@ -50,7 +50,7 @@ sk_data *sk_data_new(const sk_model *m)
     ws->dqd = b, b += nq;
     ws->acc = b, b += nq;
     ws->diag_key = b, b += 2 * nq + n;
-    ws->diag_cs = b, b += 6 * n;
+    ws->diag_cs = b, b += SK_LINK_STATE * n;
     ws->diag_valid = 0;
     d->ws = ws;
     sk_reset(m, d);

@@ -11,7 +11,7 @@ typedef struct {
 /* The link centre states of d's q and qd, kept in the workspace and recomputed only when
  * q, qd or a half length changed (compared bit for bit): the diagnostics are called several
  * times per state.  Tail to head, from the rear joint point of each link and its velocity;
- * cos and sin by libm. */
+ * cos and sin by libm (kept too). */
 static const double *diag_centres(const sk_model *m, const sk_data *d)
 {
     sk_workspace *ws = d->ws;
@@ -25,13 +25,15 @@ static const double *diag_centres(const sk_model *m, const sk_data *d)
     for (int i = 0; i < n; i++) {
         const double th = d->q[2 + i], w = d->qd[2 + i];
         const double c = cos(th), s = sin(th), l = m->half_len[i];
-        double *r = cs + 6 * i;
+        double *r = cs + SK_LINK_STATE * i;
         r[0] = jx + l * c;
         r[1] = jy + l * s;
         r[2] = th;
         r[3] = jvx - w * l * s;
         r[4] = jvy + w * l * c;
         r[5] = w;
+        r[6] = c;
+        r[7] = s;
         jx += 2.0 * l * c;
         jy += 2.0 * l * s;
         jvx -= 2.0 * w * l * s;
@@ -51,7 +53,7 @@ const double *sk_link_states(const sk_model *m, const sk_data *d)
 
 static centre centre_at(const double *cs, int i)
 {
-    const double *r = cs + 6 * i;
+    const double *r = cs + SK_LINK_STATE * i;
     const centre c = {r[0], r[1], r[2], r[3], r[4], r[5]};
     return c;
 }

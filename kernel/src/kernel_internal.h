@@ -16,9 +16,9 @@ typedef struct {
     double vd;          /* v(P_i) . (C_i - P_i), for the bias moment                 */
     double zt, zn;      /* friction slip along/across: regularised signs (Coulomb) or
                            velocities (viscous)                                      */
+    double dzt, dzn;    /* implicit step, Coulomb: slopes sgn_eps' of zt, zn          */
     double ia[6];       /* rigid-body inertia [I00 I01 I02 I11 I12 I22] at P_i (pass 1;
-                           I11 I12 I22 only with the implicit step's damping, which
-                           keeps the friction slopes in ia[3], ia[4] in between)      */
+                           I11 I12 I22 only with the implicit step's damping)         */
     double pa[3];       /* bias force [n, fx, fy] at P_i (pass 1)                    */
     double ud;          /* (joint force - S^T p^A) / D, D = S^T I^A S                 */
     double h, kb, kc;   /* pass 3 gains: a0 + psidd = ud - kb a1' - kc a2' + h a0    */
@@ -33,7 +33,7 @@ struct sk_workspace {
     double *dq, *dqd;   /* (N+2) RK4: weighted sum of stage slopes                   */
     double *acc;        /* (N+2) RK4: stage acceleration                             */
     double *diag_key;   /* (3N+4) diagnostics: the q, qd and half lengths diag_cs is of */
-    double *diag_cs;    /* (6N) link centre states [x, y, th, vx, vy, w] (sk_link_states) */
+    double *diag_cs;    /* (8N) link centre states (sk_link_states)                  */
     int diag_valid;     /* diag_key holds a state (0 after sk_data_new)              */
 };
 
@@ -49,5 +49,12 @@ void sk__forward_at(const sk_model *m, sk_workspace *ws, const double *q, const 
 void sk__forward_implicit(const sk_model *m, sk_workspace *ws, const double *q,
                           const double *qd, const double *tau, const double *fext, double h,
                           double *ffric, double *qdd);
+/* sk__forward_implicit again at the q, qd, tau and fext of the last sk__forward_implicit
+ * call on ws, with another h: its kinematics and friction slopes (pass 1's first half,
+ * kept in ws) are reused, the result is the same as a full call's bit for bit.  ffric is
+ * not written. */
+void sk__forward_implicit_again(const sk_model *m, sk_workspace *ws, const double *q,
+                                const double *qd, const double *tau, const double *fext,
+                                double h, double *qdd);
 
 #endif

@@ -66,10 +66,14 @@ static void step_euler(const sk_model *m, sk_data *d, double h)
  * qo = q + h vo.  Without friction it is semi-implicit Euler.  ffric (or NULL) gets the
  * friction at (q, v). */
 static void lin_implicit(const sk_model *m, sk_data *d, const double *q, const double *v,
-                         double h, double *ffric, double *acc, double *qo, double *vo)
+                         double h, double *ffric, double *acc, double *qo, double *vo,
+                         int again)
 {
     const int nq = m->n + 2;
-    sk__forward_implicit(m, d->ws, q, v, d->tau, d->fext, h, ffric, acc);
+    if (again) /* the same (q, v) as the last call: its kinematics reused */
+        sk__forward_implicit_again(m, d->ws, q, v, d->tau, d->fext, h, acc);
+    else
+        sk__forward_implicit(m, d->ws, q, v, d->tau, d->fext, h, ffric, acc);
     for (int k = 0; k < nq; k++) {
         vo[k] = v[k] + h * acc[k];
         qo[k] = q[k] + h * vo[k];
@@ -90,9 +94,10 @@ static void step_implicit(const sk_model *m, sk_data *d, double h)
         q0[k] = d->q[k];
         v0[k] = d->qd[k];
     }
-    lin_implicit(m, d, q0, v0, 0.5 * h, d->ffric, acc, qa, va);
-    lin_implicit(m, d, qa, va, 0.5 * h, NULL, acc, qa, va);
-    lin_implicit(m, d, q0, v0, h, NULL, acc, qb, vb);
+    /* the step of h right after the first half step: both start at (q0, v0) */
+    lin_implicit(m, d, q0, v0, 0.5 * h, d->ffric, acc, qa, va, 0);
+    lin_implicit(m, d, q0, v0, h, NULL, acc, qb, vb, 1);
+    lin_implicit(m, d, qa, va, 0.5 * h, NULL, acc, qa, va, 0);
     const double inv_h = 1.0 / h;
     for (int k = 0; k < nq; k++) {
         const double q = 2.0 * qa[k] - qb[k], v = 2.0 * va[k] - vb[k];

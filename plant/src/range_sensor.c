@@ -123,7 +123,7 @@ int sp_range_scan_pose(sp_range_sensor *s, const double pose[3], const sp_circle
 void sp_range_pose(const sp_range_sensor *s, const sk_model *m, const sk_data *d, double pose[3])
 {
     int head = m->n - 1;
-    const double *lp = sk_link_states(m, d) + 6 * head; /* x, y, theta of the head's centre */
+    const double *lp = sk_link_states(m, d) + SK_LINK_STATE * head; /* the head's centre */
     double mount = isnan(s->cfg.mount) ? m->half_len[head] : s->cfg.mount;
     pose[0] = lp[0] + mount * cos(lp[2]);
     pose[1] = lp[1] + mount * sin(lp[2]);
@@ -162,43 +162,56 @@ double sp_rect_circle_distance(const double c[2], double th, double hl, double h
     return rect_circle_cs(c, cos(th), sin(th), hl, hw, o);
 }
 
-/* Every link's centre from the kernel's per-state cache (sk_link_states: one walk of the
- * chain per state, not one per link).  A pair is skipped when a lower bound of its
- * distance, |centre - obstacle| - (half diagonal) - r, exceeds the best so far by more than
- * BOUND_MARGIN: it could not have become the smallest, so the result (value, link,
- * obstacle) is the same as comparing every pair. */
+/* Every link's centre and the cos and sin of its angle from the kernel's per-state cache
+ * (sk_link_states: one walk of the chain per state, not one per link).  The pair whose
+ * centres are nearest is measured first; then a pair is skipped when a lower bound of its
+ * distance, |centre - obstacle| - (half diagonal) - r, exceeds the best so far by more
+ * than BOUND_MARGIN: it could not be the smallest.  Equal distances go to the first pair
+ * in link-then-obstacle order, so the result (value, link, obstacle) is that of comparing
+ * every pair in that order. */
 #define BOUND_MARGIN 1e-9 /* m; far above the rounding of the bound and of the distance */
 double sp_body_clearance(const sk_model *m, const sk_data *d, const sp_circle *obs, int n_obs,
                          int *link, int *obstacle)
 {
     double best = INFINITY;
     int bl = -1, bo = -1;
-    const double *ls = n_obs > 0 ? sk_link_states(m, d) : NULL;
-    for (int i = 0; i < m->n && n_obs > 0; i++) {
-        const double *lp = ls + 6 * i;
-        const double hl = m->half_len[i], hw = m->half_wid[i];
-        const double diag = sqrt(hl * hl + hw * hw);
-        double ct = 0.0, st = 0.0;
-        int have_trig = 0;
-        for (int k = 0; k < n_obs; k++) {
-            const double lim = best + diag + obs[k].r + BOUND_MARGIN;
-            if (lim > 0.0) { /* best finite here, else lim is +inf and nothing is skipped */
+    if (n_obs > 0) {
+        const double *ls = sk_link_states(m, d);
+        double near = INFINITY;
+        int ni = 0, nk = 0;
+        for (int i = 0; i < m->n; i++)
+            for (int k = 0; k < n_obs; k++) {
+                const double *lp = ls + SK_LINK_STATE * i;
                 const double dx = obs[k].x - lp[0], dy = obs[k].y - lp[1];
-                if (dx * dx + dy * dy > lim * lim)
-                    continue;
+                const double d2 = dx * dx + dy * dy;
+                if (d2 < near) {
+                    near = d2;
+                    ni = i;
+                    nk = k;
+                }
             }
-            if (!have_trig) {
-                ct = cos(lp[2]);
-                st = sin(lp[2]);
-                have_trig = 1;
+        for (int pass = 0; pass < 2; pass++)
+            for (int i = pass ? 0 : ni; i < (pass ? m->n : ni + 1); i++) {
+                const double *lp = ls + SK_LINK_STATE * i;
+                const double hl = m->half_len[i], hw = m->half_wid[i];
+                const double diag = sqrt(hl * hl + hw * hw);
+                for (int k = pass ? 0 : nk; k < (pass ? n_obs : nk + 1); k++) {
+                    if (pass && i == ni && k == nk)
+                        continue; /* measured first */
+                    const double lim = best + diag + obs[k].r + BOUND_MARGIN;
+                    if (lim > 0.0) { /* best is finite here (never INFINITY after pass 0) */
+                        const double dx = obs[k].x - lp[0], dy = obs[k].y - lp[1];
+                        if (dx * dx + dy * dy > lim * lim)
+                            continue;
+                    }
+                    const double dist = rect_circle_cs(lp, lp[6], lp[7], hl, hw, &obs[k]);
+                    if (dist < best || (dist == best && (i < bl || (i == bl && k < bo)))) {
+                        best = dist;
+                        bl = i;
+                        bo = k;
+                    }
+                }
             }
-            double dist = rect_circle_cs(lp, ct, st, hl, hw, &obs[k]);
-            if (dist < best) {
-                best = dist;
-                bl = i;
-                bo = k;
-            }
-        }
     }
     if (link)
         *link = bl;

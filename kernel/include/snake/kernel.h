@@ -141,9 +141,10 @@ void sk_com(const sk_model *m, const sk_data *d, double com[2], double comd[2]);
 /* Link i (0-based) centre pose: x, y, theta, and its velocity vx, vy, omega. */
 void sk_link_pose(const sk_model *m, const sk_data *d, int i, double pose[3], double vel[3]);
 /* All link centres: xy (2N) and velocities (2N); either may be NULL. */
-/* Every link's centre state, 6 doubles per link i at 6 i: x, y, theta, vx, vy, omega (the
- * values of sk_link_pose), from the workspace's cache: valid until q, qd or the model
- * changes, or d is freed. */
+/* Every link's centre state, SK_LINK_STATE doubles per link i from SK_LINK_STATE i: x, y,
+ * theta, vx, vy, omega (the values of sk_link_pose), cos theta, sin theta (libm's), from
+ * the workspace's cache: valid until q, qd or the model changes, or d is freed. */
+#define SK_LINK_STATE 8
 const double *sk_link_states(const sk_model *m, const sk_data *d);
 void sk_link_centres(const sk_model *m, const sk_data *d, double *xy, double *vxy);
 
