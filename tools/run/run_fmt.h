@@ -59,8 +59,12 @@ static inline int run_fmt_g9_fast(char *buf, double x)
     const int est = k >= 0 ? (k * 1233) >> 12 : -((-k * 1233 + 4095) >> 12);
     int s = 8 - est;
     s = s < 0 ? 0 : s > 22 ? 22 : s;
+    /* est is floor(log10 a) or one below it: one rounded product tells which (only a product
+     * that rounds onto 1e9 itself is left to the exact test below) */
+    if (a * p10[s] > 1e9 && s > 0)
+        s--;
     double hi, lo;
-    for (;;) {
+    for (;;) { /* exact: normally one pass */
         run_fmt_two_prod(a, p10[s], &hi, &lo);
         if (hi < 1e8 || (hi == 1e8 && lo < 0.0)) {
             if (s == 22)
@@ -85,11 +89,19 @@ static inline int run_fmt_g9_fast(char *buf, double x)
         n = 100000000u;
         e++;
     }
+    /* nine digits, two at a time from a table of "00" .. "99" */
+    static const char pairs[201] = "00010203040506070809101112131415161718192021222324"
+                                   "25262728293031323334353637383940414243444546474849"
+                                   "50515253545556575859606162636465666768697071727374"
+                                   "75767778798081828384858687888990919293949596979899";
     char dg[9];
-    for (int i = 8; i >= 0; i--) {
-        dg[i] = (char)('0' + n % 10u);
-        n /= 10u;
+    for (int i = 7; i >= 1; i -= 2) {
+        const uint32_t r = n % 100u;
+        n /= 100u;
+        dg[i] = pairs[2 * r];
+        dg[i + 1] = pairs[2 * r + 1];
     }
+    dg[0] = (char)('0' + n);
     int nd = 9; /* significant digits left after dropping trailing zeros */
     while (nd > 1 && dg[nd - 1] == '0')
         nd--;
