@@ -6,21 +6,35 @@ within one run).
    variants side by side: the plant's integrator (RK4 at its default 0.25 ms step, RK4
    and the friction-implicit step at one 2 ms step per control period), with log.csv
    formatted by snprintf (build/bench/snake-run-printf, the formatter before run_fmt_g9) or
-   by run_fmt_g9, and without the log.  REPEATS interleaved rounds; medians of the process's
-   CPU time (user + system: one core) and of the wall time; x real = simulated / CPU.
+   by run_fmt_g9, and without the log.  With SNAKE_RUN_BASELINE=path/to/snake-run (another
+   build, e.g. of an earlier commit; SNAKE_RUN_BASELINE_LABEL names it) its rows are in the
+   same rounds and its outputs are compared byte for byte with this build's.  REPEATS
+   interleaved rounds; medians of the process's CPU time (user + system: one core) and of
+   the wall time; x real = simulated / CPU.  The targets: the implicit 2 ms run at
+   >= 500x real time with its log and >= 1000x without, on one core.
    The logs of the two formatters are compared byte for byte, and bench_fmt times the two
    formatters alone on the numbers of the log.
-2. Every shipped paper and tuned scenario as it ships, with and without its log.
+2. Where the time goes: instructions per part of the implicit 2 ms run (valgrind's
+   callgrind, inclusive, so independent of the machine's load), when valgrind is there.
+3. The sweep (snake-run --sweep scenarios/nav_clutter.json --jobs 1, one core): fields per
+   second per core, as shipped (RK4 0.25 ms) and with the implicit 2 ms plant.
+4. Every shipped paper and tuned scenario as it ships, with and without its log.
 """
-import filecmp, glob, json, os, resource, statistics, subprocess, sys, tempfile, time
+import filecmp, glob, json, os, re, resource, shutil, statistics, subprocess, sys, tempfile, time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 RUN = os.path.join(ROOT, "build", "bin", "snake-run")
 RUN_PRINTF = os.path.join(ROOT, "build", "bench", "snake-run-printf")
 NAV = os.path.join(ROOT, "scenarios", "paper_nav_obstacle.json")
+CLUTTER = os.path.join(ROOT, "scenarios", "nav_clutter.json")
+BASE = os.environ.get("SNAKE_RUN_BASELINE")
+BASE_LABEL = os.environ.get("SNAKE_RUN_BASELINE_LABEL", "baseline")
 REPEATS = 7          # interleaved rounds for the navigation run
 REPEATS_ALL = 3      # for the per-scenario table
+REPEATS_SWEEP = 3    # for the sweep
+SWEEP_FIELDS = 8     # fields per sweep run (--jobs 1)
 NO_LOG = 1000000     # analysis.log_every beyond the run: no row after the header
+TARGET_LOG, TARGET_NOLOG = 500.0, 1000.0   # x real time, one core
 
 
 def timed_once(args):
@@ -34,8 +48,8 @@ def timed_once(args):
     return cpu, wall
 
 
-def variant(tmp, name, integrator=None, plant_step=None, log=True):
-    with open(NAV) as fh:
+def variant(tmp, name, integrator=None, plant_step=None, log=True, src=NAV):
+    with open(src) as fh:
         sc = json.load(fh)
     t = sc.setdefault("timing", {})
     if integrator:
@@ -50,19 +64,35 @@ def variant(tmp, name, integrator=None, plant_step=None, log=True):
     return path
 
 
+def same_outputs(a, b, names=("log.csv", "summary.json")):
+    return all(filecmp.cmp(os.path.join(a, f), os.path.join(b, f), shallow=False) for f in names)
+
+
+def load():
+    return " ".join(open("/proc/loadavg").read().split()[:3])
+
+
 def nav_table(tmp):
-    # (label, program, scenario variant); the first is the reference of the ratios
+    # (label, program, scenario variant); the first is the reference of "vs first"
+    imp_log = variant(tmp, "imp_2ms_log", "implicit", 0.002)
+    imp_nolog = variant(tmp, "imp_2ms_nolog", "implicit", 0.002, False)
     rows = [
         ("rk4 0.25 ms, log by snprintf", RUN_PRINTF, variant(tmp, "rk4_log")),
         ("rk4 0.25 ms, log by run_fmt_g9", RUN, variant(tmp, "rk4_log")),
         ("rk4 0.25 ms, no log", RUN, variant(tmp, "rk4_nolog", log=False)),
         ("rk4 2 ms, log by run_fmt_g9", RUN, variant(tmp, "rk4_2ms_log", "rk4", 0.002)),
         ("rk4 2 ms, no log", RUN, variant(tmp, "rk4_2ms_nolog", "rk4", 0.002, False)),
-        ("implicit 2 ms, log by snprintf", RUN_PRINTF,
-         variant(tmp, "imp_2ms_log", "implicit", 0.002)),
-        ("implicit 2 ms, log by run_fmt_g9", RUN, variant(tmp, "imp_2ms_log", "implicit", 0.002)),
-        ("implicit 2 ms, no log", RUN, variant(tmp, "imp_2ms_nolog", "implicit", 0.002, False)),
+        ("implicit 2 ms, log by snprintf", RUN_PRINTF, imp_log),
+        ("implicit 2 ms, log by run_fmt_g9", RUN, imp_log),
+        ("implicit 2 ms, no log", RUN, imp_nolog),
     ]
+    I_LOG, I_NOLOG = 6, 7
+    pairs = []  # (this build's row, baseline row): outputs compared
+    if BASE:
+        for i, lab in ((1, "rk4 0.25 ms, log"), (I_LOG, "implicit 2 ms, log"),
+                       (I_NOLOG, "implicit 2 ms, no log")):
+            rows.append((f"{BASE_LABEL}: {lab}", BASE, rows[i][2]))
+            pairs.append((i, len(rows) - 1))
     cpu = [[] for _ in rows]
     wall = [[] for _ in rows]
     outs = [os.path.join(tmp, "out%d" % i) for i in range(len(rows))]
@@ -73,27 +103,159 @@ def nav_table(tmp):
             wall[i].append(w)
     with open(os.path.join(outs[0], "summary.json")) as fh:
         sim = json.load(fh)["metrics"]["simulated_time"]
+    with open(os.path.join(outs[I_LOG], "summary.json")) as fh:
+        sim_imp = json.load(fh)["metrics"]["simulated_time"]
     same_rk4 = filecmp.cmp(os.path.join(outs[0], "log.csv"), os.path.join(outs[1], "log.csv"),
                            shallow=False)
-    same_imp = filecmp.cmp(os.path.join(outs[5], "log.csv"), os.path.join(outs[6], "log.csv"),
+    same_imp = filecmp.cmp(os.path.join(outs[5], "log.csv"), os.path.join(outs[I_LOG], "log.csv"),
                            shallow=False)
-    print(f"paper_nav_obstacle ({sim:.1f} s simulated, "
+    print(f"paper_nav_obstacle ({sim:.1f} s simulated, implicit 2 ms {sim_imp:.1f} s; "
           f"{os.path.getsize(os.path.join(outs[0], 'log.csv')) / 1e6:.1f} MB log.csv), "
           f"medians of {REPEATS} interleaved rounds; x real = simulated time / CPU time "
-          f"(one core)")
-    print(f"{'variant':34s} {'CPU s':>7s} {'wall s':>7s} {'x real':>7s} {'vs first':>8s}")
-    ref = statistics.median(cpu[0])
-    for i, (label, _, _) in enumerate(rows):
-        c, w = statistics.median(cpu[i]), statistics.median(wall[i])
-        print(f"{label:34s} {c:7.3f} {w:7.3f} {sim / c:7.0f} {ref / c:7.2f}x")
-    lf = [statistics.median(cpu[i]) - statistics.median(cpu[i + 1]) for i in (0, 1)]
+          f"(one core); load average {load()} at the end")
+    print(f"{'variant':44s} {'CPU s':>7s} {'wall s':>7s} {'x real':>7s} {'vs first':>8s}")
+    med = [statistics.median(c) for c in cpu]
+    sims = []
+    for i, (label, _, scen) in enumerate(rows):
+        with open(os.path.join(outs[i], "summary.json")) as fh:
+            s_i = json.load(fh)["metrics"]["simulated_time"]
+        sims.append(s_i)
+        print(f"{label:44s} {med[i]:7.3f} {statistics.median(wall[i]):7.3f} "
+              f"{s_i / med[i]:7.0f} {med[0] / med[i]:7.2f}x")
+    lf = [med[0] - med[1], med[1] - med[2]]
     print(f"log formatting and writing, CPU s (log - no log, rk4 0.25 ms): snprintf "
           f"{lf[0] + lf[1]:.3f}, run_fmt_g9 {lf[1]:.3f}: {(lf[0] + lf[1]) / lf[1]:.1f}x faster"
           if lf[1] > 0 else "log cost below the noise")
     print(f"log.csv by run_fmt_g9 byte-identical to snprintf's: rk4 {'yes' if same_rk4 else 'NO'}, "
           f"implicit {'yes' if same_imp else 'NO'}")
+    print()
+    print("targets, implicit 2 ms (x real time on one core, medians above):")
+    print(f"{'':44s} {'x real':>7s} {'target':>7s} {'of target':>9s}"
+          + (f" {'vs ' + BASE_LABEL:>14s}" if BASE else ""))
+    for i, tgt, lab in ((I_LOG, TARGET_LOG, "with log.csv"), (I_NOLOG, TARGET_NOLOG, "without log")):
+        xr = sims[i] / med[i]
+        extra = ""
+        if BASE:
+            j = [b for a, b in pairs if a == i][0]
+            extra = f" {med[j] / med[i]:13.2f}x"
+        print(f"{lab:44s} {xr:7.0f} {tgt:7.0f} {xr / tgt:8.2f}x{extra}  "
+              f"{'met' if xr >= tgt else 'not met'}")
+    if BASE:
+        same = [same_outputs(outs[a], outs[b]) for a, b in pairs]
+        print(f"log.csv and summary.json byte-identical to {BASE_LABEL}'s: "
+              + ", ".join(f"{rows[a][0]} {'yes' if s else 'NO'}" for (a, _), s in zip(pairs, same)))
     subprocess.run([os.path.join(ROOT, "build", "bench", "bench_fmt"),
                     os.path.join(outs[1], "log.csv")], check=True)
+    print()
+    return imp_log, imp_nolog
+
+
+# Parts of the run, by function (inclusive instructions): (label, functions summed)
+PARTS = [
+    ("plant: sk_step (dynamics, SK_IMPLICIT)", ["sk_step"]),
+    ("in-memory CAN bus, plant -> controller (to_ctrl)", ["to_ctrl"]),
+    ("in-memory CAN bus, controller -> plant (to_plant)", ["to_plant"]),
+    ("  of the bus: frame CRC (sw_frame_crc)", ["sw_frame_crc"]),
+    ("navigation, range sensor, clearance (command)", ["command"]),
+    ("  of it: body clearance (sp_body_clearance)", ["sp_body_clearance"]),
+    ("  of it: range scan (sp_range_scan)", ["sp_range_scan"]),
+    ("controller (sc_step)", ["sc_step"]),
+    ("plant sensors (run_sense)", ["run_sense"]),
+    ("record: metric series and log.csv row (record)", ["record"]),
+    ("  of it: number formatting (run_fmt_g9_fast)", ["run_fmt_g9_fast"]),
+]
+
+
+def callgrind_parts(prog, scen, tmp, tag):
+    """{function: inclusive Ir}, total Ir of one run under callgrind, or None."""
+    out = os.path.join(tmp, "cg." + tag)
+    r = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=" + out, prog, scen,
+                        "--out", os.path.join(tmp, "cg_out_" + tag), "--quiet"],
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        return None
+    ann = subprocess.run(["callgrind_annotate", "--inclusive=yes", "--threshold=100", out],
+                         capture_output=True, text=True).stdout
+    incl, total = {}, None
+    for line in ann.splitlines():
+        mt = re.match(r"\s*([\d,]+)\s+\(\s*[\d.]+%\)\s+(.*)$", line)
+        if not mt:
+            continue
+        ir, where = int(mt.group(1).replace(",", "")), mt.group(2)
+        if where.startswith("PROGRAM TOTALS"):
+            total = ir
+            continue
+        if "[" in where and "snake-run" not in where:
+            continue  # the libraries' own functions
+        name = where.split(" [")[0].rsplit(":", 1)[-1]
+        incl[name] = max(incl.get(name, 0), ir)
+    return (incl, total) if total else None
+
+
+def where_table(tmp, imp_log, imp_nolog):
+    if not shutil.which("valgrind") or not shutil.which("callgrind_annotate"):
+        print("where the time goes: valgrind not installed (skipped)\n")
+        return
+    progs = [("this build", RUN)] + ([(BASE_LABEL, BASE)] if BASE else [])
+    cols = []
+    for lab, prog in progs:
+        for sl, scen in (("no log", imp_nolog), ("log", imp_log)):
+            r = callgrind_parts(prog, scen, tmp, f"{len(cols)}")
+            if r is None:
+                print("where the time goes: callgrind failed (skipped)\n")
+                return
+            cols.append((f"{lab}, {sl}", r))
+    print("where the time goes: implicit 2 ms run, instructions (valgrind callgrind, inclusive; "
+          "independent of the load), millions and share of the run")
+    print(f"{'part':52s}" + "".join(f" {c[0]:>22s}" for c in cols))
+    print(f"{'whole run':52s}" + "".join(f" {c[1][1] / 1e6:15.0f} 100 %  " for c in cols))
+    for label, fns in PARTS:
+        cells = ""
+        for _, (incl, total) in cols:
+            v = sum(incl.get(f, 0) for f in fns)
+            cells += f" {v / 1e6:15.1f} {100 * v / total:3.0f} %  "
+        print(f"{label:52s}{cells}")
+    if BASE:
+        print("instructions, this build / " + BASE_LABEL + ": "
+              + ", ".join(f"{cols[k][0].split(', ')[1]} {cols[k][1][1] / cols[k + 2][1][1]:.2f}"
+                          for k in (0, 1)))
+    print()
+
+
+def sweep_table(tmp):
+    variants = [("as shipped (rk4 0.25 ms)", CLUTTER),
+                ("implicit 2 ms", variant(tmp, "clutter_imp", "implicit", 0.002, src=CLUTTER))]
+    rows = []
+    for lab, scen in variants:
+        rows.append((lab, RUN, scen))
+        if BASE:
+            rows.append((f"{BASE_LABEL}: {lab}", BASE, scen))
+    cpu = [[] for _ in rows]
+    outs = [os.path.join(tmp, "sweep%d" % i) for i in range(len(rows))]
+    for _ in range(REPEATS_SWEEP):
+        for i, (_, prog, scen) in enumerate(rows):
+            cpu[i].append(timed_once([prog, "--sweep", scen, "--seeds", str(SWEEP_FIELDS), "--jobs",
+                                      "1", "--out", outs[i], "--quiet"])[0])
+    print(f"sweep: snake-run --sweep nav_clutter.json --seeds {SWEEP_FIELDS} --jobs 1 (one core), "
+          f"medians of {REPEATS_SWEEP} interleaved runs; load average {load()} at the end")
+    print(f"{'variant':44s} {'CPU s':>7s} {'fields/s/core':>13s} {'success':>8s}")
+    for i, (lab, _, _) in enumerate(rows):
+        with open(os.path.join(outs[i], "sweep.json")) as fh:
+            sw = json.load(fh)
+        c = statistics.median(cpu[i])
+        print(f"{lab:44s} {c:7.2f} {SWEEP_FIELDS / c:13.2f} {sw['success']:4d}/{sw['fields']}")
+    if BASE:
+        def body(p):
+            with open(os.path.join(p, "sweep.json")) as fh:
+                j = json.load(fh)
+            j.pop("wall_seconds", None)
+            return j
+        same = [body(outs[2 * k]) == body(outs[2 * k + 1]) for k in range(len(variants))]
+        print(f"sweep.json (but its wall_seconds) identical to {BASE_LABEL}'s: "
+              + ", ".join(f"{v[0]} {'yes' if s else 'NO'}" for v, s in zip(variants, same))
+              + "; this build / " + BASE_LABEL + " fields per second: "
+              + ", ".join(f"{statistics.median(cpu[2 * k + 1]) / statistics.median(cpu[2 * k]):.2f}x"
+                          for k in range(len(variants))))
     print()
 
 
@@ -128,9 +290,18 @@ def scenario_table(tmp):
 def main():
     subprocess.run(["make", "--no-print-directory", "-s", "-C", ROOT, "build/bench/snake-run-printf",
                     "build/bench/bench_fmt"], check=True)
+    if BASE and not os.access(BASE, os.X_OK):
+        print(f"bench_run.py: SNAKE_RUN_BASELINE={BASE}: not an executable", file=sys.stderr)
+        return 2
+    print(f"load average {load()} at the start")
     tmp = tempfile.mkdtemp(prefix="bench_run_")
-    nav_table(tmp)
-    scenario_table(tmp)
+    try:
+        imp_log, imp_nolog = nav_table(tmp)
+        where_table(tmp, imp_log, imp_nolog)
+        sweep_table(tmp)
+        scenario_table(tmp)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
     return 0
 
 
