@@ -306,9 +306,15 @@ void sw_pack_telem(sw_tx *tx, sw_frame *f, uint8_t index, float value)
 
 /* ---- receive side -------------------------------------------------------- */
 
-/* sw_unpack after its identifier and length checks (sw_rx_accept has made them). */
-static sw_result unpack_checked(const sw_frame *f, uint8_t n_joints, sw_msg *m)
+sw_result sw_unpack(const sw_frame *f, uint8_t n_joints, sw_msg *m)
 {
+    if (sw_slot(f->id) < 0)
+        return SW_REJ_UNKNOWN_ID;
+    uint8_t want = sw_dlc(f->id, n_joints);
+    if (want == 0)
+        return SW_REJ_UNKNOWN_ID; /* a joint or group this robot does not have */
+    if (f->dlc != want)
+        return SW_REJ_LENGTH;
     const uint8_t *d = f->data;
     uint8_t flags = (uint8_t)(d[1] >> 4);
     memset(m, 0, sizeof *m);
@@ -412,18 +418,6 @@ static sw_result unpack_checked(const sw_frame *f, uint8_t n_joints, sw_msg *m)
     }
 }
 
-sw_result sw_unpack(const sw_frame *f, uint8_t n_joints, sw_msg *m)
-{
-    if (sw_slot(f->id) < 0)
-        return SW_REJ_UNKNOWN_ID;
-    uint8_t want = sw_dlc(f->id, n_joints);
-    if (want == 0)
-        return SW_REJ_UNKNOWN_ID; /* a joint or group this robot does not have */
-    if (f->dlc != want)
-        return SW_REJ_LENGTH;
-    return unpack_checked(f, n_joints, m);
-}
-
 void sw_rx_init(sw_rx *rx)
 {
     memset(rx, 0, sizeof *rx);
@@ -485,7 +479,7 @@ sw_result sw_rx_accept(sw_rx *rx, const sw_frame *f, uint8_t n_joints, sw_msg *m
         return count(rx, SW_REJ_LENGTH);
     if (f->data[0] != sw_frame_crc(f))
         return count(rx, SW_REJ_CRC);
-    sw_result r = unpack_checked(f, n_joints, m); /* identifier and length checked above */
+    sw_result r = sw_unpack(f, n_joints, m);
     if ((r == SW_OK) && !counter_accept(rx, s, (uint8_t)(f->data[1] & 0x0Fu))) {
         r = SW_REJ_COUNTER;
     }
