@@ -51,9 +51,11 @@ bench: deps
 	@$(MAKE) --no-print-directory all $(filter-out %.sh %.py,$(BENCHES))
 	@scripts/run-benches.sh $(BENCHES)
 
-# docs/bench.md: make bench, make firmware, snake-busload and make soak, recorded together.
+# docs/bench.md: make bench, make firmware, snake-busload and make soak, recorded together;
+# with BENCH_ONLY="bench ..." BENCH_SECTION="title": those alone, into that section.
 bench-record: all
-	@scripts/record-bench.sh
+	@$(if $(BENCH_ONLY),$(MAKE) --no-print-directory $(filter-out %.sh %.py,$(BENCH_ONLY)) && \
+	  scripts/record-bench.sh --section "$(BENCH_SECTION)" $(BENCH_ONLY),scripts/record-bench.sh)
 
 clean:
 	rm -rf $(BUILD) out

@@ -31,7 +31,7 @@ BENCHES += tools/run/bench_run.py
 RUN_LOOP_PRINTF_OBJ := $(BUILD)/bench/obj/loop_printf.o
 $(RUN_LOOP_PRINTF_OBJ): tools/run/loop.c
 	@mkdir -p $(@D)
-	$(CC) $(CPPFLAGS) $(RUN_CPPFLAGS) -DRUN_LOG_PRINTF $(CFLAGS) -c $< -o $@
+	$(CC) $(CPPFLAGS) $(RUN_CPPFLAGS) $(SCHOST_CPPFLAGS) -DRUN_LOG_PRINTF $(CFLAGS) -c $< -o $@
 # ns per number, run_fmt_g9 against snprintf, on a log.csv (run by bench_run.py)
 $(call objs,tools/run/bench_fmt.c): CPPFLAGS += $(RUN_CPPFLAGS)
 $(BUILD)/bench/bench_fmt: $(call objs,tools/run/bench_fmt.c)

@@ -39,8 +39,9 @@ static const uint8_t sw_crc8_table[256] = {
 uint8_t sw_crc8_update(uint8_t crc_in, const uint8_t *p, size_t n)
 {
     uint8_t crc = crc_in;
-    for (size_t i = 0; i < n; i++)
+    for (size_t i = 0; i < n; i++) {
         crc = sw_crc8_table[(uint8_t)(crc ^ p[i])];
+    }
     return crc;
 }
 #else
