@@ -274,13 +274,15 @@ int main(int argc, char **argv)
         lcm_destroy(l);
         return rc;
     }
-    snake_can_batch_t_subscribe(l, "SNAKE_CAN", on_batch, NULL);
+    snake_can_batch_t_subscription_t *bsub =
+        snake_can_batch_t_subscribe(l, "SNAKE_CAN", on_batch, NULL);
     if (!strcmp(argv[1], "count")) {
         int quiet_ms = (int)(1000 * atof(argc > 3 ? argv[3] : "2"));
         while (wait_fd(l, quiet_ms) > 0) lcm_handle(l);
         for (int id = 0; id < 0x800; id++)
             if (counts[id]) printf("%03X %lu\n", id, counts[id]);
         printf("crc_bad %lu\nbatches %lu\n", crc_bad, batches);
+        snake_can_batch_t_unsubscribe(l, bsub);
         lcm_destroy(l);
         return 0;
     }
@@ -316,6 +318,7 @@ int main(int argc, char **argv)
         publish(l, &f);
     }
     fclose(in);
+    snake_can_batch_t_unsubscribe(l, bsub);
     lcm_destroy(l);
     return 0;
 }

@@ -369,6 +369,20 @@ static int run_realtime(ctrl_proc *p, long n_periods, double timeout)
     return 0;
 }
 
+/* An early end of main: frees what it made so far (any of it may be missing). */
+static int ctrl_fail(int rc, run_loop *L, scn_scenario *s, ctrl_proc *p, snake_rx_sub *nav_sub)
+{
+    if (p->bus) {
+        snake_rx_unsubscribe(p->lcm, nav_sub);
+        sb_close(p->bus);
+    }
+    sb_lat_free(&p->lat);
+    run_loop_free(L);
+    free(L);
+    scn_free(s);
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
     static const struct option opts[] = {
@@ -454,27 +468,29 @@ int main(int argc, char **argv)
     sw_tx_init(&p.nav_tx);
     if (sb_lat_init(&p.lat, (size_t)L->n_periods + 16)) {
         fprintf(stderr, "snake-ctrl: out of memory\n");
-        return 1;
+        return ctrl_fail(1, L, &s, &p, NULL);
     }
     /* --faults, else the scenario's bus.faults for the controller's frames */
     if (!faults) faults = run_bus_faults(&s, 1);
     sb_fault_spec fs;
-    if (faults && sb_fault_parse(faults, &fs, serr, sizeof serr)) return usage_error("%s", serr);
+    if (faults && sb_fault_parse(faults, &fs, serr, sizeof serr))
+        return ctrl_fail(usage_error("%s", serr), L, &s, &p, NULL);
     if (faults && run_bus_settings(&s).fd)
-        return usage_error("--faults: not with the CAN FD layout (bus.layout \"fd\"): the fault "
-                           "injection works on classic frames");
+        return ctrl_fail(usage_error("--faults: not with the CAN FD layout (bus.layout \"fd\"): "
+                                     "the fault injection works on classic frames"),
+                         L, &s, &p, NULL);
     p.bus = sb_open(spec, err, sizeof err);
     if (p.bus && faults) p.bus = sb_fault(p.bus, faults, err, sizeof err);
     p.bus = run_bus_apply_layout(&s, p.bus, err, sizeof err);
     if (!p.bus) {
         fprintf(stderr, "snake-ctrl: %s\n", err);
-        return 1;
+        return ctrl_fail(1, L, &s, &p, NULL);
     }
     p.lcm = sb_lcm(p.bus);
     p.typed = typed;
     if ((nav_lcm || typed) && !p.lcm) {
         fprintf(stderr, "snake-ctrl: --nav-lcm and --typed need an LCM bus (--bus lcm[:URL])\n");
-        return 2;
+        return ctrl_fail(2, L, &s, &p, NULL);
     }
     static snake_rx_counts nav_rx;
     snake_rx_sub *nav_sub = NULL;
@@ -487,7 +503,7 @@ int main(int argc, char **argv)
                                              "snake-ctrl");
         if (!nav_sub) {
             fprintf(stderr, "snake-ctrl: cannot subscribe to SNAKE_NAV_CMD\n");
-            return 1;
+            return ctrl_fail(1, L, &s, &p, NULL);
         }
     }
 
