@@ -37,6 +37,7 @@ DEF_ENC(snake_sensors_t)
 DEF_ENC(snake_torque_cmd_t)
 DEF_ENC(snake_nav_cmd_t)
 DEF_ENC(snake_status_t)
+DEF_ENC(snake_canfd_batch_t)
 #define ENCODE(T, msg, len) enc_##T(msg, len)
 
 static void test_layouts_match_lcm_gen(void **state)
@@ -199,6 +200,43 @@ static void test_can_batch_frames(void **state)
     }
 }
 
+/* The CAN FD layout's batches: lengths CAN FD has, flags FD and BRS only, zero padding. */
+static void test_canfd_batch_frames(void **state)
+{
+    (void)state;
+    snake_canfd_frame_t fr[3] = { { 0x340, 64, 3, { 1, 2 } }, { 0x140, 48, 3, { 9 } },
+                                  { 0x010, 6, 0, { 1, 2, 3, 4, 5, 6 } } };
+    fr[0].data[63] = 7;
+    snake_canfd_batch_t cb = { 1, 2, 3, 3, fr };
+    size_t len;
+    snake_canfd_batch_t m;
+    uint8_t *b = ENCODE(snake_canfd_batch_t, &cb, &len);
+    assert_int_equal(len, 30 + 3 * 68); /* the layout lcm_rx.c gives the type */
+    assert_int_equal(snake_rx_check_raw(SNAKE_RX_CANFD_BATCH, b, len, NULL, 0), SNAKE_RX_OK);
+    assert_int_equal(snake_rx_decode_canfd_batch(b, len, &m, NULL, 0), SNAKE_RX_OK);
+    assert_true(m.n == 3 && m.frames[0].data[63] == 7 && m.frames[2].len == 6);
+    snake_canfd_batch_t_decode_cleanup(&m);
+    b[28] = 0xFF, b[29] = 0xFF; /* n = -1 */
+    assert_int_equal(snake_rx_decode_canfd_batch(b, len, &m, NULL, 0), SNAKE_RX_COUNT);
+    free(b);
+    /* another type's fingerprint */
+    snake_can_frame_t cf = { 0x10, 1, { 1 } };
+    snake_can_batch_t other = { 1, 2, 3, 1, &cf };
+    b = ENCODE(snake_can_batch_t, &other, &len);
+    assert_int_equal(snake_rx_decode_canfd_batch(b, len, &m, NULL, 0), SNAKE_RX_FINGERPRINT);
+    free(b);
+    snake_canfd_frame_t bad[5] = { { 0x800, 8, 1, { 0 } }, { 0x10, 13, 1, { 0 } },
+                                   { 0x10, 12, 0, { 0 } }, { 0x10, 2, 4, { 0 } },
+                                   { 0x10, 2, 1, { 1, 2, 3 } } };
+    for (int i = 0; i < 5; i++) {
+        cb.n = 1;
+        cb.frames = &bad[i];
+        b = ENCODE(snake_canfd_batch_t, &cb, &len);
+        assert_int_equal(snake_rx_decode_canfd_batch(b, len, &m, NULL, 0), SNAKE_RX_VALUE);
+        free(b);
+    }
+}
+
 static void test_range_scan_values(void **state)
 {
     (void)state;
@@ -237,6 +275,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_layouts_match_lcm_gen),
+        cmocka_unit_test(test_canfd_batch_frames),
         cmocka_unit_test(test_counts_and_lengths),
         cmocka_unit_test(test_nav_cmd_values),
         cmocka_unit_test(test_can_batch_frames),

@@ -28,7 +28,8 @@ typedef struct {
     int n_pending;
     /* CAN FD (sb_enable_fd): batches of snake.canfd_batch_t on SNAKE_CANFD instead */
     int fd;
-    snake_canfd_batch_t_subscription_t *fd_sub;
+    snake_rx_sub *fd_sub;
+    snake_rx_counts fd_rx; /* FD batches accepted and refused by reason */
     snake_canfd_frame_t fd_pending[LCM_BATCH_MAX];
     sw_fdframe q[LCM_QUEUE]; /* classic frames have flags 0 */
     size_t head, len;
@@ -98,11 +99,9 @@ static void on_batch(const snake_can_batch_t *msg, void *user)
     }
 }
 
-static void on_fd_batch(const lcm_recv_buf_t *rbuf, const char *channel,
-                        const snake_canfd_batch_t *msg, void *user)
+/* An FD batch that passed the checks of snakelcm/lcm_rx.h. */
+static void on_fd_batch(const snake_canfd_batch_t *msg, void *user)
 {
-    (void)rbuf;
-    (void)channel;
     lcm_impl *l = user;
     if (!batch_fresh(l, msg->source, msg->seq)) return;
     for (int i = 0; i < msg->n; i++) {
@@ -225,12 +224,13 @@ static int lcm_enable_fd(sb_bus *b)
     lcm_impl *l = b->impl;
     if (l->fd) return 0;
     if (l->n_pending && b->ops->flush(b)) return -1;
-    l->fd_sub = snake_canfd_batch_t_subscribe(l->lcm, SB_LCM_FD_CHANNEL, on_fd_batch, l);
+    l->fd_sub = snake_rx_subscribe_canfd_batch(l->lcm, SB_LCM_FD_CHANNEL, on_fd_batch, l,
+                                               &l->fd_rx, sb_name(b));
     if (!l->fd_sub) {
         sb_seterr(b, "%s: cannot subscribe to %s", b->name, SB_LCM_FD_CHANNEL);
         return -1;
     }
-    snake_canfd_batch_t_subscription_set_queue_capacity(l->fd_sub, 1000);
+    snake_rx_set_queue_capacity(l->fd_sub, 1000);
     if (l->sub) snake_rx_unsubscribe(l->lcm, l->sub);
     l->sub = NULL;
     l->fd = 1;
@@ -240,7 +240,7 @@ static int lcm_enable_fd(sb_bus *b)
 static void lcm_close_bus(sb_bus *b)
 {
     lcm_impl *l = b->impl;
-    if (l->fd_sub) snake_canfd_batch_t_unsubscribe(l->lcm, l->fd_sub);
+    snake_rx_unsubscribe(l->lcm, l->fd_sub);
     if (l->sub) snake_rx_unsubscribe(l->lcm, l->sub);
     lcm_destroy(l->lcm);
     free(l);
@@ -262,7 +262,9 @@ const struct snake_rx_counts *sb_lcm_rx_counts(sb_bus *b)
     sb_bus *inner = sb_fault_inner(b);
     if (!inner) inner = sb_fd_inner(b);
     if (inner) return sb_lcm_rx_counts(inner);
-    return b->ops == &lcm_ops ? &((lcm_impl *)b->impl)->rx : NULL;
+    if (b->ops != &lcm_ops) return NULL;
+    lcm_impl *l = b->impl;
+    return l->fd ? &l->fd_rx : &l->rx; /* the channel in use */
 }
 
 sb_bus *sb_lcm_open(const char *url, char *err, size_t errlen)

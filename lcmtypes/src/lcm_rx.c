@@ -35,6 +35,8 @@ static const rx_layout layouts[SNAKE_RX_N_TYPES] = {
                            SNAKE_RX_MAX_JOINTS, "n_joints" },
     [SNAKE_RX_TORQUE_CMD] = { "snake.torque_cmd_t", __snake_torque_cmd_t_get_hash, 16, 18, 4,
                               SNAKE_RX_MAX_JOINTS, "n_joints" },
+    [SNAKE_RX_CANFD_BATCH] = { "snake.canfd_batch_t", __snake_canfd_batch_t_get_hash, 28, 30,
+                               68, SNAKE_RX_MAX_FRAMES, "n" },
 };
 
 const char *snake_rx_reason_name(snake_rx_reason r)
@@ -142,6 +144,36 @@ snake_rx_reason snake_rx_decode_can_batch(const void *buf, size_t len, snake_can
     return SNAKE_RX_OK;
 }
 
+static int fd_len_ok(int len, int fd)
+{
+    if (len >= 0 && len <= 8) return 1;
+    return fd && (len == 12 || len == 16 || len == 20 || len == 24 || len == 32 || len == 48 ||
+                  len == 64);
+}
+
+snake_rx_reason snake_rx_decode_canfd_batch(const void *buf, size_t len, snake_canfd_batch_t *m,
+                                            char *why, size_t whylen)
+{
+    DECODE(snake_canfd_batch_t, SNAKE_RX_CANFD_BATCH);
+    for (int i = 0; i < m->n; i++) {
+        const snake_canfd_frame_t *f = &m->frames[i];
+        if (f->id < 0 || f->id > 0x7FF)
+            REFUSE(snake_canfd_batch_t, "snake.canfd_batch_t: frame %d: id %d outside 0..0x7FF",
+                   i, f->id);
+        if (f->flags & ~3)
+            REFUSE(snake_canfd_batch_t, "snake.canfd_batch_t: frame %d: flags %d beyond FD (1) "
+                   "and bit-rate switch (2)", i, f->flags);
+        if (!fd_len_ok(f->len, f->flags & 1))
+            REFUSE(snake_canfd_batch_t, "snake.canfd_batch_t: frame %d: length %d is not a %s "
+                   "length", i, f->len, (f->flags & 1) ? "CAN FD" : "classic CAN");
+        for (int k = f->len; k < 64; k++)
+            if (f->data[k] != 0)
+                REFUSE(snake_canfd_batch_t, "snake.canfd_batch_t: frame %d: data byte %d beyond "
+                       "length %d is not 0", i, k, f->len);
+    }
+    return SNAKE_RX_OK;
+}
+
 snake_rx_reason snake_rx_decode_nav_cmd(const void *buf, size_t len, const snake_rx_nav_limits *lim,
                                         snake_nav_cmd_t *m, char *why, size_t whylen)
 {
@@ -206,6 +238,7 @@ struct snake_rx_sub {
     snake_rx_nav_limits lim;
     union {
         void (*can_batch)(const snake_can_batch_t *, void *);
+        void (*canfd_batch)(const snake_canfd_batch_t *, void *);
         void (*nav_cmd)(const snake_nav_cmd_t *, void *);
         void (*pose)(const snake_pose_t *, void *);
         void (*range_scan)(const snake_range_scan_t *, void *);
@@ -226,6 +259,15 @@ snake_rx_reason snake_rx_feed(snake_rx_sub *s, const void *buf, size_t len)
             s->counts->accepted++;
             s->h.can_batch(&m, s->user);
             snake_can_batch_t_decode_cleanup(&m);
+        }
+        break;
+    }
+    case SNAKE_RX_CANFD_BATCH: {
+        snake_canfd_batch_t m;
+        if ((r = snake_rx_decode_canfd_batch(buf, len, &m, why, sizeof why)) == SNAKE_RX_OK) {
+            s->counts->accepted++;
+            s->h.canfd_batch(&m, s->user);
+            snake_canfd_batch_t_decode_cleanup(&m);
         }
         break;
     }
@@ -306,6 +348,16 @@ snake_rx_sub *snake_rx_subscribe_can_batch(lcm_t *lcm, const char *channel,
 {
     snake_rx_sub *s = subscribe(lcm, channel, SNAKE_RX_CAN_BATCH, user, counts, who);
     if (s) s->h.can_batch = h;
+    return s;
+}
+
+snake_rx_sub *snake_rx_subscribe_canfd_batch(lcm_t *lcm, const char *channel,
+                                             void (*h)(const snake_canfd_batch_t *, void *),
+                                             void *user, snake_rx_counts *counts,
+                                             const char *who)
+{
+    snake_rx_sub *s = subscribe(lcm, channel, SNAKE_RX_CANFD_BATCH, user, counts, who);
+    if (s) s->h.canfd_batch = h;
     return s;
 }
 

@@ -30,6 +30,7 @@
 #include <lcm/lcm.h>
 
 #include "lcmtypes/snake_can_batch_t.h"
+#include "lcmtypes/snake_canfd_batch_t.h"
 #include "lcmtypes/snake_nav_cmd_t.h"
 #include "lcmtypes/snake_pose_t.h"
 #include "lcmtypes/snake_range_scan_t.h"
@@ -51,9 +52,9 @@ typedef enum {
 
 typedef enum {
     SNAKE_RX_CAN_BATCH, SNAKE_RX_NAV_CMD, SNAKE_RX_POSE, SNAKE_RX_RANGE_SCAN,
-    SNAKE_RX_STATUS, SNAKE_RX_SENSORS, SNAKE_RX_TORQUE_CMD
+    SNAKE_RX_STATUS, SNAKE_RX_SENSORS, SNAKE_RX_TORQUE_CMD, SNAKE_RX_CANFD_BATCH
 } snake_rx_type;
-#define SNAKE_RX_N_TYPES 7
+#define SNAKE_RX_N_TYPES 8
 
 /* "ok", "fingerprint", "count", "length", "value". */
 const char *snake_rx_reason_name(snake_rx_reason r);
@@ -83,6 +84,10 @@ typedef struct {
  * the reason (nothing allocated, *m zeroed); why (may be NULL) gets a one-line detail. */
 snake_rx_reason snake_rx_decode_can_batch(const void *buf, size_t len, snake_can_batch_t *m,
                                           char *why, size_t whylen);
+/* A CAN FD batch: ids 11-bit, flags only FD (1) and bit-rate switch (2), a length CAN FD
+ * has (0..8, 12, 16, 20, 24, 32, 48, 64; a classic frame 0..8), bytes beyond it 0. */
+snake_rx_reason snake_rx_decode_canfd_batch(const void *buf, size_t len, snake_canfd_batch_t *m,
+                                            char *why, size_t whylen);
 snake_rx_reason snake_rx_decode_nav_cmd(const void *buf, size_t len, const snake_rx_nav_limits *lim,
                                         snake_nav_cmd_t *m, char *why, size_t whylen);
 snake_rx_reason snake_rx_decode_pose(const void *buf, size_t len, snake_pose_t *m, char *why,
@@ -98,6 +103,10 @@ typedef struct snake_rx_sub snake_rx_sub;
 snake_rx_sub *snake_rx_subscribe_can_batch(lcm_t *lcm, const char *channel,
                                            void (*h)(const snake_can_batch_t *, void *),
                                            void *user, snake_rx_counts *counts, const char *who);
+snake_rx_sub *snake_rx_subscribe_canfd_batch(lcm_t *lcm, const char *channel,
+                                             void (*h)(const snake_canfd_batch_t *, void *),
+                                             void *user, snake_rx_counts *counts,
+                                             const char *who);
 snake_rx_sub *snake_rx_subscribe_nav_cmd(lcm_t *lcm, const char *channel,
                                          const snake_rx_nav_limits *lim,
                                          void (*h)(const snake_nav_cmd_t *, void *), void *user,
