@@ -7,8 +7,9 @@ Hz, and for each of these 64 cells POINTS_PER_CELL points whose link mass (0.05-
 log-uniform), link length (0.08-0.3 m), mu_n (0.2-1.0), mu_n/mu_t ({2, 5, 10, 20}),
 speed (0.3-1.2 of the robot's feasible top speed) and torque limit (1-8 times the
 ground's demand) are drawn by a seeded Latin-hypercube per cell.  Each point is two
-runs of build/bin/snake-run: a probe that derives the settings (and the top speed,
-settings.derived.calibration.top_speed), then the run with the command.
+runs of build/bin/snake-run: a probe that calibrates the speed model (the top speed,
+settings.derived.calibration.top_speed; its heading gain given, so that it skips the
+turn calibration and trials), then the run with the command, which derives everything.
 
 Criteria per point (after settling):
   speed:   |steady speed error| <= SPEED_ERR_PCT
@@ -17,7 +18,8 @@ Criteria per point (after settling):
   chatter: periods with a saturated torque <= SAT_FRACTION
 A point the auto preset refuses is infeasible; its reason is listed.
 
-  tools/app/validate.py [--subset] [--jobs J] [--out FILE] [--dir DIR]
+  tools/app/validate.py [--subset] [--thin N:K] [--points I,J,...] [--jobs J] [--out FILE]
+                        [--dir DIR]
 Prints the table of failures, the infeasible points with their causes and the pass
 rate of the feasible points; exit 0 when every feasible point passes (and, with
 --subset, when the subset's infeasible points are refused for the expected reason).
@@ -143,7 +145,11 @@ def run(s, d, name):
 
 def evaluate(i, p, d):
     res = dict(p)
-    probe, err = run(scenario(p, 1e-4), d, f"p{i}_probe")
+    # the probe needs only the speed calibration: a heading gain given skips the turn's
+    probe_s = scenario(p, 1e-4)
+    probe_s["gains"].update(k_gamma=0.0)
+    probe_s["estimation"] = {"heading_filter_tc": 0.0}
+    probe, err = run(probe_s, d, f"p{i}_probe")
     if probe is None:
         res.update(status="infeasible", reason=err.split("preset auto: ")[-1])
         return res
@@ -190,6 +196,8 @@ def main():
     ap.add_argument("--out", help="write every point's result to this JSON file")
     ap.add_argument("--thin", metavar="N:K", help="robots of N links or more: only the first K "
                     "points of each cell")
+    ap.add_argument("--points", metavar="I,J,...", help="only these points of the grid (after "
+                    "--thin), by the index the table prints in its first column")
     ap.add_argument("--dir", help="work folder (default: a new temporary one); the runs of an "
                     "interrupted grid found there with the same scenario are reused")
     a = ap.parse_args()
@@ -200,22 +208,34 @@ def main():
         return 1
     thin = tuple(int(x) for x in a.thin.split(":")) if a.thin else None
     pts = SUBSET if a.subset else grid(thin)
+    ids = list(range(len(pts)))
+    if a.points:
+        try:
+            ids = sorted({int(x) for x in a.points.split(",")})
+        except ValueError:
+            print(f"validate.py: --points {a.points!r}: not a list of indices", file=sys.stderr)
+            return 2
+        bad = [i for i in ids if not 0 <= i < len(pts)]
+        if bad:
+            print(f"validate.py: --points: index {bad[0]} outside the grid's 0..{len(pts) - 1}",
+                  file=sys.stderr)
+            return 2
     d = a.dir or tempfile.mkdtemp(prefix="validate_")
     os.makedirs(d, exist_ok=True)
     with ThreadPoolExecutor(max_workers=a.jobs) as ex:
-        results = list(ex.map(lambda ip: evaluate(ip[0], ip[1], d), enumerate(pts)))
+        results = list(ex.map(lambda i: dict(evaluate(i, pts[i], d), index=i), ids))
     if a.out:
         with open(a.out, "w") as f:
             json.dump(results, f, indent=1)
 
-    hdr = (f"{'N':>3} {'m kg':>6} {'2l m':>6} {'mu_n':>5} {'ratio':>5} {'hdg':>4} {'Hz':>5} "
+    hdr = (f"{'#':>3} {'N':>3} {'m kg':>6} {'2l m':>6} {'mu_n':>5} {'ratio':>5} {'hdg':>4} {'Hz':>5} "
            f"{'v/top':>5} {'tau/dem':>7} {'v_top':>7} {'speed%':>7} {'hdg deg':>7} {'turn L':>6} "
            f"{'sat%':>5}  result")
     print(hdr)
     for r in results:
         if r["status"] == "infeasible":
             continue
-        print(f"{r['links']:>3} {r['mass']:>6.3f} {r['link_length']:>6.3f} {r['mu_n']:>5.2f} "
+        print(f"{r['index']:>3} {r['links']:>3} {r['mass']:>6.3f} {r['link_length']:>6.3f} {r['mu_n']:>5.2f} "
               f"{r['ratio']:>5} {r['heading_deg']:>4} {round(1 / r['period']):>5} "
               f"{r['speed_frac']:>5.2f} {r['tau_factor']:>7.2f} {r['v_top']:>7.4f} "
               f"{r['speed_err_pct']:>+7.2f} {r['heading_mean_err_deg']:>7.2f} "
@@ -226,7 +246,7 @@ def main():
     print(f"\ninfeasible: {len(inf)} of {len(results)}")
     causes = {}
     for r in inf:
-        print(f"  N {r['links']}, m {r['mass']} kg, 2l {r['link_length']} m, mu_n {r['mu_n']}, "
+        print(f"  #{r['index']} N {r['links']}, m {r['mass']} kg, 2l {r['link_length']} m, mu_n {r['mu_n']}, "
               f"mu_n/mu_t {r['ratio']}, v/top {r['speed_frac']}, tau/demand {r['tau_factor']}, "
               f"{round(1 / r['period'])} Hz: {r['reason']}")
         key = ("command above the top speed" if "top speed" in r["reason"] else
@@ -242,7 +262,8 @@ def main():
           f"pass rate {100.0 * npass / max(len(feas), 1):.1f} %")
     ok = npass == len(feas)
     if a.subset:
-        for p, r in zip(pts, results):
+        for r in results:
+            p = pts[r["index"]]
             want = p.get("expect")
             if want and not (r["status"] == "infeasible" and want in r["reason"]):
                 print(f"FAIL expected refusal for \"{want}\": {r['status']} {r.get('reason', '')}")

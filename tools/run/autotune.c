@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "loop.h"
+#include "snakewire/sw_wire.h"
 
 #define AT_PI 3.14159265358979323846
 
@@ -18,6 +19,7 @@
 #define GROUND_SHARE_MAX 0.5 /* the ground's demand at most half the torque limit      */
 #define OMEGA_HEADROOM 1.25  /* the first omega_top tried: omega_max / 1.25             */
 #define OMEGA_MAX_DEFAULT 18.84955592153876 /* 6 pi, the controller's default limit  */
+#define GAMMA_MAX_DEFAULT 0.52359877559829887 /* pi / 6, the controller's bias limit */
 #define OMEGA_OVER 1.15      /* derived omega_max = 1.15 omega_top: the speed law's room,
                                 checked to give at least OVER_KEEP of the top speed     */
 #define OVER_KEEP 0.98
@@ -32,6 +34,14 @@
                                 within 1 %; the speed is the mean of the last two      */
 #define CAL_MAX_PERIODS 40.0 /* ... or after max(40 gait periods, 60 s)                */
 #define CAL_MAX_TIME 60.0
+#define TURN_TOL 0.0872664625997164915 /* 5 deg: a turn is settled within this        */
+#define TURN_ACCEPT_L 1.5    /* a turn trial settled within 1.5 body lengths is taken   */
+#define TURN_TRIAL_L 3.0     /* a turn trial lasts 3 body lengths of travel at v_ref    */
+/* The heading law's candidates, tried in order: (k_gamma / its nominal 1.5 / (kappa L),
+ * heading filter / T0).  Each is a closed-loop 90 deg turn from rest at the reference
+ * speed; the first settled within TURN_ACCEPT_L is taken, else the one settled soonest. */
+static const double TURN_CANDIDATES[][2] = {
+    {1.0, 0.5}, {1.0, 0.25}, {0.75, 0.25}, {0.6, 0.25}, {0.45, 0.25}};
 
 static double sq(double x) { return x * x; }
 
@@ -84,6 +94,7 @@ static int cal_run(const scn_scenario *base, double omega, int turn, cal_point *
     c.gains.ki_gamma = 0.0;
     c.gains.k_gamma = turn ? 1e3 : 0.0;
     if (turn) c.gait.gamma_max = GAMMA_CAL;
+    else if (isnan(c.gait.gamma_max)) c.gait.gamma_max = GAMMA_MAX_DEFAULT; /* k_gamma 0 */
     c.estimation.heading_filter_tc = 0.0;
     c.estimation.vel_filter_tc = 0.0;
     c.supervision.speed_cmd_max = 1e3;
@@ -151,6 +162,61 @@ static int cal_run(const scn_scenario *base, double omega, int turn, cal_point *
     return 0;
 }
 
+/* A closed-loop 90 deg turn from rest at the speed v_ref with every setting derived so
+ * far and the candidate k_gamma and heading filter: the path length of the centre of
+ * mass until the gait-period mean heading stays within TURN_TOL of the command
+ * (INFINITY when it does not within TURN_TRIAL_L body lengths), the largest overshoot
+ * of that mean (rad) and the fraction of saturated periods. */
+static int turn_trial(const scn_scenario *base, double v_ref, double k_gamma, double tc_f,
+                      double body_length, double tau_v, double *settle, double *over,
+                      double *sat, char *err, size_t errlen)
+{
+    scn_scenario c = *base;
+    scn_cmd cmd = {0.0, 0.5 * AT_PI, v_ref};
+    c.cmds = &cmd;
+    c.n_cmds = 1;
+    c.n_ext = 0;
+    c.derived = NULL;
+    c.infeasible[0] = '\0';
+    snprintf(c.preset, sizeof c.preset, "auto-calibration");
+    c.gains.k_gamma = k_gamma;
+    c.estimation.heading_filter_tc = tc_f;
+    double T = 2.0 * AT_PI / c.gait.omega0;
+    c.timing.duration = TURN_TRIAL_L * body_length / v_ref + 2.0 * tau_v + 2.0 * T;
+    c.analysis.settle_time = 0.5 * c.timing.duration;
+    c.initial.x = c.initial.y = c.initial.heading = 0.0;
+    run_loop L;
+    if (run_loop_init(&L, &c, NULL, NULL, NULL, err, errlen)) return -1;
+    int rc;
+    while ((rc = run_loop_period(&L, err, errlen)) == 0) {}
+    if (rc < 0) {
+        run_loop_free(&L);
+        return -1;
+    }
+    const run_series *r = &L.series;
+    long n = r->n, w = (long)floor(T / L.tc + 0.5);
+    if (w < 1) w = 1;
+    double path = 0.0, hs = 0.0, s_out = 0.0;
+    int outside = 1;
+    *over = 0.0;
+    for (long i = 1; i < n; i++) {
+        path += hypot(r->com_x[i] - r->com_x[i - 1], r->com_y[i] - r->com_y[i - 1]);
+        hs += r->heading[i];
+        if (i >= w) hs -= r->heading[i - w];
+        if (i < w) continue;
+        /* the mean over the gait period ending at i: its centre is half a period back */
+        double e = hs / (double)w - cmd.heading;
+        if (e > *over) *over = e;
+        if (fabs(e) > TURN_TOL) { outside = 1; s_out = path; }
+        else outside = 0;
+    }
+    /* the path at the centre of the last window outside the band (half a period back) */
+    *settle = outside ? INFINITY : fmax(s_out - 0.5 * v_ref * T, 0.0);
+    *sat = (double)L.tau_saturated / (double)(L.period > 0 ? L.period : 1);
+    run_loop_free(&L);
+    return 0;
+}
+
 /* v(omega) piecewise linear through the origin and the calibration points (sorted by
  * omega); its inverse, and its slope at omega. */
 static double model_inverse(const cal_point *p, int n, double v)
@@ -188,6 +254,13 @@ static void sort_points(cal_point *p, int n)
 
 /* ---- the rule ------------------------------------------------------------------------ */
 
+/* The bias limit (docs/tuning.md): its largest step, a reversal from +gamma_max to
+ * -gamma_max (a command behind the robot flips the sign of the heading error while the
+ * heading ripples across it), at kp within the torque the ground's demand leaves, but
+ * not below the bias a 90 deg error asks at the heading gain k_gamma. */
+static void derive_gamma_max(scn_scenario *s, json_t *g, const run_robot_figures *f,
+                             double k_gamma);
+
 static void put_rule(json_t *o, const char *key, double value, int derived, const char *fmt, ...)
     __attribute__((format(printf, 5, 6)));
 static void put_rule(json_t *o, const char *key, double value, int derived, const char *fmt, ...)
@@ -201,6 +274,20 @@ static void put_rule(json_t *o, const char *key, double value, int derived, cons
     json_object_set_new(e, "value", isfinite(value) ? json_real(value) : json_null());
     json_object_set_new(e, "from", json_string(derived ? why : "given by the scenario"));
     json_object_set_new(o, key, e);
+}
+
+static void derive_gamma_max(scn_scenario *s, json_t *g, const run_robot_figures *f,
+                             double k_gamma)
+{
+    int dgm = isnan(s->gait.gamma_max);
+    double gm_torque = (s->gains.tau_max - f->tau_g) / (2.0 * s->gains.kp);
+    double gm_turn = 0.5 * AT_PI * k_gamma;
+    if (dgm) s->gait.gamma_max = fmin(GAMMA_MAX_DEFAULT, fmax(gm_torque, gm_turn));
+    put_rule(g, "gamma_max", s->gait.gamma_max, dgm, "the smaller of the controller's %.3g rad "
+             "and the larger of (tau_max - tau_g) / (2 kp) = %.4g rad (a reversal of the bias, "
+             "a step of 2 gamma_max, within the torque the ground's demand leaves) and the "
+             "bias a 90 deg error asks at k_gamma, k_gamma pi / 2 = %.4g rad",
+             GAMMA_MAX_DEFAULT, gm_torque, gm_turn);
 }
 
 static int fail(scn_scenario *s, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
@@ -234,12 +321,23 @@ int run_autotune(scn_scenario *s)
     json_t *g = json_object();
     json_object_set_new(d, "settings", g);
 
+    /* The torque the plant can receive: the torque frame carries |tau| <= SW_MAX_TORQUE
+     * (the wire clips a larger command), so a stronger drive is limited to it. */
+    int bus_tau = tau_max > (double)SW_MAX_TORQUE;
+    if (bus_tau) {
+        put_rule(g, "tau_max", (double)SW_MAX_TORQUE, 1, "the scenario's %.4g N m clipped to the "
+                 "%.4g N m the torque frame carries (the wire clips a larger command, so the "
+                 "plant never receives more)", tau_max, (double)SW_MAX_TORQUE);
+        s->gains.tau_max = tau_max = (double)SW_MAX_TORQUE;
+    }
+
     /* The ground's demand against the drive: the torque limit must leave room. */
     if (f.tau_g > GROUND_SHARE_MAX * tau_max)
         return fail(s, "the ground's demand n_h^2 mu_n m g l = %.3g N m exceeds %.0f %% of the "
-                    "torque limit tau_max %.3g N m: the joints cannot bend the body against "
+                    "torque limit tau_max %.3g N m%s: the joints cannot bend the body against "
                     "the friction (stronger drives, lighter or shorter links, or less mu_n)",
-                    f.tau_g, 100.0 * GROUND_SHARE_MAX, tau_max);
+                    f.tau_g, 100.0 * GROUND_SHARE_MAX, tau_max,
+                    bus_tau ? " (the most the torque frame carries)" : "");
 
     int dp = isnan(s->gains.kp);
     double kp_tau = KP_TAU_FRACTION * tau_max / alpha;
@@ -314,9 +412,10 @@ int run_autotune(scn_scenario *s)
                     "tried (at the lowest, %.3g m/s against %.3g m/s at the frequency below): "
                     "the body wave collapses (the torque limit %.3g N m or the joints' stiffness "
                     "are too low for this robot)", last_v_hi, last_v_mid, tau_max);
-    double v_top = pts[1].v;
+    /* the command frame carries speeds up to SW_MAX_SPEED: a faster gait cannot be asked for */
+    double v_gait = pts[1].v, v_top = fmin(v_gait, (double)SW_MAX_SPEED);
     double wave_speed = omega_top / fabs(s->gait.beta) * s->robot.link_length;
-    double slip = v_top / wave_speed;
+    double slip = v_gait / wave_speed;
     json_t *cal = json_object();
     json_object_set_new(d, "calibration", cal);
     json_object_set_new(cal, "omega_top", json_real(omega_top));
@@ -325,23 +424,29 @@ int run_autotune(scn_scenario *s)
              "top gait frequency: the joints do not saturate, and the speed does not fall at "
              "%.2f omega_top; above it the wave collapses and the speed law would stall there)",
              OMEGA_OVER, omega_top, OMEGA_OVER);
+    json_object_set_new(cal, "gait_top_speed", json_real(v_gait));
     json_object_set_new(cal, "top_speed", json_real(v_top));
     json_object_set_new(cal, "top_speed_rule",
-                        json_string("the gait's steady speed at omega_top = omega_max / 1.25 "
-                                    "(halved while the joints saturate or the speed falls "
-                                    "with frequency up to 1.15 omega_top), measured in a run "
-                                    "of the loop"));
+                        json_string("the smaller of the gait's steady speed at omega_top = "
+                                    "omega_max / 1.25 (halved while the joints saturate or the "
+                                    "speed falls with frequency up to 1.15 omega_top), measured "
+                                    "in a run of the loop, and the largest speed the command "
+                                    "frame carries (SW_MAX_SPEED)"));
     json_object_set_new(cal, "propulsion_ratio", json_real(slip));
     if (!(slip >= SLIP_MIN))
         return fail(s, "mu_n / mu_t = %.3g is too small to propel: the robot advances at %.1f "
                     "%% of its body wave's speed (at least %.0f %% needed; top speed %.3g m/s)",
                     s->friction.mu_n / fmax(s->friction.mu_t, 1e-12), 100.0 * slip,
-                    100.0 * SLIP_MIN, v_top);
+                    100.0 * SLIP_MIN, v_gait);
 
     /* The command the feed-forward aims at: the largest speed of the schedule. */
     double v_ref = 0.0;
     for (int i = 0; i < s->n_cmds; i++) v_ref = fmax(v_ref, s->cmds[i].speed);
     json_object_set_new(cal, "reference_speed", json_real(v_ref));
+    if (v_ref > v_top && v_top < v_gait)
+        return fail(s, "the command %.4g m/s is above the robot's feasible top speed %.4g m/s "
+                    "(the largest speed the command frame carries; the gait gives %.4g m/s at "
+                    "%.3g rad/s)", v_ref, v_top, v_gait, omega_top);
     if (v_ref > v_top)
         return fail(s, "the command %.4g m/s is above the robot's feasible top speed %.4g m/s "
                     "(the gait's speed at %.3g rad/s)", v_ref, v_top, omega_top);
@@ -394,8 +499,6 @@ int run_autotune(scn_scenario *s)
              "speed's time constant, calibrated, is tau_v = %.4g s)", t_i, tau_v);
     int df = isnan(s->estimation.heading_filter_tc);
     if (df) s->estimation.heading_filter_tc = 0.5 * T0;
-    put_rule(g, "heading_filter_tc", s->estimation.heading_filter_tc, df,
-             "T0 / 2: the heading's gait ripple kept out of the bias (T0 / 4 costs 15 %% of the gait's speed, T0 a 28 deg overshoot of a 90 deg turn)");
     int dr = isnan(s->gait.start_ramp);
     if (dr) s->gait.start_ramp = 0.0;
     put_rule(g, "start_ramp", s->gait.start_ramp, dr,
@@ -413,14 +516,53 @@ int run_autotune(scn_scenario *s)
         if (!(pt.kappa > 0.0))
             return fail(s, "a bias of %.2g rad does not turn the robot (curvature %.3g /m "
                         "per rad): it cannot steer", GAMMA_CAL, pt.kappa);
-        s->gains.k_gamma = TURN_TC_PER_L / (pt.kappa * f.body_length);
-        put_rule(g, "k_gamma", s->gains.k_gamma, 1, "a turn of one body length: heading "
-                 "distance constant 1 / (kappa k_gamma) = L / %.2g with kappa = %.4g /m per "
-                 "rad of bias (calibrated) and L = %.4g m", TURN_TC_PER_L, pt.kappa,
-                 f.body_length);
+        double kg0 = TURN_TC_PER_L / (pt.kappa * f.body_length);
+        s->gains.k_gamma = kg0;
+        derive_gamma_max(s, g, &f, kg0);
+        /* Turn trials: the nominal gain and filter, then a shorter filter and smaller
+         * gains, until a 90 deg turn settles within TURN_ACCEPT_L body lengths. */
+        int nc = (int)(sizeof TURN_CANDIDATES / sizeof TURN_CANDIDATES[0]), bk = -1;
+        double best_s = INFINITY;
+        json_t *tr = json_array();
+        for (int k = 0; k < nc; k++) {
+            double kg = TURN_CANDIDATES[k][0] * kg0;
+            double tf = df ? TURN_CANDIDATES[k][1] * T0 : s->estimation.heading_filter_tc;
+            if (!df && k > 0 && TURN_CANDIDATES[k][0] == TURN_CANDIDATES[k - 1][0]) continue;
+            double st, ov, sat;
+            if (turn_trial(s, v_ref, kg, tf, f.body_length, tau_v, &st, &ov, &sat, err,
+                           sizeof err))
+                return snprintf(s->infeasible, sizeof s->infeasible, "calibration: %s", err), -1;
+            json_t *e = json_object();
+            json_object_set_new(e, "k_gamma", json_real(kg));
+            json_object_set_new(e, "heading_filter_tc", json_real(tf));
+            json_object_set_new(e, "settle_body_lengths",
+                                isfinite(st) ? json_real(st / f.body_length) : json_null());
+            json_object_set_new(e, "overshoot_deg", json_real(ov * 180.0 / AT_PI));
+            json_object_set_new(e, "saturated_fraction", json_real(sat));
+            json_array_append_new(tr, e);
+            if (st < best_s && sat <= SAT_MAX) { best_s = st; bk = k; }
+            if (bk == k && st <= TURN_ACCEPT_L * f.body_length) break;
+        }
+        json_object_set_new(cal, "turn_trials", tr);
+        if (bk < 0) bk = 0;
+        s->gains.k_gamma = TURN_CANDIDATES[bk][0] * kg0;
+        if (df) s->estimation.heading_filter_tc = TURN_CANDIDATES[bk][1] * T0;
+        put_rule(g, "k_gamma", s->gains.k_gamma, 1, "%.2f x the nominal %.4g: a turn of one "
+                 "body length, heading distance constant 1 / (kappa k_gamma) = L / %.2g with "
+                 "kappa = %.4g /m per rad of bias (calibrated) and L = %.4g m; the factor from "
+                 "closed-loop 90 deg turn trials at the reference speed (the first settled "
+                 "within %.2g L, else the soonest: %.3g L)", TURN_CANDIDATES[bk][0], kg0,
+                 TURN_TC_PER_L, pt.kappa, f.body_length, TURN_ACCEPT_L,
+                 best_s / f.body_length);
     } else {
+        derive_gamma_max(s, g, &f, s->gains.k_gamma);
         put_rule(g, "k_gamma", s->gains.k_gamma, 0, "-");
     }
+    put_rule(g, "heading_filter_tc", s->estimation.heading_filter_tc, df,
+             "T0 / 2, or T0 / 4 when the turn trials (k_gamma) settle sooner with it: the "
+             "heading's gait ripple kept out of the bias (T0 / 4 costs some of the gait's speed "
+             "at a held frequency, which the PI speed law makes up; T0 and more lag the turn "
+             "into an overshoot)");
     json_object_set_new(d, "feasible", json_true());
     return 0;
 }

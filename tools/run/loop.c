@@ -58,7 +58,7 @@ void run_fill_defaults(scn_scenario *s)
     sc_config_default(&c, (uint8_t)s->robot.links);
     s->gait.omega_min = nan_or(s->gait.omega_min, c.omega_min);
     if (strcmp(s->preset, "auto") != 0) s->gait.omega_max = nan_or(s->gait.omega_max, c.omega_max);
-    s->gait.gamma_max = nan_or(s->gait.gamma_max, c.gamma_max);
+    if (strcmp(s->preset, "auto") != 0) s->gait.gamma_max = nan_or(s->gait.gamma_max, c.gamma_max);
     s->gait.phi_max = nan_or(s->gait.phi_max, c.phi_max);
     s->gait.stop_ramp = nan_or(s->gait.stop_ramp, c.stop_ramp);
     s->gains.tau_max = nan_or(s->gains.tau_max, c.tau_max);
@@ -81,6 +81,7 @@ void run_fill_defaults(scn_scenario *s)
     /* Preset auto: the settings derived from the robot (docs/tuning.md). */
     if (strcmp(s->preset, "auto") == 0 && !s->derived) run_autotune(s);
     s->gait.omega_max = nan_or(s->gait.omega_max, c.omega_max);
+    s->gait.gamma_max = nan_or(s->gait.gamma_max, c.gamma_max);
     s->gait.start_ramp = nan_or(s->gait.start_ramp, c.start_ramp);
     s->gains.ki_omega = nan_or(s->gains.ki_omega, c.ki_omega);
     s->estimation.heading_filter_tc =
