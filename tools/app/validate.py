@@ -86,7 +86,9 @@ def grid(thin=None):
 
 
 # A handful of points for make test (< 60 s): the paper's size, a long robot at 1 kHz,
-# a turn, and two that must be refused for a stated reason.
+# a gliding robot's 90 deg turn (grid point 51: it overshot to 105 deg and settled after
+# 2.2 body lengths with the nominal heading gain and filter, 1.0 with the turn trials'),
+# and three that must be refused for a stated reason.
 SUBSET = [
     dict(links=6, heading_deg=90, period=0.002, mass=0.1, link_length=0.16, mu_n=0.5,
          ratio=10, speed_frac=0.7, tau_factor=8.0),
@@ -94,8 +96,8 @@ SUBSET = [
          ratio=10, speed_frac=0.5, tau_factor=3.0),
     dict(links=12, heading_deg=0, period=0.001, mass=0.3, link_length=0.12, mu_n=0.6,
          ratio=5, speed_frac=0.5, tau_factor=3.0, expect="propel"),
-    dict(links=4, heading_deg=0, period=0.002, mass=0.5, link_length=0.25, mu_n=0.9,
-         ratio=20, speed_frac=0.9, tau_factor=2.5),
+    dict(links=4, heading_deg=90, period=0.002, mass=0.699, link_length=0.197, mu_n=0.332,
+         ratio=20, speed_frac=0.707, tau_factor=2.227),
     dict(links=8, heading_deg=0, period=0.002, mass=0.2, link_length=0.2, mu_n=0.4,
          ratio=10, speed_frac=1.2, tau_factor=4.0, expect="top speed"),
     dict(links=6, heading_deg=0, period=0.002, mass=0.8, link_length=0.3, mu_n=0.8,

@@ -257,7 +257,8 @@ static void sort_points(cal_point *p, int n)
 /* The bias limit (docs/tuning.md): its largest step, a reversal from +gamma_max to
  * -gamma_max (a command behind the robot flips the sign of the heading error while the
  * heading ripples across it), at kp within the torque the ground's demand leaves, but
- * not below the bias a 90 deg error asks at the heading gain k_gamma. */
+ * not below the bias a 45 deg error asks at the heading gain k_gamma. */
+static double gamma_max_for(const scn_scenario *s, const run_robot_figures *f, double k_gamma);
 static void derive_gamma_max(scn_scenario *s, json_t *g, const run_robot_figures *f,
                              double k_gamma);
 
@@ -276,18 +277,23 @@ static void put_rule(json_t *o, const char *key, double value, int derived, cons
     json_object_set_new(o, key, e);
 }
 
+static double gamma_max_for(const scn_scenario *s, const run_robot_figures *f, double k_gamma)
+{
+    double gm_torque = (s->gains.tau_max - f->tau_g) / (2.0 * s->gains.kp);
+    return fmin(GAMMA_MAX_DEFAULT, fmax(gm_torque, 0.25 * AT_PI * k_gamma));
+}
+
 static void derive_gamma_max(scn_scenario *s, json_t *g, const run_robot_figures *f,
                              double k_gamma)
 {
     int dgm = isnan(s->gait.gamma_max);
-    double gm_torque = (s->gains.tau_max - f->tau_g) / (2.0 * s->gains.kp);
-    double gm_turn = 0.5 * AT_PI * k_gamma;
-    if (dgm) s->gait.gamma_max = fmin(GAMMA_MAX_DEFAULT, fmax(gm_torque, gm_turn));
+    if (dgm) s->gait.gamma_max = gamma_max_for(s, f, k_gamma);
     put_rule(g, "gamma_max", s->gait.gamma_max, dgm, "the smaller of the controller's %.3g rad "
              "and the larger of (tau_max - tau_g) / (2 kp) = %.4g rad (a reversal of the bias, "
              "a step of 2 gamma_max, within the torque the ground's demand leaves) and the "
-             "bias a 90 deg error asks at k_gamma, k_gamma pi / 2 = %.4g rad",
-             GAMMA_MAX_DEFAULT, gm_torque, gm_turn);
+             "bias a 45 deg error asks at k_gamma, k_gamma pi / 4 = %.4g rad",
+             GAMMA_MAX_DEFAULT, (s->gains.tau_max - f->tau_g) / (2.0 * s->gains.kp),
+             0.25 * AT_PI * k_gamma);
 }
 
 static int fail(scn_scenario *s, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
@@ -518,7 +524,7 @@ int run_autotune(scn_scenario *s)
                         "per rad): it cannot steer", GAMMA_CAL, pt.kappa);
         double kg0 = TURN_TC_PER_L / (pt.kappa * f.body_length);
         s->gains.k_gamma = kg0;
-        derive_gamma_max(s, g, &f, kg0);
+        int dgm = isnan(s->gait.gamma_max);
         /* Turn trials: the nominal gain and filter, then a shorter filter and smaller
          * gains, until a 90 deg turn settles within TURN_ACCEPT_L body lengths. */
         int nc = (int)(sizeof TURN_CANDIDATES / sizeof TURN_CANDIDATES[0]), bk = -1;
@@ -529,7 +535,9 @@ int run_autotune(scn_scenario *s)
             double tf = df ? TURN_CANDIDATES[k][1] * T0 : s->estimation.heading_filter_tc;
             if (!df && k > 0 && TURN_CANDIDATES[k][0] == TURN_CANDIDATES[k - 1][0]) continue;
             double st, ov, sat;
-            if (turn_trial(s, v_ref, kg, tf, f.body_length, tau_v, &st, &ov, &sat, err,
+            scn_scenario trial = *s;
+            if (dgm) trial.gait.gamma_max = gamma_max_for(s, &f, kg);
+            if (turn_trial(&trial, v_ref, kg, tf, f.body_length, tau_v, &st, &ov, &sat, err,
                            sizeof err))
                 return snprintf(s->infeasible, sizeof s->infeasible, "calibration: %s", err), -1;
             json_t *e = json_object();
@@ -547,6 +555,7 @@ int run_autotune(scn_scenario *s)
         if (bk < 0) bk = 0;
         s->gains.k_gamma = TURN_CANDIDATES[bk][0] * kg0;
         if (df) s->estimation.heading_filter_tc = TURN_CANDIDATES[bk][1] * T0;
+        derive_gamma_max(s, g, &f, s->gains.k_gamma);
         put_rule(g, "k_gamma", s->gains.k_gamma, 1, "%.2f x the nominal %.4g: a turn of one "
                  "body length, heading distance constant 1 / (kappa k_gamma) = L / %.2g with "
                  "kappa = %.4g /m per rad of bias (calibrated) and L = %.4g m; the factor from "
