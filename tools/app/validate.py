@@ -227,6 +227,7 @@ def main():
     with ThreadPoolExecutor(max_workers=a.jobs) as ex:
         results = list(ex.map(lambda i: dict(evaluate(i, pts[i], d), index=i), ids))
     if a.out:
+        os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
         with open(a.out, "w") as f:
             json.dump(results, f, indent=1)
 

@@ -12,7 +12,7 @@
  *   2 k_omega / T0 (T0 = 2 pi / omega0); k_gamma = c 1.5 / (kappa L) (kappa: path
  *   curvature per rad of bias, calibrated; L = 2 l N) and the heading filter d T0, (c, d)
  *   from closed-loop 90 deg turn trials ((1, 1/2) first); gamma_max = min(pi / 6,
- *   max((tau_max - tau_g) / (2 kp), k_gamma pi / 2)); no start ramp; speed_cmd_max = the
+ *   max((tau_max - tau_g) / (2 kp), k_gamma pi / 4)); no start ramp; speed_cmd_max = the
  *   feasible top speed v_top = min(gait's speed at omega_top, SW_MAX_SPEED).
  * The analytic part (kd, kp, the ground's demand) is also computed for every other
  * preset, to name the likely cause when a run cannot follow (run_follow_check). */
