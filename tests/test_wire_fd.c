@@ -101,7 +101,7 @@ static void test_round_trip_matches_classic(void **state)
             sw_pack_torque(&ctx, &c, 0, &one, 1);
             assert_memory_equal(&f.data[3 + 2 * i], &c.data[2], 2);
         }
-        assert_true(m.a[7 - first] == -3.0f || g != 0); /* joint 8 saturated at -3 N m */
+        assert_true(g != 0 || m.a[7] == -3.0f); /* joint 8 (group 0) saturated at -3 N m */
     }
     assert_int_equal(rx.n.ok, 5);
 }
