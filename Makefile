@@ -28,7 +28,8 @@ MODULE_MKS := $(shell printf '%s\n' $(MODULE_MKS) | tac)
 endif
 include $(MODULE_MKS)
 
-.PHONY: all deps deps-run test test-unit bench-record run bench firmware clean install check-deps
+.PHONY: all deps deps-run test test-unit bench-record run bench firmware clean install check-deps \
+        build-everything check-opt
 all: $(LIBS) $(SHLIBS) $(PROGRAMS) $(PCFILES)
 
 # Installs missing Debian packages (apt-get, sudo when not root); quick when all are there.
@@ -47,6 +48,16 @@ test-unit: deps
 	@$(MAKE) --no-print-directory all $(TESTS)
 	@scripts/run-tests.sh $(TESTS)
 
+# Every program, library, test and benchmark, without running anything.
+build-everything: all $(TESTS) $(filter-out %.sh %.py,$(BENCHES))
+
+# The build at other optimisation levels: everything at -O1 and at -O3 with -Werror, each in
+# its own folder (build-O1/, build-O3/), and the unit tests run there.
+check-opt: deps
+	@set -e; for o in 1 3; do \
+	  $(MAKE) --no-print-directory BUILD=build-O$$o OPT="-O$$o -g" build-everything; \
+	  $(MAKE) --no-print-directory BUILD=build-O$$o OPT="-O$$o -g" test-unit; done
+
 bench: deps
 	@$(MAKE) --no-print-directory all $(filter-out %.sh %.py,$(BENCHES))
 	@scripts/run-benches.sh $(BENCHES)
@@ -58,7 +69,7 @@ bench-record: all
 	  scripts/record-bench.sh --section "$(BENCH_SECTION)" $(BENCH_ONLY),scripts/record-bench.sh)
 
 clean:
-	rm -rf $(BUILD) out
+	rm -rf $(BUILD) build-O1 build-O3 out
 
 # Installs the programs and the installed libraries (static and shared, each with its
 # headers and .pc file; the programs' own libraries stay in build/), the generated LCM
