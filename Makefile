@@ -41,12 +41,12 @@ deps-run:
 
 test: deps
 	@$(MAKE) --no-print-directory all $(TESTS)
-	@scripts/run-tests.sh $(TESTS) $(SCRIPT_TESTS)
+	@SNAKE_BUILD_DIR=$(BUILD) scripts/run-tests.sh $(TESTS) $(SCRIPT_TESTS)
 
 # The cmocka unit tests only (CI runs them once more under SANITIZE=address,undefined).
 test-unit: deps
 	@$(MAKE) --no-print-directory all $(TESTS)
-	@scripts/run-tests.sh $(TESTS)
+	@SNAKE_BUILD_DIR=$(BUILD) scripts/run-tests.sh $(TESTS)
 
 # Every program, library, test and benchmark, without running anything.
 build-everything: all $(TESTS) $(filter-out %.sh %.py,$(BENCHES))

@@ -5,10 +5,15 @@
 #    A binary that exits non-zero without reporting a failing case counts as one failure,
 #    and so does a binary that is missing.
 #  - scripts (*.sh, *.py) are one test each: exit 0 passes, 77 is skipped, anything else fails.
-# Output of each test goes to build/test-logs/<name>.log; failures are printed in full.
+# Output of each test goes to <build folder>/test-logs/<name>.log; failures are printed in full.
 set -u
 cd "$(dirname "$0")/.."
-logdir=build/test-logs
+# SNAKE_BUILD_DIR: the build folder of the tests (make passes $(BUILD); build-O3 for
+# make check-opt); the programs the unit tests start come from its bin/.
+builddir=${SNAKE_BUILD_DIR:-build}
+export SNAKE_RENDER=${SNAKE_RENDER:-$builddir/bin/snake-render}
+export SNAKE_PLOT=${SNAKE_PLOT:-$builddir/bin/snake-plot}
+logdir=$builddir/test-logs
 mkdir -p "$logdir"
 # Sanitizer runtime options (used when the build has SANITIZE=...): stop at the first
 # error with a stack, and the checked-in leak suppressions (OSMesa's own allocations).
