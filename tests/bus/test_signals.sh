@@ -61,3 +61,27 @@ waitfor "$sim" $QUICK_S; rc=$?
 interrupted "$WORK/rt"
 PIDS=()
 echo "ok: real time: SIGINT to either process: exit 130, summaries written (snake-sim's marked interrupted)"
+
+# A signal during the set-up (before the first period): the same clean end, not the default
+# action's death by signal (exit 143), however early it comes.
+for delay in 0.001 0.01 0.05; do
+  rm -f "$WORK/early.json"
+  $BIN/snake-ctrl --bus "$BUS" --realtime "$SCN" --duration 600 --summary "$WORK/early.json" --quiet &
+  ctrl=$!; PIDS=($ctrl)
+  sleep $delay
+  kill -TERM "$ctrl"
+  waitfor "$ctrl" $QUICK_S; rc=$?
+  [ $rc -eq 130 ] || fail "snake-ctrl after SIGTERM ${delay} s after its start: exit $rc, want 130"
+  [ "$(json "$WORK/early.json" 'd["completed"]')" = False ] ||
+    fail "snake-ctrl interrupted ${delay} s after its start: no summary marked incomplete"
+  $BIN/snake-sim --bus "$BUS" --realtime "$SCN" --duration 600 --out "$WORK/early_sim" --quiet &
+  sim=$!; PIDS=($sim)
+  sleep $delay
+  kill -TERM "$sim"
+  waitfor "$sim" $QUICK_S; rc=$?
+  [ $rc -eq 130 ] || fail "snake-sim after SIGTERM ${delay} s after its start: exit $rc, want 130"
+  ! ls -A "$WORK/early_sim" 2>/dev/null | grep -q tmp ||
+    fail "snake-sim interrupted ${delay} s after its start left temporary files: $(ls -A "$WORK/early_sim")"
+done
+PIDS=()
+echo "ok: SIGTERM 1, 10 and 50 ms after the start: both exit 130, snake-ctrl's summary marked incomplete"

@@ -431,6 +431,15 @@ int main(int argc, char **argv)
     const bool lockstep = mode == 1;
     const char *path = argv[optind];
 
+    /* From here a signal ends the run the usual way (status 130, what ran written), even
+     * one that comes while the controller is still being set up. */
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    sigaction(SIGHUP, &sa, NULL);
+
     char err[1024];
     scn_scenario s;
     if (scn_load_file(&s, path, app_sections, app_n_sections, err, sizeof err)) {
@@ -506,13 +515,6 @@ int main(int argc, char **argv)
             return ctrl_fail(1, L, &s, &p, NULL);
         }
     }
-
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-    sigaction(SIGHUP, &sa, NULL);
 
     int64_t w0 = sb_now_ns();
     int rc = lockstep ? run_lockstep(&p, L->n_periods, timeout)
