@@ -79,7 +79,7 @@ static void test_continuity_under_omega_steps(void **state)
     (void)state;
     sc_gait g;
     init_paper(&g);
-    float p[NJ], r[NJ], prev[NJ];
+    float p[NJ], r[NJ], prev[NJ] = {0}; /* read from the second period on */
     const float omegas[] = {(float)(2.0 * PI_D), (float)(6.0 * PI_D), 0.0f, 3.3f, (float)(6.0 * PI_D)};
     double worst_ratio = 0.0;
     float omega_prev = omegas[0];
