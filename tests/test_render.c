@@ -195,7 +195,7 @@ static void test_snapshot_pixels(void **state)
 
     char png[700];
     snprintf(png, sizeof png, "%s/snapshot.png", out);
-    image im;
+    image im = {0};
     assert_int_equal(load_png(png, &im), 0);
     assert_int_equal(im.w, SNAP_W);
     assert_int_equal(im.h, SNAP_H);
@@ -643,7 +643,7 @@ static void test_layers(void **state)
                     "--layers", "all,-obstacles,-ptem,-estimates", "--no-frames", "-q", NULL};
     assert_int_equal(run(argv, errf), 0);
     snprintf(png, sizeof png, "%s/snapshot.png", out);
-    image im;
+    image im = {0};
     assert_int_equal(load_png(png, &im), 0);
     rl_run r;
     sr_scene *s = snapshot_mapping(&c, dir, &r);
@@ -764,7 +764,7 @@ static void test_map_history(void **state)
     sr_destroy(s);
     rl_run_free(&r);
 
-    image im;
+    image im = {0};
     /* frame 4, t = 0.3 s, before the detection: background where the obstacle will be, no
      * ring there, and not the final map either */
     snprintf(png, sizeof png, "%s/frames/frame_%05d.png", out, 4);
