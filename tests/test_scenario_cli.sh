@@ -56,7 +56,7 @@ refuse '{"bus": {"layout": "canfd"}}' "bus.layout"
 refuse '{"bus": {"data_bitrate": 2e6}}' "bus.data_bitrate: is a CAN FD setting"
 refuse '{"bus": {"layout": "fd", "bitrate": 2e6}}' "bus.bitrate"
 refuse '{"bus": {"layout": "fd", "speed": 1}}' "bus.speed: unknown key"
-refuse '{"bus": {"layout": "fd", "faults": "drop=0.1"}}' "bus.faults: not with the CAN FD layout"
+refuse '{"bus": {"layout": "fd", "faults": "drop=1.5"}}' "bus.faults: drop"
 [ "$(cat "$tmp/keep/log.csv")" = old ] && [ "$(cat "$tmp/keep/summary.json")" = old ] \
   && ok "a refused scenario leaves earlier outputs untouched" || fail "outputs changed by a refused run"
 [ -z "$(ls -A "$tmp/keep" | grep -v -e '^log.csv$' -e '^summary.json$')" ] && ok "no temporary files left" || fail "left: $(ls -A "$tmp/keep")"

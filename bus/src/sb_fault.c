@@ -1,5 +1,6 @@
 /* sb_fault.c: the fault-injection layer (see sb_bus.h, sb_fault): wraps any backend and
- * does to the frames this end sends what a faulty bus or peer would. */
+ * does to the frames this end sends what a faulty bus or peer would, classic frames and,
+ * on a backend switched to CAN FD (sb_enable_fd), FD frames alike. */
 #include "sb_internal.h"
 
 #include <errno.h>
@@ -11,8 +12,15 @@
 #define HIST 64      /* frames remembered for replays                         */
 #define HELD 4096    /* frames held back (delayed, stalled) at once             */
 
+/* A frame as it goes to the inner bus: classic (sb_send) or CAN FD (sb_send_fd); a
+ * classic one keeps its 8 data bytes in data[0..7] and its DLC in len. */
 typedef struct {
-    sw_frame f;
+    sw_fdframe f;
+    bool fd;
+} wire_frame;
+
+typedef struct {
+    wire_frame f;
     int64_t due_ns;
 } held_frame;
 
@@ -22,12 +30,12 @@ typedef struct {
     uint64_t rng;
     int64_t t0;
     int64_t burst_until;
-    sw_frame hist[HIST];
+    wire_frame hist[HIST];
     uint64_t n_hist;
     held_frame held[HELD];
     size_t n_held;
     bool have_swap;       /* reorder: a frame waiting to go after the next one */
-    sw_frame swap;
+    wire_frame swap;
     sb_fault_counts n;
     int64_t (*clock)(void *); /* the time base (NULL: CLOCK_MONOTONIC), ns */
     void *clock_ctx;
@@ -144,17 +152,27 @@ int sb_fault_parse(const char *spec, sb_fault_spec *s, char *err, size_t errlen)
 
 /* ---- the wrapper ---------------------------------------------------------------- */
 
-static int hold(sb_bus *b, fault_impl *x, const sw_frame *f, int64_t due)
+static int hold(fault_impl *x, const wire_frame *f, int64_t due)
 {
     if (x->n_held == HELD) {
         x->n.dropped++; /* the holding queue is full: lost */
         return 0;
     }
-    (void)b;
     x->held[x->n_held].f = *f;
     x->held[x->n_held].due_ns = due;
     x->n_held++;
     return 0;
+}
+
+/* A frame to the inner bus, the way it came. */
+static int out(fault_impl *x, const wire_frame *w)
+{
+    if (w->fd) return sb_send_fd(x->inner, &w->f);
+    sw_frame f;
+    f.id = w->f.id;
+    f.dlc = w->f.len;
+    memcpy(f.data, w->f.data, sizeof f.data);
+    return sb_send(x->inner, &f);
 }
 
 /* Frames whose time has come, in the order they were held. */
@@ -163,7 +181,7 @@ static int release(fault_impl *x, int64_t now)
     size_t k = 0;
     for (size_t i = 0; i < x->n_held; i++) {
         if (x->held[i].due_ns <= now) {
-            if (sb_send(x->inner, &x->held[i].f)) return -1;
+            if (out(x, &x->held[i].f)) return -1;
         } else {
             x->held[k++] = x->held[i];
         }
@@ -172,58 +190,120 @@ static int release(fault_impl *x, int64_t now)
     return 0;
 }
 
-static int fault_send(sb_bus *b, const sw_frame *f)
+/* The FD data length of DLC code c (ISO 11898-1). */
+static uint8_t fd_len_of_code(unsigned c)
+{
+    static const uint8_t lens[16] = { 0, 1, 2, 3, 4, 5, 6, 7, 8, 12, 16, 20, 24, 32, 48, 64 };
+    return lens[c & 0x0Fu];
+}
+
+/* One bit flipped in what the bus carries of the frame.  Classic: the identifier, the DLC
+ * or the 8 data bytes (a flip beyond the DLC changes nothing the receiver reads).  FD:
+ * the identifier, the DLC code (the length becomes the code's) or the len data bytes. */
+static void corrupt(fault_impl *x, wire_frame *w)
+{
+    sw_fdframe *g = &w->f;
+    if (!w->fd) {
+        int bit = (int)(uniform(x) * (11 + 4 + 64));
+        if (bit < 11) g->id ^= (uint16_t)(1u << bit);
+        else if (bit < 15) g->len = (uint8_t)((g->len ^ (1u << (bit - 11))) & 0x0Fu);
+        else g->data[(bit - 15) / 8] ^= (uint8_t)(1u << ((bit - 15) % 8));
+        if (g->len > 8) g->len = 8;
+        return;
+    }
+    const int code = sw_fd_dlc_code(g->len);
+    const int bit = (int)(uniform(x) * (11 + 4 + 8 * (int)g->len));
+    if (bit < 11) {
+        g->id ^= (uint16_t)(1u << bit);
+    } else if (bit < 15) {
+        unsigned c = (unsigned)(code < 0 ? 15 : code) ^ (1u << (bit - 11));
+        if (!(g->flags & SW_FD_FDF) && c > 8) c = 8; /* a classic frame: DLC 9..15 means 8 */
+        const uint8_t len = fd_len_of_code(c);
+        if (len > g->len) memset(&g->data[g->len], 0, (size_t)(len - g->len)); /* the bytes the sender never wrote */
+        g->len = len;
+    } else {
+        g->data[(bit - 15) / 8] ^= (uint8_t)(1u << ((bit - 15) % 8));
+    }
+}
+
+static int inject(sb_bus *b, const wire_frame *w)
 {
     fault_impl *x = b->impl;
     const int64_t now = now_of(x);
     const double t = (double)(now - x->t0) * 1e-9;
     x->n.frames++;
-    x->hist[x->n_hist++ % HIST] = *f;
+    x->hist[x->n_hist++ % HIST] = *w;
     if (x->s.kill_s >= 0.0 && t >= x->s.kill_s) {
         x->n.killed++;
         return 0; /* a dead peer sends nothing */
     }
     if (x->s.stall_s >= 0.0 && t >= x->s.stall_s && t < x->s.stall_s + x->s.stall_len_s) {
         x->n.stalled++; /* a stalled peer: its frames go out when it wakes */
-        return hold(b, x, f, x->t0 + (int64_t)((x->s.stall_s + x->s.stall_len_s) * 1e9));
+        return hold(x, w, x->t0 + (int64_t)((x->s.stall_s + x->s.stall_len_s) * 1e9));
     }
     if (now < x->burst_until || chance(x, x->s.drop)) {
         x->n.dropped++;
         return 0;
     }
-    sw_frame g = *f;
+    wire_frame g = *w;
     if (chance(x, x->s.corrupt)) {
-        /* one bit anywhere in the identifier, the DLC or the 8 data bytes */
-        int bit = (int)(uniform(x) * (11 + 4 + 64));
-        if (bit < 11) g.id ^= (uint16_t)(1u << bit);
-        else if (bit < 15) g.dlc = (uint8_t)((g.dlc ^ (1u << (bit - 11))) & 0x0Fu);
-        else g.data[(bit - 15) / 8] ^= (uint8_t)(1u << ((bit - 15) % 8));
-        if (g.dlc > 8) g.dlc = 8;
+        corrupt(x, &g);
         x->n.corrupted++;
     }
     if (chance(x, x->s.delay)) {
         x->n.delayed++;
-        return hold(b, x, &g, now + (int64_t)(x->s.delay_s * 1e9));
+        return hold(x, &g, now + (int64_t)(x->s.delay_s * 1e9));
     }
     if (x->have_swap) {
         x->have_swap = false;
-        if (sb_send(x->inner, &g) || sb_send(x->inner, &x->swap)) return -1;
+        if (out(x, &g) || out(x, &x->swap)) return -1;
     } else if (chance(x, x->s.reorder)) {
         x->n.reordered++;
         x->swap = g;
         x->have_swap = true;
-    } else if (sb_send(x->inner, &g)) {
+    } else if (out(x, &g)) {
         return -1;
     }
     if (chance(x, x->s.dup)) {
         x->n.duplicated++;
-        if (sb_send(x->inner, &g)) return -1;
+        if (out(x, &g)) return -1;
     }
     if (x->s.replay_age > 0 && x->n_hist > (uint64_t)x->s.replay_age && chance(x, x->s.replay)) {
         x->n.replayed++;
-        if (sb_send(x->inner, &x->hist[(x->n_hist - 1 - (uint64_t)x->s.replay_age) % HIST])) return -1;
+        if (out(x, &x->hist[(x->n_hist - 1 - (uint64_t)x->s.replay_age) % HIST])) return -1;
     }
     return 0;
+}
+
+static int fault_send(sb_bus *b, const sw_frame *f)
+{
+    wire_frame w;
+    memset(&w, 0, sizeof w);
+    w.f.id = f->id;
+    w.f.len = f->dlc;
+    memcpy(w.f.data, f->data, sizeof f->data);
+    if (inject(b, &w) == 0) return 0;
+    sb_seterr(b, "%s", sb_error(((fault_impl *)b->impl)->inner));
+    return -1;
+}
+
+static int fault_send_fd(sb_bus *b, const sw_fdframe *f)
+{
+    wire_frame w;
+    w.f = *f;
+    w.fd = true;
+    if (w.f.len > SW_FD_MAX_LEN) w.f.len = SW_FD_MAX_LEN;
+    if (inject(b, &w) == 0) return 0;
+    sb_seterr(b, "%s", sb_error(((fault_impl *)b->impl)->inner));
+    return -1;
+}
+
+static int fault_enable_fd(sb_bus *b)
+{
+    fault_impl *x = b->impl;
+    if (sb_enable_fd(x->inner) == 0) return 0;
+    sb_seterr(b, "%s", sb_error(x->inner));
+    return -1;
 }
 
 static int fault_flush(sb_bus *b)
@@ -232,7 +312,7 @@ static int fault_flush(sb_bus *b)
     const int64_t now = now_of(x);
     if (x->have_swap) { /* a swapped frame does not wait beyond its period */
         x->have_swap = false;
-        if (sb_send(x->inner, &x->swap)) goto fail;
+        if (out(x, &x->swap)) goto fail;
     }
     if (release(x, now)) goto fail;
     /* a burst starts at a period boundary and takes every frame for burst_s */
@@ -247,16 +327,36 @@ fail:
     return -1;
 }
 
-static int fault_recv(sb_bus *b, sw_frame *f, int64_t timeout_us)
+/* Held frames due, then the inner bus's stats mirrored. */
+static void before_recv(fault_impl *x)
 {
-    fault_impl *x = b->impl;
     if (x->n_held && release(x, now_of(x)) == 0) (void)sb_flush(x->inner);
-    int r = sb_recv(x->inner, f, timeout_us);
+}
+
+static void after_recv(sb_bus *b, fault_impl *x, int r)
+{
     if (r < 0) sb_seterr(b, "%s", sb_error(x->inner));
     const sb_stats *in = sb_get_stats(x->inner);
     b->stats.rx_dropped = in->rx_dropped;
     b->stats.rx_stale_batches = in->rx_stale_batches;
     b->stats.tx_batches = in->tx_batches;
+}
+
+static int fault_recv(sb_bus *b, sw_frame *f, int64_t timeout_us)
+{
+    fault_impl *x = b->impl;
+    before_recv(x);
+    int r = sb_recv(x->inner, f, timeout_us);
+    after_recv(b, x, r);
+    return r;
+}
+
+static int fault_recv_fd(sb_bus *b, sw_fdframe *f, int64_t timeout_us)
+{
+    fault_impl *x = b->impl;
+    before_recv(x);
+    int r = sb_recv_fd(x->inner, f, timeout_us);
+    after_recv(b, x, r);
     return r;
 }
 
@@ -267,11 +367,19 @@ static void fault_close(sb_bus *b)
     free(x);
 }
 
-static const sb_ops fault_ops = { fault_send, fault_flush, fault_recv, fault_close, NULL, NULL, NULL };
+static const sb_ops fault_ops = { fault_send, fault_flush, fault_recv, fault_close,
+                                  fault_enable_fd, fault_send_fd, fault_recv_fd };
 
 sb_bus *sb_fault_inner(sb_bus *b)
 {
     return b && b->ops == &fault_ops ? ((fault_impl *)b->impl)->inner : NULL;
+}
+
+/* The fault wrapper of b: b itself, or the one under b's CAN FD layout; else NULL. */
+static fault_impl *wrapper_of(const sb_bus *b)
+{
+    if (b && b->ops != &fault_ops) b = sb_fd_inner_const(b);
+    return b && b->ops == &fault_ops ? b->impl : NULL;
 }
 
 sb_bus *sb_fault(sb_bus *inner, const char *spec, char *err, size_t errlen)
@@ -305,8 +413,8 @@ sb_bus *sb_fault(sb_bus *inner, const char *spec, char *err, size_t errlen)
 
 void sb_fault_set_clock(sb_bus *b, int64_t (*now_ns)(void *ctx), void *ctx)
 {
-    if (!b || b->ops != &fault_ops) return;
-    fault_impl *x = b->impl;
+    fault_impl *x = wrapper_of(b);
+    if (!x) return;
     x->clock = now_ns;
     x->clock_ctx = ctx;
     x->t0 = now_of(x);
@@ -315,8 +423,8 @@ void sb_fault_set_clock(sb_bus *b, int64_t (*now_ns)(void *ctx), void *ctx)
 
 bool sb_fault_silent(const sb_bus *b)
 {
-    if (!b || b->ops != &fault_ops) return false;
-    const fault_impl *x = b->impl;
+    const fault_impl *x = wrapper_of(b);
+    if (!x) return false;
     const double t = (double)(now_of(x) - x->t0) * 1e-9;
     return (x->s.kill_s >= 0.0 && t >= x->s.kill_s) ||
            (x->s.stall_s >= 0.0 && t >= x->s.stall_s && t < x->s.stall_s + x->s.stall_len_s);
@@ -324,5 +432,6 @@ bool sb_fault_silent(const sb_bus *b)
 
 const sb_fault_counts *sb_fault_get_counts(const sb_bus *b)
 {
-    return b && b->ops == &fault_ops ? &((const fault_impl *)b->impl)->n : NULL;
+    const fault_impl *x = wrapper_of(b);
+    return x ? &x->n : NULL;
 }

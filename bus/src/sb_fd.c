@@ -170,6 +170,11 @@ sb_bus *sb_fd_inner(sb_bus *b)
     return b && b->ops == &fd_ops ? ((fd_impl *)b->impl)->inner : NULL;
 }
 
+const sb_bus *sb_fd_inner_const(const sb_bus *b)
+{
+    return b && b->ops == &fd_ops ? ((const fd_impl *)b->impl)->inner : NULL;
+}
+
 const sw_counts *sb_fd_get_counts(const sb_bus *b)
 {
     return b && b->ops == &fd_ops ? &((const fd_impl *)b->impl)->rx.n : NULL;

@@ -34,6 +34,7 @@ void sb_seterr(sb_bus *b, const char *fmt, ...) __attribute__((format(printf, 2,
 sb_bus *sb_fault_inner(sb_bus *b);
 /* The bus the CAN FD layout wraps, NULL for any other. */
 sb_bus *sb_fd_inner(sb_bus *b);
+const sb_bus *sb_fd_inner_const(const sb_bus *b);
 sb_bus *sb_can_open(const char *iface, char *err, size_t errlen);
 sb_bus *sb_slcan_open(const char *dev, char *err, size_t errlen);
 sb_bus *sb_lcm_open(const char *url, char *err, size_t errlen);

@@ -83,7 +83,10 @@ echo "$out" | grep -q "warning: .*worst-case CAN FD load 82.1 % of 1e+06/5e+06 b
 [ "$(json "$WORK/rf32/summary.json" "d['bus_budget']['layout'], d['bus_budget']['fits']")" = "fd False" ] ||
   fail "snake-run fd32: summary.json bus_budget: $(json "$WORK/rf32/summary.json" "d.get('bus_budget')")"
 echo "ok: CAN FD layout: 16 links at 1 kHz fit (packed frames on the bus), 32 links at 1 kHz are flagged at 82.1 %"
-# The fault injection works on classic frames: refused with the FD layout, saying why.
+# The fault injection works on FD frames too (tests/bus/test_fd_faults.sh): --faults with
+# the FD layout is taken (no plant here: the controller times out, exit 1), a bad spec refused.
 out=$($BIN/snake-ctrl --bus "lcm:$URL" --lockstep "$WORK/fd16.json" --faults drop=0.1 --timeout 0.3 2>&1); rc=$?
-[ $rc -eq 2 ] && echo "$out" | grep -q "not with the CAN FD layout" || fail "snake-ctrl --faults with the FD layout: exit $rc: $out"
-echo "ok: --faults with the FD layout is refused: $(echo "$out" | head -1)"
+[ $rc -eq 1 ] || fail "snake-ctrl --faults with the FD layout: exit $rc: $out"
+out=$($BIN/snake-ctrl --bus "lcm:$URL" --lockstep "$WORK/fd16.json" --faults drop=2 --timeout 0.3 2>&1); rc=$?
+[ $rc -eq 2 ] && echo "$out" | grep -q "drop" || fail "snake-ctrl --faults drop=2 with the FD layout: exit $rc: $out"
+echo "ok: --faults with the FD layout is taken, a bad spec refused: $(echo "$out" | head -1)"

@@ -484,10 +484,6 @@ int main(int argc, char **argv)
     sb_fault_spec fs;
     if (faults && sb_fault_parse(faults, &fs, serr, sizeof serr))
         return ctrl_fail(usage_error("%s", serr), L, &s, &p, NULL);
-    if (faults && run_bus_settings(&s).fd)
-        return ctrl_fail(usage_error("--faults: not with the CAN FD layout (bus.layout \"fd\"): "
-                                     "the fault injection works on classic frames"),
-                         L, &s, &p, NULL);
     p.bus = sb_open(spec, err, sizeof err);
     if (p.bus && faults) p.bus = sb_fault(p.bus, faults, err, sizeof err);
     p.bus = run_bus_apply_layout(&s, p.bus, err, sizeof err);
@@ -541,6 +537,13 @@ int main(int argc, char **argv)
         /* written whatever ended the run: "completed": false when the plant fell silent,
          * the bus failed or a signal came (docs/faults.md) */
         json_object_set_new(root, "resent", json_integer((json_int_t)p.resent));
+        /* the CAN FD layout: what its receiver rejected of the packed frames */
+        const sw_counts *fdc = sb_fd_get_counts(p.bus);
+        if (fdc) json_object_set_new(root, "rx_fd", run_bus_counts_json(fdc));
+        const sb_fault_counts *fc = sb_fault_get_counts(p.bus);
+        if (fc) json_object_set_new(root, "faults_injected", json_pack("{sI sI sI sI}", "frames",
+            (json_int_t)fc->frames, "dropped", (json_int_t)fc->dropped, "duplicated",
+            (json_int_t)fc->duplicated, "replayed", (json_int_t)fc->replayed));
         json_object_set_new(root, "stale_batches", json_integer((json_int_t)st->rx_stale_batches));
         json_object_set_new(root, "completed", json_boolean(rc == 0 && !stop_requested));
         if (p.lcm) {

@@ -79,9 +79,6 @@ static int bus_scn_parse(scn_ctx *ctx, const json_t *v, void **data)
     if (!b->cfg.fd && json_object_get(v, "data_bitrate"))
         return scn_fail(ctx, "bus", "data_bitrate", "is a CAN FD setting: give \"layout\": \"fd\" too");
     const json_t *f = json_object_get(v, "faults");
-    if (f && b->cfg.fd)
-        return scn_fail(ctx, "bus", "faults", "not with the CAN FD layout (the fault injection "
-                        "works on classic frames)");
     if (!f) return 0;
     if (json_is_object(f)) {
         if (scn_check_keys(ctx, f, "bus.faults", sides)) return -1;
@@ -124,11 +121,6 @@ int run_bus_set_faults(scn_scenario *s, const char *plant, const char *ctrl, cha
     for (int i = 0; i < 2; i++)
         if (in[i] && sb_fault_parse(in[i], &fs, err, errlen)) return -1;
     bus_scn *b = scn_ext_data(s, "bus");
-    if ((plant || ctrl) && run_bus_settings_of(b).fd) {
-        snprintf(err, errlen, "--faults: not with the CAN FD layout (bus.layout \"fd\"): the "
-                 "fault injection works on classic frames");
-        return -1;
-    }
     if (!b) {
         if (s->n_ext >= SCN_MAX_EXT || !(b = calloc(1, sizeof *b))) {
             snprintf(err, errlen, "--faults: no room for the bus settings");

@@ -296,6 +296,8 @@ static json_t *bus_summary(bus_link *b, long misses, sb_lat *cyc)
         (double)sb_lat_quantile(cyc, 0.5) * 1e-3, "p99", (double)sb_lat_quantile(cyc, 0.99) * 1e-3,
         "max", (double)sb_lat_quantile(cyc, 1.0) * 1e-3);
     json_object_set_new(j, "ctrl_rejects", ctrl_rej);
+    const sw_counts *fdc = sb_fd_get_counts(b->bus); /* the CAN FD layout's receiver */
+    if (fdc) json_object_set_new(j, "plant_rx_fd", run_bus_counts_json(fdc));
     json_object_set_new(j, "stale_batches", json_integer((json_int_t)st->rx_stale_batches));
     json_object_set_new(j, "repeats", json_integer((json_int_t)b->repeats));
     const sb_fault_counts *fc = sb_fault_get_counts(b->bus);
@@ -576,12 +578,6 @@ static int run_bus(const sim_options *o)
         scn_free(&s);
         sim_bus_free(&b, &cyc);
         return sim_usage_error("%s", err);
-    }
-    if (faults && run_bus_settings(&s).fd) {
-        scn_free(&s);
-        sim_bus_free(&b, &cyc);
-        return sim_usage_error("--faults: not with the CAN FD layout (bus.layout \"fd\"): the "
-                               "fault injection works on classic frames");
     }
     b.bus = sb_open(spec, err, sizeof err);
     if (b.bus && faults) b.bus = sb_fault(b.bus, faults, err, sizeof err);

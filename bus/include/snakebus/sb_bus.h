@@ -73,13 +73,17 @@ void sb_close(sb_bus *b);
 
 /* Fault injection (bus/src/sb_fault.c): sb_fault wraps any backend (it owns inner from
  * then on) and does to the frames this end sends what a faulty bus or peer would, seeded
- * (the same spec and frames give the same faults).  SPEC is comma-separated key=value:
+ * (the same spec and frames give the same faults), to classic frames (sb_send) and CAN FD
+ * frames (sb_send_fd, after sb_enable_fd, which it passes on: the CAN FD layout goes over
+ * it, sb_fd_layout(sb_fault(transport))).  SPEC is comma-separated key=value:
  *   drop=P         each frame lost with probability P
  *   burst=P:S      at each period's end, with probability P, every frame lost for S s
  *   dup=P          a frame sent twice
  *   delay=P:S      a frame held back S s (sent after later ones: reordered, late)
  *   reorder=P      a frame swapped with the next one
- *   corrupt=P      one bit flipped in the identifier, DLC or data
+ *   corrupt=P      one bit flipped in the identifier, DLC or data (classic: the 8 data
+ *                  bytes; FD: the DLC code, the length becoming the code's, and the
+ *                  frame's len bytes)
  *   replay=P:N     after a frame, the frame sent N frames before it again (N <= 64)
  *   stall=T:S      from T s after opening, frames held for S s, then sent at once (a
  *                  process stopped and resumed)
@@ -101,7 +105,8 @@ typedef struct {
 int sb_fault_parse(const char *spec, sb_fault_spec *s, char *err, size_t errlen);
 /* NULL (inner closed) with a message on a bad spec or no memory. */
 sb_bus *sb_fault(sb_bus *inner, const char *spec, char *err, size_t errlen);
-/* The injected-fault counts of a bus made by sb_fault, else NULL. */
+/* The injected-fault counts of a bus made by sb_fault (or of the CAN FD layout over one),
+ * else NULL; the same for the two below. */
 const sb_fault_counts *sb_fault_get_counts(const sb_bus *b);
 /* The time base of a bus made by sb_fault (others: nothing): now_ns(ctx) in ns instead of
  * CLOCK_MONOTONIC, e.g. a simulation's time, so that a run's faults do not depend on the
