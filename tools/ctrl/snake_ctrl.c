@@ -541,9 +541,14 @@ int main(int argc, char **argv)
         const sw_counts *fdc = sb_fd_get_counts(p.bus);
         if (fdc) json_object_set_new(root, "rx_fd", run_bus_counts_json(fdc));
         const sb_fault_counts *fc = sb_fault_get_counts(p.bus);
-        if (fc) json_object_set_new(root, "faults_injected", json_pack("{sI sI sI sI}", "frames",
-            (json_int_t)fc->frames, "dropped", (json_int_t)fc->dropped, "duplicated",
-            (json_int_t)fc->duplicated, "replayed", (json_int_t)fc->replayed));
+        if (fc)
+            json_object_set_new(root, "faults_injected",
+                json_pack("{sI sI sI sI sI sI sI sI sI sI}", "frames", (json_int_t)fc->frames,
+                          "dropped", (json_int_t)fc->dropped, "bursts", (json_int_t)fc->bursts,
+                          "duplicated", (json_int_t)fc->duplicated, "delayed", (json_int_t)fc->delayed,
+                          "reordered", (json_int_t)fc->reordered, "corrupted", (json_int_t)fc->corrupted,
+                          "replayed", (json_int_t)fc->replayed, "stalled", (json_int_t)fc->stalled,
+                          "killed", (json_int_t)fc->killed));
         json_object_set_new(root, "stale_batches", json_integer((json_int_t)st->rx_stale_batches));
         json_object_set_new(root, "completed", json_boolean(rc == 0 && !stop_requested));
         if (p.lcm) {
