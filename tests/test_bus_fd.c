@@ -1,11 +1,13 @@
 /* test_bus_fd.c: the CAN FD layout over a bus (bus/src/sb_fd.c): a period's classic frames
  * cross an in-memory FD bus packed and come out as the same classic frames (values, order,
  * a valid E2E protection); the frames on the bus are the FD layout's; a packed frame that
- * fails a check is dropped and counted and changes nothing; a classic-only bus is refused. */
+ * fails a check is dropped and counted and changes nothing; the fault injection acts on the
+ * FD frames. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <string.h>
 #include <math.h>
 #include <cmocka.h>
@@ -155,19 +157,86 @@ static void test_bad_packed_frames_change_nothing(void **state)
     sb_close(y);
 }
 
-/* The fault injection works on classic frames: the FD layout over it is refused. */
-static void test_classic_only_bus_refused(void **state)
+/* The fault injection on FD frames (sb_fault under the layout): a duplicate is the same
+ * FD frame (length, flags, 64 bytes); a corrupted frame differs from the one sent in
+ * exactly one bit of its identifier, of its DLC code (the length becoming that code's) or
+ * of its len data bytes, never beyond; the same seed gives the same frames. */
+static int popcount(unsigned v) { int n = 0; for (; v; v &= v - 1) n++; return n; }
+
+static void corrupt_run(uint64_t seed, int kinds[3], uint8_t *digest)
+{
+    char err[256], spec[64];
+    sb_bus *a, *b;
+    assert_int_equal(sb_mem_pair(&a, &b, 16), 0);
+    snprintf(spec, sizeof spec, "corrupt=1,seed=%llu", (unsigned long long)seed);
+    a = sb_fault(a, spec, err, sizeof err);
+    assert_non_null(a);
+    assert_int_equal(sb_enable_fd(a), 0);
+    for (int i = 0; i < 300; i++) {
+        sw_fdframe f, g;
+        memset(&f, 0, sizeof f);
+        f.id = (uint16_t)(0x340 + (i % 3));
+        f.len = 48;
+        f.flags = SW_FD_FDF | SW_FD_BRS;
+        for (int k = 0; k < f.len; k++) f.data[k] = (uint8_t)(i * 7 + k);
+        assert_int_equal(sb_send_fd(a, &f), 0);
+        assert_int_equal(sb_recv_fd(b, &g, 0), 1);
+        assert_int_equal(g.flags, f.flags);
+        int bits = popcount((unsigned)(f.id ^ g.id));
+        const int cf = sw_fd_dlc_code(f.len), cg = sw_fd_dlc_code(g.len);
+        assert_true(cg >= 0);
+        bits += popcount((unsigned)(cf ^ cg));
+        const int n = f.len < g.len ? f.len : g.len;
+        for (int k = 0; k < n; k++) bits += popcount((unsigned)(f.data[k] ^ g.data[k]));
+        for (int k = n; k < g.len; k++) assert_int_equal(g.data[k], 0); /* grown: zeros */
+        assert_int_equal(bits, 1);
+        kinds[f.id != g.id ? 0 : f.len != g.len ? 1 : 2]++;
+        digest[i] = (uint8_t)(g.id ^ g.len ^ g.data[i % 48]);
+    }
+    assert_int_equal(sb_fault_get_counts(a)->corrupted, 300);
+    sb_close(a);
+    sb_close(b);
+}
+
+static void test_faults_on_fd_frames(void **state)
 {
     (void)state;
     char err[256];
     sb_bus *a, *b;
     assert_int_equal(sb_mem_pair(&a, &b, 16), 0);
-    a = sb_fault(a, "drop=0", err, sizeof err);
+    a = sb_fault(a, "dup=1", err, sizeof err);
     assert_non_null(a);
-    err[0] = 0;
-    assert_null(sb_fd_layout(a, NJ, err, sizeof err));
-    assert_non_null(strstr(err, "classic CAN frames only"));
+    assert_int_equal(sb_enable_fd(a), 0);
+    sw_fdframe f, g;
+    memset(&f, 0, sizeof f);
+    f.id = 0x340;
+    f.len = 64;
+    f.flags = SW_FD_FDF | SW_FD_BRS;
+    for (int k = 0; k < 64; k++) f.data[k] = (uint8_t)(k * 13 + 1);
+    assert_int_equal(sb_send_fd(a, &f), 0);
+    for (int r = 0; r < 2; r++) {
+        assert_int_equal(sb_recv_fd(b, &g, 0), 1);
+        assert_int_equal(g.id, f.id);
+        assert_int_equal(g.len, 64);
+        assert_int_equal(g.flags, f.flags);
+        assert_memory_equal(g.data, f.data, 64);
+    }
+    assert_int_equal(sb_recv_fd(b, &g, 0), 0);
+    assert_int_equal(sb_fault_get_counts(a)->duplicated, 1);
+    /* the counts are reachable through the layout over the wrapper */
+    sb_bus *x = sb_fd_layout(a, NJ, err, sizeof err);
+    assert_non_null(x);
+    assert_ptr_equal(sb_fault_get_counts(x), sb_fault_get_counts(a));
+    sb_close(x);
     sb_close(b);
+
+    int k1[3] = { 0 }, k2[3] = { 0 };
+    uint8_t d1[300], d2[300];
+    corrupt_run(3, k1, d1);
+    assert_true(k1[0] > 0 && k1[1] > 0 && k1[2] > 0); /* identifier, DLC and data all hit */
+    corrupt_run(3, k2, d2);
+    assert_memory_equal(d1, d2, sizeof d1); /* seeded */
+    assert_memory_equal(k1, k2, sizeof k1);
 }
 
 int main(void)
@@ -175,7 +244,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_period_crosses_packed),
         cmocka_unit_test(test_bad_packed_frames_change_nothing),
-        cmocka_unit_test(test_classic_only_bus_refused),
+        cmocka_unit_test(test_faults_on_fd_frames),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
