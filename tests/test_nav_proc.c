@@ -1,7 +1,9 @@
 /* test_nav_proc.c: snake-nav's message handling over LCM (memq://, in process): one command
  * per pose with the pose's step, the scan of a period merged before that period's
  * navigation step whatever the arrival order, and the same commands as navigation called
- * directly (the one-process order). */
+ * directly (the one-process order); a restarted process that hears a repeated pose without
+ * the plant's mission state before it (it subscribed between the two) answers from the
+ * state of the next repeat, not from its own start. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -45,7 +47,7 @@ static void sense(double t, double x, double y, double h, const double obs[3])
     }
 }
 
-typedef struct { long n; long step[PERIODS]; float heading[PERIODS], speed[PERIODS]; int8_t flags[PERIODS]; } cmds;
+typedef struct { long n; long step[PERIODS]; float heading[PERIODS], speed[PERIODS]; int8_t flags[PERIODS]; int16_t waypoint[PERIODS]; } cmds;
 static cmds got;
 
 static void on_cmd(const lcm_recv_buf_t *rb, const char *ch, const snake_nav_cmd_t *m, void *u)
@@ -58,6 +60,7 @@ static void on_cmd(const lcm_recv_buf_t *rb, const char *ch, const snake_nav_cmd
         got.heading[got.n] = m->heading;
         got.speed[got.n] = m->speed;
         got.flags[got.n] = m->flags;
+        got.waypoint[got.n] = m->waypoint;
         got.n++;
     }
 }
@@ -188,12 +191,81 @@ static void test_missing_scan_does_not_block(void **st)
     sn_nav_free(nav);
 }
 
+/* What snake-nav's resume does, as far as the answers show: the waypoint offset. */
+static int resumed_at;
+static int test_resume(void *ctx, int k)
+{
+    nt_proc_state *p = ctx;
+    resumed_at = k;
+    p->wp_offset = k;
+    return 0;
+}
+
+static void test_restart_between_state_and_pose(void **st)
+{
+    (void)st;
+    sn_config cfg;
+    config(&cfg);
+    char err[128];
+    sn_nav *nav = sn_nav_new(&cfg, err, sizeof err);
+    lcm_t *lcm = lcm_create("memq://");
+    nt_proc_state p;
+    assert_int_equal(nt_proc_open(&p, lcm, nav, EVERY, EVERY, NULL), 0);
+    p.resume = test_resume;
+    p.resume_ctx = &p;
+    resumed_at = -1;
+    snake_nav_cmd_t_subscription_t *sub = snake_nav_cmd_t_subscribe(lcm, NVP_CH_CMD, on_cmd, NULL);
+    memset(&got, 0, sizeof got);
+    /* the plant, at step 101 (no scan due), tracking waypoint 1, repeats its pose: the
+     * state went out before this process subscribed, the pose after */
+    const long k = 101;
+    snake_pose_t pm = {.step = k, .t = k * TC, .com = {1.9, 0.05}, .heading = 0.1};
+    snake_range_scan_t sm = {.step = k - 1, .t = (k - 1) * TC, .range_max = 1.5f, .n = 0, .ranges = franges};
+    snake_range_scan_t_publish(lcm, NVP_CH_SCAN, &sm);
+    snake_pose_t_publish(lcm, NVP_CH_POSE, &pm);
+    drain(lcm);
+    assert_int_equal(got.n, 0); /* no answer from its own start (waypoint 0) */
+    assert_int_equal(p.last_scan_step, -1);
+    /* the next repeat: the state first, then the pose */
+    snake_nav_cmd_t state = {.step = k - 1, .t = (k - 1) * TC, .heading = 0.1f, .speed = 0.1f,
+                             .flags = 0, .target = {2.5, 0.2}, .state = 0, .waypoint = 1};
+    snake_nav_cmd_t_publish(lcm, NVP_CH_STATE, &state);
+    snake_pose_t_publish(lcm, NVP_CH_POSE, &pm);
+    drain(lcm);
+    assert_int_equal(resumed_at, 1);
+    assert_int_equal(got.n, 1);
+    assert_int_equal(got.step[0], k);
+    assert_int_equal(got.waypoint[0], 1);
+    /* a fresh process at the mission's start (step 0, no state: the plant has taken
+     * nothing) answers at once */
+    nt_proc_close(&p);
+    sn_nav_free(nav);
+    nav = sn_nav_new(&cfg, err, sizeof err);
+    assert_int_equal(nt_proc_open(&p, lcm, nav, EVERY, EVERY, NULL), 0);
+    p.resume = test_resume;
+    p.resume_ctx = &p;
+    memset(&got, 0, sizeof got);
+    snake_pose_t pm0 = {.step = 0, .t = 0, .com = {0, 0}, .heading = 0};
+    snake_pose_t_publish(lcm, NVP_CH_POSE, &pm0);
+    snake_range_scan_t sm0 = {.step = 0, .t = 0, .range_max = 1.5f, .n = 0, .ranges = franges};
+    snake_range_scan_t_publish(lcm, NVP_CH_SCAN, &sm0);
+    drain(lcm);
+    assert_int_equal(got.n, 1);
+    assert_int_equal(got.step[0], 0);
+    assert_int_equal(got.waypoint[0], 0);
+    snake_nav_cmd_t_unsubscribe(lcm, sub);
+    nt_proc_close(&p);
+    lcm_destroy(lcm);
+    sn_nav_free(nav);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_scan_after_pose),
         cmocka_unit_test(test_scan_before_pose),
         cmocka_unit_test(test_missing_scan_does_not_block),
+        cmocka_unit_test(test_restart_between_state_and_pose),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -92,10 +92,21 @@ static int scan_due(const nt_proc_state *p, long step)
     return step % p->scan_every == 0 && p->last_scan_step < step;
 }
 
+/* A restarted process (no command sent yet) and a plant past step 0: the plant has taken
+ * commands, so the mission state comes before its next repeat; wait for it. */
+static int awaiting_state(const nt_proc_state *p, long step)
+{
+    return p->resume && p->cmds == 0 && !p->heard_state && step > 0;
+}
+
 void nt_proc_on_pose(nt_proc_state *p, const snake_pose_t *m)
 {
     p->poses++;
     long step = (long)m->step;
+    if (awaiting_state(p, step)) {
+        p->unanswered++;
+        return;
+    }
     /* a plant that has not heard our answer publishes its pose again: answer again, the same */
     if (p->cmds > 0 && step == p->answered_step) {
         snake_nav_cmd_t_publish(p->lcm, NVP_CH_CMD, &p->last_msg);
@@ -122,6 +133,10 @@ void nt_proc_on_scan(nt_proc_state *p, const snake_range_scan_t *m)
 {
     p->scans++;
     long step = (long)m->step;
+    if (awaiting_state(p, step)) {
+        p->unanswered++; /* it comes again after the state, with its pose */
+        return;
+    }
     if (step == p->last_scan_step) {
         p->repeats++; /* the same scan again (the plant repeats while it waits) */
         return;
@@ -155,7 +170,10 @@ void nt_proc_on_state(nt_proc_state *p, const snake_nav_cmd_t *m)
 {
     p->plant_states++;
     /* only before our first command: after it, we are the mission state */
-    if (p->cmds > 0 || !p->resume || m->waypoint < 0 || m->waypoint == p->wp_offset)
+    if (p->cmds > 0 || !p->resume || m->waypoint < 0)
+        return;
+    p->heard_state = 1; /* taken, or refused by resume(): either way, answer from now on */
+    if (m->waypoint == p->wp_offset)
         return;
     if (p->resume(p->resume_ctx, m->waypoint) == 0)
         p->resumed_from_plant = m->waypoint;

@@ -15,7 +15,11 @@
  * Before it publishes a pose again, the plant publishes on SNAKE_NAV_STATE the last
  * snake.nav_cmd_t it took (its mission state: the waypoint being tracked).  A process that
  * has sent no command yet (a restarted snake-nav) takes that waypoint as its start
- * (resume), so the mission goes on where the plant is in it.
+ * (resume), so the mission goes on where the plant is in it.  Such a process (with a
+ * resume callback) answers no pose of a step > 0 and merges no scan of one before it has
+ * heard a mission state: a plant past step 0 has taken commands and sends its state
+ * before every pose it repeats, so a process that subscribed between the state and the
+ * pose answers the next repeat, from the plant's state, never from its own start.
  */
 #ifndef SNAKE_TOOLS_NAV_PROC_H
 #define SNAKE_TOOLS_NAV_PROC_H
@@ -69,6 +73,8 @@ typedef struct {
     int (*resume)(void *ctx, int waypoint);
     void *resume_ctx;
     long plant_states;           /* SNAKE_NAV_STATE messages received             */
+    int heard_state;             /* a mission state received (before the first command) */
+    long unanswered;             /* poses and scans of steps > 0 left before a state */
     int resumed_from_plant;      /* the waypoint resumed at from one, -1: none     */
     snake_rx_sub *sub_pose, *sub_scan, *sub_state; /* checked (snakelcm/lcm_rx.h) */
     snake_rx_counts rx_pose, rx_scan, rx_state;   /* taken, and refused by reason */

@@ -317,6 +317,7 @@ int main(int argc, char **argv)
         json_object_set_new(j, "commands", json_integer(p.cmds));
         json_object_set_new(j, "late_scans", json_integer(p.late_scans));
         json_object_set_new(j, "repeats", json_integer(p.repeats));
+        json_object_set_new(j, "unanswered_before_state", json_integer(p.unanswered));
         json_object_set_new(j, "resumed_at", json_integer(p.resumed_from_plant >= 0 ? p.resumed_from_plant
                                                                                     : p.wp_offset));
         const snake_rx_counts *rxc[3] = { &p.rx_pose, &p.rx_scan, &p.rx_state };
