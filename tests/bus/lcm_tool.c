@@ -19,7 +19,15 @@
  *                                (start, HEADING rad, SPEED m/s) every 20 ms for SECONDS,
  *                                and after each good one a forged one in turn: NaN heading,
  *                                NaN speed, heading 100 rad, speed -1, a reserved flag, cut;
- *                                prints {"good": N, "SNAKE_NAV_CMD": {REASON: N}} */
+ *                                prints {"good": N, "SNAKE_NAV_CMD": {REASON: N}}
+ *   lcm-tool navrace URL STEP WAYPOINT
+ *                                a plant at step STEP tracking WAYPOINT, as a snake-nav
+ *                                that subscribed between the plant's SNAKE_NAV_STATE and
+ *                                its repeated pose hears it: for 2 s the pose of STEP alone
+ *                                (every 50 ms), then, every 100 ms until an answer (at
+ *                                most 5 s), the state and the pose; prints the answers
+ *                                "before_state N WAYPOINT" and "after_state N STEP WAYPOINT"
+ *                                (WAYPOINT of the first, -1 when none) */
 #include <math.h>
 #include <poll.h>
 #include <stdio.h>
@@ -221,6 +229,59 @@ static int navcmd(lcm_t *l, double secs, float heading, float speed)
     return 0;
 }
 
+static long race_n[2];
+static int64_t race_step[2] = { -1, -1 };
+static int race_wp[2] = { -1, -1 }, race_phase;
+
+static void on_race_answer(const lcm_recv_buf_t *rb, const char *ch, const snake_nav_cmd_t *m, void *u)
+{
+    (void)rb;
+    (void)ch;
+    (void)u;
+    if (race_n[race_phase]++ == 0) {
+        race_step[race_phase] = m->step;
+        race_wp[race_phase] = m->waypoint;
+    }
+}
+
+static void sleep_handle(lcm_t *l, int ms)
+{
+    struct timespec t0, t;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    for (;;) {
+        clock_gettime(CLOCK_MONOTONIC, &t);
+        int left = ms - (int)((t.tv_sec - t0.tv_sec) * 1000 + (t.tv_nsec - t0.tv_nsec) / 1000000);
+        if (left <= 0) return;
+        if (wait_fd(l, left) > 0) lcm_handle(l);
+    }
+}
+
+static int navrace(lcm_t *l, long step, int waypoint)
+{
+    snake_nav_cmd_t_subscription_t *sub = snake_nav_cmd_t_subscribe(l, "SNAKE_NAV_CMD", on_race_answer, NULL);
+    double links[2][3] = { { 1.0, 0.0, 0.0 }, { 1.1, 0.0, 0.0 } };
+    double *rows[2] = { links[0], links[1] };
+    const snake_pose_t pose = { .step = step, .t = (double)step * 0.002, .com = { 1.05, 0.0 },
+                                .com_vel = { 0.1, 0.0 }, .heading = 0.0, .n_links = 2, .links = rows };
+    const snake_nav_cmd_t state = { .step = step - 1, .t = (double)(step - 1) * 0.002, .heading = 0.1f,
+                                    .speed = 0.1f, .flags = 0, .target = { 2.0, 0.0 }, .state = 0,
+                                    .waypoint = (int16_t)waypoint };
+    for (int i = 0; i < 40; i++) {
+        snake_pose_t_publish(l, "SNAKE_POSE", &pose);
+        sleep_handle(l, 50);
+    }
+    race_phase = 1;
+    for (int i = 0; i < 50 && !race_n[1]; i++) {
+        snake_nav_cmd_t_publish(l, "SNAKE_NAV_STATE", &state);
+        snake_pose_t_publish(l, "SNAKE_POSE", &pose);
+        sleep_handle(l, 100);
+    }
+    snake_nav_cmd_t_unsubscribe(l, sub);
+    printf("before_state %ld %d\nafter_state %ld %lld %d\n", race_n[0], race_wp[0], race_n[1],
+           (long long)race_step[1], race_wp[1]);
+    return 0;
+}
+
 static int forge(lcm_t *l, int rounds)
 {
     lcm_subscribe(l, "SNAKE_POSE", on_pose, NULL);
@@ -253,10 +314,12 @@ int main(int argc, char **argv)
 {
     if (argc < 3 ||
         (strcmp(argv[1], "count") && strcmp(argv[1], "inject") && strcmp(argv[1], "forge") &&
-         strcmp(argv[1], "navcmd")) ||
-        (strcmp(argv[1], "count") && argc < 4) || (!strcmp(argv[1], "navcmd") && argc < 6)) {
+         strcmp(argv[1], "navcmd") && strcmp(argv[1], "navrace")) ||
+        (strcmp(argv[1], "count") && argc < 4) || (!strcmp(argv[1], "navcmd") && argc < 6) ||
+        (!strcmp(argv[1], "navrace") && argc < 5)) {
         fprintf(stderr, "usage: lcm-tool count URL SECONDS | lcm-tool inject URL FRAMES | "
-                "lcm-tool forge URL ROUNDS | lcm-tool navcmd URL SECONDS HEADING SPEED\n");
+                "lcm-tool forge URL ROUNDS | lcm-tool navcmd URL SECONDS HEADING SPEED | "
+                "lcm-tool navrace URL STEP WAYPOINT\n");
         return 2;
     }
     lcm_t *l = lcm_create(argv[2]);
@@ -266,6 +329,11 @@ int main(int argc, char **argv)
     }
     if (!strcmp(argv[1], "navcmd")) {
         int rc = navcmd(l, atof(argv[3]), (float)atof(argv[4]), (float)atof(argv[5]));
+        lcm_destroy(l);
+        return rc;
+    }
+    if (!strcmp(argv[1], "navrace")) {
+        int rc = navrace(l, atol(argv[3]), atoi(argv[4]));
         lcm_destroy(l);
         return rc;
     }
