@@ -10,12 +10,19 @@
 #    joint states (0x340, 64 bytes) and torques (0x140, 48 bytes); every frame the two
 #    processes say they sent is on the bus, per identifier; python-can reads the same
 #    frames as FD frames; the counts per frame type are snake-busload --fd's.
-# FD_DURATION (simulated s, default 0.5: 500 periods, about 45 s under TCG on this machine).
+#  - faults on the FD frames (the plant's: drop 2 %, corrupt 2 %, duplicate 3 %, replay
+#    20 frames back 3 %; sb_fault under the FD layout, as on LCM in
+#    tests/bus/test_fd_faults.sh), lockstep: the log equals snake-run's fault-free one
+#    byte for byte (every lost frame made good by a repeat, no rejected frame acted on).
+# FD_DURATION (simulated s, default 0.5: 500 periods, about 45 s under TCG on this machine),
+# FD_FAULT_DURATION (0.2, the run with faults).
 . "$(dirname "$0")/lib.sh"
 SCN=scenarios/fd_16link_1khz.json
 BIN=build/bin
 VM_FILES="$BIN/snake-sim $BIN/snake-ctrl $SCN"
 DURATION=${FD_DURATION:-0.5}
+FDUR=${FD_FAULT_DURATION:-0.2}
+FAULTS=drop=0.02,corrupt=0.02,dup=0.03,replay=0.03:20,seed=7
 
 set_mtu() { # MTU
   ip link set dev "$CAN_IF" down && ip link set dev "$CAN_IF" mtu "$1" && ip link set dev "$CAN_IF" up ||
@@ -53,6 +60,16 @@ inner() {
   nfd=$(grep -c '##' "$OUT/bus.log")
   say "lockstep over $CAN_IF (CAN FD): $DURATION s simulated in $((t1 - t0)) ms wall; $n frames recorded, $nfd of them CAN FD"
   say "candump: $(grep -m1 ' 340##' "$OUT/bus.log" | cut -c1-100)..."
+  # the plant's FD frames under faults (--repeat: above the emulated controller's answer
+  # time, as tests/vm/test_vcan_faults.sh)
+  $BIN/snake-ctrl --bus "can:$CAN_IF" --lockstep "$SCN" --duration "$FDUR" \
+    --summary "$OUT/fctrl.json" --quiet &
+  vt_pids="$vt_pids $!"
+  ctrl_pid=$!
+  $BIN/snake-sim --bus "can:$CAN_IF" --lockstep "$SCN" --duration "$FDUR" --faults "$FAULTS" \
+    --repeat 0.03 --out "$OUT/frun" --quiet || { kill "$ctrl_pid" 2>/dev/null; fail "snake-sim with faults exited $?"; }
+  wait "$ctrl_pid" || fail "snake-ctrl with faults exited $?"
+  say "lockstep over $CAN_IF (CAN FD) with the plant's frames faulty ($FAULTS): $FDUR s simulated"
   return 0
 }
 
@@ -63,6 +80,19 @@ host_check() {
   cmp "$OUT/ref/log.csv" "$OUT/run/log.csv" ||
     fail "the lockstep log over CAN FD differs from the in-process log (VCAN_KEEP=DIR keeps both)"
   say "log.csv over vcan, CAN FD: $rows lines, identical to snake-run's"
+  [ -s "$OUT/frun/log.csv" ] || fail "no log.csv of the run with faults came back"
+  $BIN/snake-run "$SCN" --out "$OUT/fref" --duration "$FDUR" --quiet || fail "snake-run --duration $FDUR failed"
+  cmp "$OUT/fref/log.csv" "$OUT/frun/log.csv" ||
+    fail "the lockstep log over CAN FD with faults differs from the fault-free in-process log"
+  fmsg=$(host_python - "$OUT/frun/summary.json" "$OUT/fctrl.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))["bus"]
+c = json.load(open(sys.argv[2]))
+inj = {k: v for k, v in s["faults_injected"].items() if v}
+print("injected %s, %d repeats; the controller rejected classic %s, packed %s" % (inj, s["repeats"], c["rx"], c["rx_fd"]))
+PY
+)
+  say "log.csv over vcan, CAN FD, the plant's frames faulty: identical to snake-run's fault-free one; $fmsg"
   # candump's text: every frame is an FD frame with BRS ("ID##FDATA", flags F with bit 0,
   # CANFD_BRS, set; can-utils also shows CANFD_FDF, 4), packed frames at their length.
   n=$(wc -l < "$OUT/bus.log")
