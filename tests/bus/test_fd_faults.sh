@@ -32,13 +32,13 @@
 # the log equals
 # snake-run's fault-free log byte for byte (every lost frame made good by a repeat,
 # no rejected one acted on).
-# make soak (SOAK=1): the scenario's 30 s, the random loss with three seeds, LCM
-# lockstep 5 s.
+# make soak (SOAK=1): the scenario's 30 s, the random loss with three seeds (the LCM
+# lockstep runs stay 1 s: docs/faults.md, "Limits", a lost first command).
 . "$(dirname "$0")/lib.sh"
 SCN=scenarios/fd_16link_1khz.json
 DISP=${DISP:-0.95}
 LS=1; seeds=(1); DUR=10
-[ -n "${SOAK:-}" ] && { LS=5; seeds=(1 2 3); DUR=30; }
+[ -n "${SOAK:-}" ] && { seeds=(1 2 3); DUR=30; }
 need $BIN/snake-run $BIN/snake-sim $BIN/snake-ctrl "$SCN"
 
 # check NAME MUST: the bounds, nothing lost, and MUST (run | bounded | same | corrupt | stall)
