@@ -34,6 +34,7 @@ static void test_no_allocation_when_stepping(void **st)
                 sk_step(m, d, sk_default_dt(SK_RK4), SK_RK4);
                 sk_step(m, d, sk_default_dt(SK_EULER), SK_EULER);
                 sk_step(m, d, sk_default_dt(SK_IMPLICIT), SK_IMPLICIT);
+                sk_step(m, d, sk_default_dt(SK_ROSENBROCK), SK_ROSENBROCK);
                 sk_forward_damped(m, d, 1e-3);
                 sk_forward(m, d);
                 sk_aba(m, d->ws, d->q, d->qd, d->tau, d->fext, d->qdd);

@@ -502,3 +502,346 @@ void sk_friction_eval(const sk_model *m, sk_data *d)
         vy += w * (2.0 * cx);
     }
 }
+
+/* ---- SK_ROSENBROCK: two stages at the midpoint position sharing one factorisation ----
+ *
+ * With q_m = q + h qd / 2 held, the velocities take one step of the W-method ROS2
+ * (Verwer et al. 1999; second order whatever W, L-stable for g = 1 + 1/sqrt 2):
+ *   W k1 = a(q_m, v0),  W k2 = a(q_m, v0 + h k1) - 2 k1,  v1 = v0 + h (3 k1 + k2) / 2,
+ * W = I + g h M^-1 K, K = J^T D J at (q_m, v0).  Multiplied by M, with k2' = k2 + 2 k1:
+ *   (M + g h K) k1 = F(q_m, v0),  (M + g h K) k2' = F(q_m, v0 + h k1) + 2 g h K k1,
+ *   v1 = v0 + h (k1 + k2') / 2,
+ * so both solves use the articulated inertias of the first (pass 2's inertia half and the
+ * base's inverse are kept), and 2 g h K k1 is a force 2 g D (v_c2 - v_c1) at each link
+ * centre (v_c the centre velocities of the two stages).  Then q1 = q_m + h v1 / 2.
+ *
+ * Everything at a link centre is taken in the link frame (e, n) = ((c, s), (-s, c)):
+ * there D = diag(kt, kn) / (g h), the centre velocity is (vt, vn) = (v_P . e, v_P . n +
+ * l w) with v_P the rear joint's, a force (Ft, Fn) at the centre has the moment l Fn about
+ * P, and H rp = kn l n, so the damping adds kn (l^2, -l s, l c) to the inertia's first row
+ * and kn I + (kt - kn) e e^T to its lower block. */
+#define SK_ROS2_GAMMA 1.7071067811865475244 /* 1 + 1/sqrt(2) */
+
+/* friction_slip_jac's signs and slopes of a slip (vt, vn) already in the link frame. */
+static SK_INLINE void sgn_eps2_jac(double vt, double vn, double eps2, double *zt, double *zn,
+                                   double *dzt, double *dzn)
+{
+#if defined(__GNUC__)
+    const sk_v2d v = {vt, vn};
+    const sk_v2d e2 = {eps2, eps2};
+    const sk_v2d q = v * v + e2;
+#if defined(__SSE2__)
+    const sk_v2d r = __builtin_ia32_sqrtpd(q);
+#else
+    const sk_v2d r = {sqrt(q[0]), sqrt(q[1])};
+#endif
+    const sk_v2d z = v / r, dz = e2 / (q * r);
+    *zt = z[0];
+    *zn = z[1];
+    *dzt = dz[0];
+    *dzn = dz[1];
+#else
+    const double qt = vt * vt + eps2, qn = vn * vn + eps2;
+    const double rt = sqrt(qt), rn = sqrt(qn);
+    *zt = vt / rt;
+    *zn = vn / rn;
+    *dzt = eps2 / (qt * rt);
+    *dzn = eps2 / (qn * rn);
+#endif
+}
+
+static SK_INLINE void ros2_run(const sk_model *m, sk_workspace *ws, double *restrict q,
+                               double *restrict qd, const double *tau, int has_wext,
+                               const double *wext, sk_friction mode, double *ffric, double h,
+                               double *restrict qdd)
+{
+    const int n = m->n, nq = n + 2;
+    sk_link_ws *restrict L = ws->link;
+    const double *mass = m->mass, *half_len = m->half_len, *inertia = m->inertia;
+    const fric_par fp = fric_params(m);
+    const int damp = mode != SK_FRICTION_NONE;
+    const double hh = 0.5 * h, hd = SK_ROS2_GAMMA * h, eps2 = fp.eps2;
+    double *restrict k1 = ws->acc, *restrict k2 = ws->dqd;
+
+    /* ---- stage 1 at (q_m, v0): the damped forward dynamics, keeping what stage 2 reuses */
+    {
+        int i = 0;
+#if defined(__GNUC__)
+        for (; i + 1 < n; i += 2) {
+            const double x0 = q[2 + i] + hh * qd[2 + i], x1 = q[3 + i] + hh * qd[3 + i];
+            if (__builtin_expect(fabs(x0) <= SK_SINCOS_MAX && fabs(x1) <= SK_SINCOS_MAX, 1)) {
+                sk_sc_v2d vs, vc;
+                sk_sincos_v2((sk_sc_v2d){x0, x1}, &vs, &vc);
+                L[i].s = vs[0];
+                L[i].c = vc[0];
+                L[i + 1].s = vs[1];
+                L[i + 1].c = vc[1];
+            } else {
+                sk_sincos(x0, &L[i].s, &L[i].c);
+                sk_sincos(x1, &L[i + 1].s, &L[i + 1].c);
+            }
+        }
+#endif
+        for (; i < n; i++)
+            sk_sincos(q[2 + i] + hh * qd[2 + i], &L[i].s, &L[i].c);
+    }
+    /* kinematics and the friction's slip (square roots and divisions overlap across links) */
+    double vx = qd[0], vy = qd[1], wprev = 0.0;
+    for (int i = 0; i < n; i++) {
+        sk_link_ws *k = &L[i];
+        const double c = k->c, s = k->s, li = half_len[i], w = qd[2 + i];
+        const double psid = w - wprev;
+        k->cb1 = psid * vy;
+        k->cb2 = -psid * vx;
+        const double vt = vx * c + vy * s, vn = (vy * c - vx * s) + li * w;
+        k->vt = vt;
+        k->vn = vn;
+        if (mode == SK_FRICTION_COULOMB) {
+            sgn_eps2_jac(vt, vn, eps2, &k->zt, &k->zn, &k->dzt, &k->dzn);
+        }
+        const double rx = 2.0 * li * c, ry = 2.0 * li * s;
+        k->rx = rx;
+        k->ry = ry;
+        vx -= w * ry;
+        vy += w * rx;
+        wprev = w;
+    }
+    /* forces, rigid-body inertias with the damping, bias forces */
+    double chx = 0.0, chy = 0.0;
+    for (int i = 0; i < n; i++) {
+        sk_link_ws *k = &L[i];
+        const double c = k->c, s = k->s;
+        const double mi = mass[i], li = half_len[i], w = qd[2 + i];
+        double Ft = 0.0, Fn = 0.0, nz = 0.0;
+        if (has_wext) {
+            nz = wext[3 * i];
+            const double ex = wext[3 * i + 1], ey = wext[3 * i + 2];
+            Ft = ex * c + ey * s;
+            Fn = ey * c - ex * s;
+            k->et = Ft;
+            k->en = Fn;
+        }
+        double mk = mi;
+        if (damp) {
+            double st, sn, kt, kn;
+            if (mode == SK_FRICTION_COULOMB) {
+                const double mg = mi * fp.g;
+                st = fp.mu_t[i] * mg;
+                sn = fp.mu_n[i] * mg;
+                kt = hd * st * k->dzt;
+                kn = hd * sn * k->dzn;
+                st *= k->zt;
+                sn *= k->zn;
+                k->ft = fp.mu_t[i] * mg;
+                k->fn = fp.mu_n[i] * mg;
+            } else {
+                k->ft = fp.c_t[i];
+                k->fn = fp.c_n[i];
+                st = fp.c_t[i] * k->vt;
+                sn = fp.c_n[i] * k->vn;
+                kt = hd * fp.c_t[i];
+                kn = hd * fp.c_n[i];
+            }
+            if (ffric) { /* the friction (-st, -sn) in the world frame */
+                ffric[3 * i] = 0.0;
+                ffric[3 * i + 1] = -st * c + sn * s;
+                ffric[3 * i + 2] = -st * s - sn * c;
+            }
+            k->kt = kt;
+            k->kn = kn;
+            /* the damping acts on the whole acceleration J qdd + c^_i; the bias takes back
+             * H c^_i (c^_i = sum_{j<=i} c_j, pure linear), a force at the centre */
+            chx += k->cb1;
+            chy += k->cb2;
+            const double cht = chx * c + chy * s, chn = chy * c - chx * s;
+            Ft += kt * cht - st;
+            Fn += kn * chn - sn;
+            mk += kn;
+            const double dk = kt - kn;
+            k->ia[3] = mk + dk * c * c;
+            k->ia[4] = dk * c * s;
+            k->ia[5] = mk + dk * s * s;
+        }
+        const double mw = mi * w;
+        const double Pt = -mw * k->vn - Ft, Pn = mw * k->vt - Fn;
+        const double cx = 0.5 * k->rx, cy = 0.5 * k->ry;
+        k->ia[0] = inertia[i] + li * li * mk;
+        k->ia[1] = -cy * mk;
+        k->ia[2] = cx * mk;
+        k->pa[0] = li * Pn - nz;
+        k->pa[1] = Pt * c - Pn * s;
+        k->pa[2] = Pt * s + Pn * c;
+    }
+    /* pass 2 (as aba_run's, the lower block whole in ia[3..5]), keeping its inertia half */
+    double a = L[n - 1].ia[0], b = L[n - 1].ia[1], c = L[n - 1].ia[2];
+    double d = mass[n - 1], e = 0.0, f = mass[n - 1];
+    if (damp) {
+        d = L[n - 1].ia[3];
+        e = L[n - 1].ia[4];
+        f = L[n - 1].ia[5];
+    }
+    double q0 = L[n - 1].pa[0], q1 = L[n - 1].pa[1], q2 = L[n - 1].pa[2];
+    for (int i = n - 1; i >= 1; i--) {
+        sk_link_ws *k = &L[i];
+        const sk_link_ws *p = &L[i - 1];
+        const double rx = p->rx, ry = p->ry, cb1 = k->cb1, cb2 = k->cb2;
+        const double tq = tau[i - 1];
+        const double inv_d = 1.0 / a;
+        const double ud = (-tq - q0) * inv_d;
+        const double s = ry * b - rx * c;
+        const double bd = b * inv_d, cd = c * inv_d, sd = s * inv_d;
+        const double d2 = d - b * bd, e2 = e - b * cd, f2 = f - c * cd;
+        k->ud = ud;
+        k->h = sd;
+        k->kb = bd;
+        k->kc = cd;
+        k->id = inv_d;
+        k->sa = s;
+        k->ba = b;
+        k->ca = c;
+        k->d2 = d2;
+        k->e2 = e2;
+        k->f2 = f2;
+        const double r1 = q1 + (d2 * cb1 + e2 * cb2);
+        const double r2 = q2 + (e2 * cb1 + f2 * cb2);
+        const double w0 = (p->pa[0] - tq) + (rx * r2 - ry * r1);
+        const double g1 = rx * e - ry * d, g2 = rx * f - ry * e;
+        q0 = w0 - s * ud;
+        q1 = p->pa[1] + (r1 + b * ud);
+        q2 = p->pa[2] + (r2 + c * ud);
+        a = (p->ia[0] + (rx * g2 - ry * g1)) - (s * s) * inv_d;
+        b = (p->ia[1] + g1) + b * sd;
+        c = (p->ia[2] + g2) + c * sd;
+        if (damp) {
+            d = p->ia[3] + d2;
+            e = p->ia[4] + e2;
+            f = p->ia[5] + f2;
+        } else {
+            const double mp = mass[i - 1];
+            d = mp + d2;
+            e = e2;
+            f = mp + f2;
+        }
+    }
+    double *restrict bi = ws->base_inv;
+    {
+        const double c00 = d * f - e * e, c01 = c * e - b * f, c02 = b * e - c * d;
+        const double c11 = a * f - c * c, c12 = b * c - a * e, c22 = a * d - b * b;
+        const double inv_det = 1.0 / (a * c00 + b * c01 + c * c02);
+        bi[0] = c00 * inv_det;
+        bi[1] = c01 * inv_det;
+        bi[2] = c02 * inv_det;
+        bi[3] = c11 * inv_det;
+        bi[4] = c12 * inv_det;
+        bi[5] = c22 * inv_det;
+    }
+    for (int stage = 0; stage < 2; stage++) {
+        /* the base and pass 3 (as aba_run's): k1, then k2' */
+        double *restrict kk = stage ? k2 : k1;
+        double a0 = -(bi[0] * q0 + bi[1] * q1 + bi[2] * q2);
+        double a1 = -(bi[1] * q0 + bi[3] * q1 + bi[4] * q2);
+        double a2 = -(bi[2] * q0 + bi[4] * q1 + bi[5] * q2);
+        kk[0] = a1 - L[0].cb1;
+        kk[1] = a2 - L[0].cb2;
+        kk[2] = a0;
+        for (int i = 1; i < n; i++) {
+            const sk_link_ws *k = &L[i];
+            const double b1 = a1 + k->cb1, b2 = a2 + k->cb2;
+            const double a0n = (k->ud - k->kb * b1 - k->kc * b2) + k->h * a0;
+            a1 = b1 - a0 * L[i - 1].ry;
+            a2 = b2 + a0 * L[i - 1].rx;
+            a0 = a0n;
+            kk[2 + i] = a0;
+        }
+        if (stage)
+            break;
+
+        /* ---- stage 2 at (q_m, v2 = v0 + h k1): velocity terms, friction and bias again,
+         * with the force 2 g D (v_c2 - v_c1) = (2 / h) diag(kt, kn) (dvt, dvn) */
+        const double kf = 2.0 / h;
+        vx = qd[0] + h * k1[0];
+        vy = qd[1] + h * k1[1];
+        wprev = 0.0;
+        chx = 0.0;
+        chy = 0.0;
+        for (int i = 0; i < n; i++) {
+            sk_link_ws *k = &L[i];
+            const double cs = k->c, sn = k->s, li = half_len[i];
+            const double w = qd[2 + i] + h * k1[2 + i];
+            const double psid = w - wprev;
+            const double cb1 = psid * vy, cb2 = -psid * vx;
+            k->cb1 = cb1;
+            k->cb2 = cb2;
+            const double vt = vx * cs + vy * sn, vn = (vy * cs - vx * sn) + li * w;
+            double Ft = 0.0, Fn = 0.0, nz = 0.0;
+            if (has_wext) {
+                nz = wext[3 * i];
+                Ft = k->et;
+                Fn = k->en;
+            }
+            if (damp) {
+                double zt = vt, zn = vn;
+                if (mode == SK_FRICTION_COULOMB)
+                    sgn_eps2(vt, vn, eps2, &zt, &zn);
+                chx += cb1;
+                chy += cb2;
+                const double cht = chx * cs + chy * sn, chn = chy * cs - chx * sn;
+                Ft += k->kt * (cht + kf * (vt - k->vt)) - k->ft * zt;
+                Fn += k->kn * (chn + kf * (vn - k->vn)) - k->fn * zn;
+            }
+            const double mw = mass[i] * w;
+            const double Pt = -mw * vn - Ft, Pn = mw * vt - Fn;
+            k->pa[0] = li * Pn - nz;
+            k->pa[1] = Pt * cs - Pn * sn;
+            k->pa[2] = Pt * sn + Pn * cs;
+            vx -= w * k->ry;
+            vy += w * k->rx;
+            wprev = w;
+        }
+        /* pass 2's bias half with the kept inertias */
+        q0 = L[n - 1].pa[0];
+        q1 = L[n - 1].pa[1];
+        q2 = L[n - 1].pa[2];
+        for (int i = n - 1; i >= 1; i--) {
+            sk_link_ws *k = &L[i];
+            const sk_link_ws *p = &L[i - 1];
+            const double rx = p->rx, ry = p->ry, cb1 = k->cb1, cb2 = k->cb2;
+            const double tq = tau[i - 1];
+            const double ud = (-tq - q0) * k->id;
+            k->ud = ud;
+            const double r1 = q1 + (k->d2 * cb1 + k->e2 * cb2);
+            const double r2 = q2 + (k->e2 * cb1 + k->f2 * cb2);
+            const double w0 = (p->pa[0] - tq) + (rx * r2 - ry * r1);
+            q0 = w0 - k->sa * ud;
+            q1 = p->pa[1] + (r1 + k->ba * ud);
+            q2 = p->pa[2] + (r2 + k->ca * ud);
+        }
+    }
+    /* v1 = v0 + h (k1 + k2') / 2, q1 = q_m + h v1 / 2 */
+    for (int k = 0; k < nq; k++) {
+        const double acc = 0.5 * (k1[k] + k2[k]);
+        const double v0 = qd[k], v1 = v0 + h * acc;
+        qdd[k] = acc;
+        q[k] += hh * (v0 + v1);
+        qd[k] = v1;
+    }
+}
+
+void sk__step_rosenbrock(const sk_model *m, sk_workspace *ws, double *q, double *qd,
+                         const double *tau, const double *fext, double h, double *ffric,
+                         double *qdd)
+{
+    if (m->friction == SK_FRICTION_COULOMB) {
+        if (fext)
+            ros2_run(m, ws, q, qd, tau, 1, fext, SK_FRICTION_COULOMB, ffric, h, qdd);
+        else
+            ros2_run(m, ws, q, qd, tau, 0, NULL, SK_FRICTION_COULOMB, ffric, h, qdd);
+    } else if (m->friction == SK_FRICTION_VISCOUS) {
+        ros2_run(m, ws, q, qd, tau, fext != NULL, fext, SK_FRICTION_VISCOUS, ffric, h, qdd);
+    } else {
+        ros2_run(m, ws, q, qd, tau, fext != NULL, fext, SK_FRICTION_NONE, NULL, h, qdd);
+        if (ffric)
+            for (int i = 0; i < 3 * m->n; i++)
+                ffric[i] = 0.0;
+    }
+}

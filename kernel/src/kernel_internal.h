@@ -22,6 +22,15 @@ typedef struct {
     double pa[3];       /* bias force [n, fx, fy] at P_i (pass 1)                    */
     double ud;          /* (joint force - S^T p^A) / D, D = S^T I^A S                 */
     double h, kb, kc;   /* pass 3 gains: a0 + psidd = ud - kb a1' - kc a2' + h a0    */
+    /* SK_ROSENBROCK: what its second stage reuses of the first (same q, same damping) */
+    double vt, vn;      /* centre velocity along / across the link, first stage       */
+    double kt, kn;      /* the damping g h D in the link frame (Coulomb: g h mu m g
+                           sgn_eps'(v); viscous: g h c)                               */
+    double ft, fn;      /* friction scale along / across (mu m g or c)                */
+    double et, en;      /* fext's force in the link frame                             */
+    double id, sa;      /* 1 / D and s of pass 2                                      */
+    double ba, ca;      /* U's translational part (b, c) of pass 2                    */
+    double d2, e2, f2;  /* I^a's lower 2x2 block of pass 2                            */
 } sk_link_ws;
 
 struct sk_workspace {
@@ -35,6 +44,7 @@ struct sk_workspace {
     double *diag_key;   /* (3N+4) diagnostics: the q, qd and half lengths diag_cs is of */
     double *diag_cs;    /* (8N) link centre states (sk_link_states)                  */
     int diag_valid;     /* diag_key holds a state (0 after sk_data_new)              */
+    double base_inv[6]; /* SK_ROSENBROCK: the base's 3x3 inverse [00 01 02 11 12 22]  */
 };
 
 /* Forward dynamics at an arbitrary state (the integrators' stages): friction (per
@@ -56,5 +66,12 @@ void sk__forward_implicit(const sk_model *m, sk_workspace *ws, const double *q,
 void sk__forward_implicit_again(const sk_model *m, sk_workspace *ws, const double *q,
                                 const double *qd, const double *tau, const double *fext,
                                 double h, double *qdd);
+
+/* One SK_ROSENBROCK step of h in place on q, qd (N+2 each), inputs held: qdd gets the
+ * step's mean acceleration, ffric (or NULL) the friction of the first stage.  The scheme
+ * is documented at sk_step (step.c) and in docs/kernel-step.md.  No allocation. */
+void sk__step_rosenbrock(const sk_model *m, sk_workspace *ws, double *q, double *qd,
+                         const double *tau, const double *fext, double h, double *ffric,
+                         double *qdd);
 
 #endif

@@ -1,15 +1,16 @@
 /* step.c: fixed-step integrators (semi-implicit Euler, classic RK4, Euler implicit in the
- * friction) and state checks. */
+ * friction, the Rosenbrock step of aba.c) and state checks. */
 #include <math.h>
 
 #include "kernel_internal.h"
 
 /* Default steps, from the convergence study on the paper's robot and gait
  * (docs/kernel-step.md, build/bin/snake-step-study).  Both divide the 2 ms control
- * period. */
+ * period (so do the IMPLICIT and ROSENBROCK defaults). */
 #define SK_DEFAULT_DT_RK4 0.25e-3
 #define SK_DEFAULT_DT_EULER 0.0625e-3
 #define SK_DEFAULT_DT_IMPLICIT 1e-3
+#define SK_DEFAULT_DT_ROSENBROCK 1e-3
 
 double sk_default_dt(sk_integrator integ)
 {
@@ -17,6 +18,8 @@ double sk_default_dt(sk_integrator integ)
         return SK_DEFAULT_DT_EULER;
     if (integ == SK_IMPLICIT)
         return SK_DEFAULT_DT_IMPLICIT;
+    if (integ == SK_ROSENBROCK)
+        return SK_DEFAULT_DT_ROSENBROCK;
     return SK_DEFAULT_DT_RK4;
 }
 
@@ -26,12 +29,22 @@ static int coord_link(int k)
     return k < 2 ? 0 : k - 1;
 }
 
-/* First non-finite value (q, qd, qdd), else first speed beyond the limit. */
+/* First non-finite value (q, qd, qdd), else first speed beyond the limit.  A quick pass
+ * first: 0 x (a NaN or an infinity) is NaN, so the sum below is 0 unless one of them is
+ * not finite; the loops that find which run only then. */
 static void check_state(const sk_model *m, sk_data *d)
 {
     if (d->warn.code != SK_OK)
         return;
     const int nq = m->n + 2;
+    double nan_sum = 0.0, vmax = 0.0;
+    for (int k = 0; k < nq; k++) {
+        nan_sum += (d->q[k] * 0.0 + d->qd[k] * 0.0) + d->qdd[k] * 0.0;
+        const double v = fabs(d->qd[k]);
+        vmax = v > vmax ? v : vmax;
+    }
+    if (nan_sum == 0.0 && !(vmax > m->runaway_speed))
+        return;
     for (int k = 0; k < nq; k++) {
         if (!isfinite(d->q[k]) || !isfinite(d->qd[k]) || !isfinite(d->qdd[k])) {
             d->warn.code = SK_WARN_NONFINITE;
@@ -157,6 +170,8 @@ sk_status sk_step(const sk_model *m, sk_data *d, double h, sk_integrator integ)
         step_euler(m, d, h);
     else if (integ == SK_IMPLICIT)
         step_implicit(m, d, h);
+    else if (integ == SK_ROSENBROCK)
+        sk__step_rosenbrock(m, d->ws, d->q, d->qd, d->tau, d->fext, h, d->ffric, d->qdd);
     else
         step_rk4(m, d, h);
     d->t += h;

@@ -30,7 +30,7 @@ const char *const scn_reserved_keys[] = {"waypoints", "obstacles", "sensor", "na
 const char *const scn_preset_names[] = {"paper", "tuned", "auto", NULL};
 
 static const char *const friction_names[] = {"none", "coulomb", "viscous", NULL};
-static const char *const integrator_names[] = {"rk4", "euler", "implicit", NULL};
+static const char *const integrator_names[] = {"rk4", "euler", "implicit", "rosenbrock", NULL};
 static const char *const law_names[] = {"P", "PI", NULL};
 
 /* ---- presets ------------------------------------------------------------------- */

@@ -40,8 +40,12 @@ typedef enum {
  * (symplectic) Euler, qd += h qdd; q += h qd.  IMPLICIT: EULER with the friction's
  * velocity Jacobian taken implicitly (qdd from (M + h J^T D J) qdd = F(q, qd), D = -df/dv
  * per link centre), extrapolated from two half steps and one full step: second order,
- * 3 forward-dynamics calls, damps the friction at steps far above v_eps / (mu g). */
-typedef enum { SK_RK4 = 0, SK_EULER = 1, SK_IMPLICIT = 2 } sk_integrator;
+ * 3 forward-dynamics calls, damps the friction at steps far above v_eps / (mu g).
+ * ROSENBROCK: a two-stage Rosenbrock (W-) method, L-stable, second order, on the
+ * velocities at the step's midpoint position q + h qd / 2 (both stages share one set of
+ * articulated inertias, M + g h J^T D J with g = 1 + 1/sqrt 2; the second stage reruns
+ * the velocity terms, the bias and the solve), then q += h (qd + qd_new) / 2. */
+typedef enum { SK_RK4 = 0, SK_EULER = 1, SK_IMPLICIT = 2, SK_ROSENBROCK = 3 } sk_integrator;
 
 /* Constant model.  Per-link arrays have N entries.  Fill through sk_model_new (paper's
  * robot as defaults), change fields, then call sk_model_finish to derive and check. */
@@ -123,13 +127,15 @@ void sk_aba(const sk_model *m, sk_workspace *ws, const double *q, const double *
             const double *tau, const double *wext, double *qdd);
 
 /* One fixed step of length h; tau and fext are held over the step, friction is
- * re-evaluated at every stage.  d->ffric keeps its value at the start of the step, and
- * d->qdd too (RK4, EULER) or the step's (qd_new - qd) / h (IMPLICIT).  Returns the
+ * re-evaluated at every stage.  d->ffric keeps its value at the start of the step
+ * (ROSENBROCK: at its first stage, q + h qd / 2 and qd), and d->qdd too (RK4, EULER) or
+ * the step's (qd_new - qd) / h (IMPLICIT, ROSENBROCK).  Returns the
  * d->warn.code after the step (SK_OK when the state is finite and bounded). */
 sk_status sk_step(const sk_model *m, sk_data *d, double h, sk_integrator integ);
 
 /* Default step (s), chosen by the convergence study in docs/kernel-step.md:
- * RK4 0.25 ms, semi-implicit Euler 0.0625 ms, IMPLICIT 1 ms (all divide 1 ms and 2 ms). */
+ * RK4 0.25 ms, semi-implicit Euler 0.0625 ms, IMPLICIT 1 ms, ROSENBROCK 1 ms (all divide
+ * 1 ms and 2 ms). */
 double sk_default_dt(sk_integrator integ);
 
 /* Diagnostics for the current q, qd.  They keep every link's centre state in d's
