@@ -15,7 +15,7 @@
 #include "kernel_test_util.h"
 #include "snake/kernel.h"
 
-#define GAMMA 1.7071067811865475244 /* 1 + 1/sqrt(2): ROS2's L-stable choice */
+#define GAMMA 0.29289321881345247560 /* 1 - 1/sqrt(2): the kernel's choice of the two L-stable ones */
 /* The step against its composition from sk_forward_damped calls: the same linear systems
  * solved by two codes (aba_run and the Rosenbrock passes) and centre velocities from the
  * diagnostics (libm's sin/cos, within 2.2e-16 of the kernel's): rounding only, a few
@@ -25,7 +25,7 @@
 #define ORDER_TOL 0.3
 /* One step of a straight chain sliding along or across itself with viscous friction is
  * v1 = R(-h c/m) v0, R ROS2's stability function, and it does not turn: rounding only
- * (the link rates' grows with h lambda, the damping's weight against the mass). */
+ * (it grows with h lambda, the damping's weight against the mass, in the solve). */
 #define DAMPER_REL_TOL 1e-12
 /* Coulomb stop distance v0^2/(2 mu g) within 1 % at h = 2 ms (h times the friction's slope
  * mu g / v_eps = 4.9e3 1/s is about 10), as test_kernel_implicit asks of SK_IMPLICIT. */
@@ -161,8 +161,8 @@ static void test_rosenbrock_order(void **st)
 }
 
 /* ROS2's stability function for y' = z y / h (z = -h lambda): (1 + (1 - 2g) z +
- * (g^2 - 2g + 1/2) z^2) / (1 - g z)^2; with g = 1 + 1/sqrt 2 the z^2 term vanishes, so
- * R -> 0 as z -> -inf (L-stable). */
+ * (g^2 - 2g + 1/2) z^2) / (1 - g z)^2; with g = 1 -+ 1/sqrt 2 the z^2 term vanishes, so
+ * R -> 0 as z -> -inf (L-stable; for g = 1 - 1/sqrt 2, |R| < 0.21 beyond z = -2.4). */
 static double ros2_r(double z)
 {
     return (1.0 + (1.0 - 2.0 * GAMMA) * z + (GAMMA * GAMMA - 2.0 * GAMMA + 0.5) * z * z) /
@@ -185,7 +185,7 @@ static void test_rosenbrock_damper(void **st)
             const double expect = ros2_r(-h * lambda) * v0;
             printf("# rosenbrock damper %s, h lambda = %.3g: v1/v0 %.12f (R %.12f)\n",
                    across ? "across" : "along", h * lambda, d->qd[across] / v0, expect / v0);
-            assert_true(fabs(d->qd[across] - expect) <= DAMPER_REL_TOL * v0);
+            assert_true(fabs(d->qd[across] - expect) <= DAMPER_REL_TOL * v0 * (1.0 + h * lambda));
             assert_true(fabs(d->qd[1 - across]) <= DAMPER_REL_TOL * v0);
             double wmax = 0.0;
             for (int i = 0; i < 4; i++) wmax = fmax(wmax, fabs(d->qd[2 + i]));

@@ -520,7 +520,7 @@ void sk_friction_eval(const sk_model *m, sk_data *d)
  * l w) with v_P the rear joint's, a force (Ft, Fn) at the centre has the moment l Fn about
  * P, and H rp = kn l n, so the damping adds kn (l^2, -l s, l c) to the inertia's first row
  * and kn I + (kt - kn) e e^T to its lower block. */
-#define SK_ROS2_GAMMA 1.7071067811865475244 /* 1 + 1/sqrt(2) */
+#define SK_ROS2_GAMMA 0.29289321881345247560 /* 1 - 1/sqrt(2) */
 
 /* friction_slip_jac's signs and slopes of a slip (vt, vn) already in the link frame. */
 static SK_INLINE void sgn_eps2_jac(double vt, double vn, double eps2, double *zt, double *zn,
