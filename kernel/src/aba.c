@@ -11,6 +11,8 @@
  * psi_i = theta_i - theta_{i-1} = -phi_{i-1} (eq. 8), whose generalized force is -tau.
  */
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 
 #include "kernel_internal.h"
 #include "sk_sincos.h"
@@ -550,7 +552,7 @@ static SK_INLINE void sgn_eps2_jac(double vt, double vn, double eps2, double *zt
 #endif
 }
 
-static SK_INLINE void ros2_run(const sk_model *m, sk_workspace *ws, double *restrict q,
+static SK_INLINE int ros2_run(const sk_model *m, sk_workspace *ws, double *restrict q,
                                double *restrict qd, const double *tau, int has_wext,
                                const double *wext, sk_friction mode, double *ffric, double h,
                                double *restrict qdd)
@@ -561,7 +563,7 @@ static SK_INLINE void ros2_run(const sk_model *m, sk_workspace *ws, double *rest
     const fric_par fp = fric_params(m);
     const int damp = mode != SK_FRICTION_NONE;
     const double hh = 0.5 * h, hd = SK_ROS2_GAMMA * h, eps2 = fp.eps2;
-    double *restrict k1 = ws->acc, *restrict k2 = ws->dqd;
+    double *restrict k1 = ws->acc;
 
     /* ---- stage 1 at (q_m, v0): the damped forward dynamics, keeping what stage 2 reuses */
     {
@@ -735,113 +737,165 @@ static SK_INLINE void ros2_run(const sk_model *m, sk_workspace *ws, double *rest
         bi[4] = c12 * inv_det;
         bi[5] = c22 * inv_det;
     }
-    for (int stage = 0; stage < 2; stage++) {
-        /* the base and pass 3 (as aba_run's): k1, then k2' */
-        double *restrict kk = stage ? k2 : k1;
-        double a0 = -(bi[0] * q0 + bi[1] * q1 + bi[2] * q2);
-        double a1 = -(bi[1] * q0 + bi[3] * q1 + bi[4] * q2);
-        double a2 = -(bi[2] * q0 + bi[4] * q1 + bi[5] * q2);
-        kk[0] = a1 - L[0].cb1;
-        kk[1] = a2 - L[0].cb2;
-        kk[2] = a0;
-        for (int i = 1; i < n; i++) {
-            const sk_link_ws *k = &L[i];
-            const double b1 = a1 + k->cb1, b2 = a2 + k->cb2;
-            const double a0n = (k->ud - k->kb * b1 - k->kc * b2) + k->h * a0;
-            a1 = b1 - a0 * L[i - 1].ry;
-            a2 = b2 + a0 * L[i - 1].rx;
+    /* stage 1's base and pass 3 (as aba_run's) into k1, fused with stage 2's velocity
+     * terms, friction and bias at (q_m, v2 = v0 + h k1), link by link tail to head; the
+     * force 2 g D (v_c2 - v_c1) is (2 / h) diag(kt, kn) (dvt, dvn) in the link frame */
+    double a0 = -(bi[0] * q0 + bi[1] * q1 + bi[2] * q2);
+    double a1 = -(bi[1] * q0 + bi[3] * q1 + bi[4] * q2);
+    double a2 = -(bi[2] * q0 + bi[4] * q1 + bi[5] * q2);
+    k1[0] = a1 - L[0].cb1;
+    k1[1] = a2 - L[0].cb2;
+    const double kf = 2.0 / h;
+    vx = qd[0] + h * k1[0];
+    vy = qd[1] + h * k1[1];
+    wprev = 0.0;
+    chx = 0.0;
+    chy = 0.0;
+    for (int i = 0; i < n; i++) {
+        sk_link_ws *k = &L[i];
+        k1[2 + i] = a0;
+        const double cs = k->c, sn = k->s, li = half_len[i];
+        const double w = qd[2 + i] + h * a0;
+        const double psid = w - wprev;
+        const double cb1 = psid * vy, cb2 = -psid * vx;
+        const double vt = vx * cs + vy * sn, vn = (vy * cs - vx * sn) + li * w;
+        double Ft = 0.0, Fn = 0.0, nz = 0.0;
+        if (has_wext) {
+            nz = wext[3 * i];
+            Ft = k->et;
+            Fn = k->en;
+        }
+        if (damp) {
+            double zt = vt, zn = vn;
+            if (mode == SK_FRICTION_COULOMB)
+                sgn_eps2(vt, vn, eps2, &zt, &zn);
+            chx += cb1;
+            chy += cb2;
+            const double cht = chx * cs + chy * sn, chn = chy * cs - chx * sn;
+            Ft += k->kt * (cht + kf * (vt - k->vt)) - k->ft * zt;
+            Fn += k->kn * (chn + kf * (vn - k->vn)) - k->fn * zn;
+        }
+        const double mw = mass[i] * w;
+        const double Pt = -mw * vn - Ft, Pn = mw * vt - Fn;
+        k->pa[0] = li * Pn - nz;
+        k->pa[1] = Pt * cs - Pn * sn;
+        k->pa[2] = Pt * sn + Pn * cs;
+        vx -= w * k->ry;
+        vy += w * k->rx;
+        wprev = w;
+        if (i + 1 < n) { /* stage 1's pass 3 to the next link (its stage-1 c_i) */
+            const sk_link_ws *kn1 = &L[i + 1];
+            const double b1 = a1 + kn1->cb1, b2 = a2 + kn1->cb2;
+            const double a0n = (kn1->ud - kn1->kb * b1 - kn1->kc * b2) + kn1->h * a0;
+            a1 = b1 - a0 * k->ry;
+            a2 = b2 + a0 * k->rx;
             a0 = a0n;
-            kk[2 + i] = a0;
         }
-        if (stage)
-            break;
-
-        /* ---- stage 2 at (q_m, v2 = v0 + h k1): velocity terms, friction and bias again,
-         * with the force 2 g D (v_c2 - v_c1) = (2 / h) diag(kt, kn) (dvt, dvn) */
-        const double kf = 2.0 / h;
-        vx = qd[0] + h * k1[0];
-        vy = qd[1] + h * k1[1];
-        wprev = 0.0;
-        chx = 0.0;
-        chy = 0.0;
-        for (int i = 0; i < n; i++) {
-            sk_link_ws *k = &L[i];
-            const double cs = k->c, sn = k->s, li = half_len[i];
-            const double w = qd[2 + i] + h * k1[2 + i];
-            const double psid = w - wprev;
-            const double cb1 = psid * vy, cb2 = -psid * vx;
-            k->cb1 = cb1;
-            k->cb2 = cb2;
-            const double vt = vx * cs + vy * sn, vn = (vy * cs - vx * sn) + li * w;
-            double Ft = 0.0, Fn = 0.0, nz = 0.0;
-            if (has_wext) {
-                nz = wext[3 * i];
-                Ft = k->et;
-                Fn = k->en;
-            }
-            if (damp) {
-                double zt = vt, zn = vn;
-                if (mode == SK_FRICTION_COULOMB)
-                    sgn_eps2(vt, vn, eps2, &zt, &zn);
-                chx += cb1;
-                chy += cb2;
-                const double cht = chx * cs + chy * sn, chn = chy * cs - chx * sn;
-                Ft += k->kt * (cht + kf * (vt - k->vt)) - k->ft * zt;
-                Fn += k->kn * (chn + kf * (vn - k->vn)) - k->fn * zn;
-            }
-            const double mw = mass[i] * w;
-            const double Pt = -mw * vn - Ft, Pn = mw * vt - Fn;
-            k->pa[0] = li * Pn - nz;
-            k->pa[1] = Pt * cs - Pn * sn;
-            k->pa[2] = Pt * sn + Pn * cs;
-            vx -= w * k->ry;
-            vy += w * k->rx;
-            wprev = w;
-        }
-        /* pass 2's bias half with the kept inertias */
-        q0 = L[n - 1].pa[0];
-        q1 = L[n - 1].pa[1];
-        q2 = L[n - 1].pa[2];
-        for (int i = n - 1; i >= 1; i--) {
-            sk_link_ws *k = &L[i];
-            const sk_link_ws *p = &L[i - 1];
-            const double rx = p->rx, ry = p->ry, cb1 = k->cb1, cb2 = k->cb2;
-            const double tq = tau[i - 1];
-            const double ud = (-tq - q0) * k->id;
-            k->ud = ud;
-            const double r1 = q1 + (k->d2 * cb1 + k->e2 * cb2);
-            const double r2 = q2 + (k->e2 * cb1 + k->f2 * cb2);
-            const double w0 = (p->pa[0] - tq) + (rx * r2 - ry * r1);
-            q0 = w0 - k->sa * ud;
-            q1 = p->pa[1] + (r1 + k->ba * ud);
-            q2 = p->pa[2] + (r2 + k->ca * ud);
-        }
+        k->cb1 = cb1; /* stage 2's from here on */
+        k->cb2 = cb2;
     }
-    /* v1 = v0 + h (k1 + k2') / 2, q1 = q_m + h v1 / 2 */
-    for (int k = 0; k < nq; k++) {
-        const double acc = 0.5 * (k1[k] + k2[k]);
-        const double v0 = qd[k], v1 = v0 + h * acc;
-        qdd[k] = acc;
-        q[k] += hh * (v0 + v1);
-        qd[k] = v1;
+    /* stage 2: pass 2's bias half with the kept inertias */
+    q0 = L[n - 1].pa[0];
+    q1 = L[n - 1].pa[1];
+    q2 = L[n - 1].pa[2];
+    for (int i = n - 1; i >= 1; i--) {
+        sk_link_ws *k = &L[i];
+        const sk_link_ws *p = &L[i - 1];
+        const double rx = p->rx, ry = p->ry, cb1 = k->cb1, cb2 = k->cb2;
+        const double tq = tau[i - 1];
+        const double ud = (-tq - q0) * k->id;
+        k->ud = ud;
+        const double r1 = q1 + (k->d2 * cb1 + k->e2 * cb2);
+        const double r2 = q2 + (k->e2 * cb1 + k->f2 * cb2);
+        const double w0 = (p->pa[0] - tq) + (rx * r2 - ry * r1);
+        q0 = w0 - k->sa * ud;
+        q1 = p->pa[1] + (r1 + k->ba * ud);
+        q2 = p->pa[2] + (r2 + k->ca * ud);
     }
+    /* stage 2's base and pass 3 into k2', fused with the update: v1 = v0 + h (k1 + k2') / 2,
+     * q1 = q_m + h v1 / 2 = q0 + h (v0 + v1) / 2; and the quick state check (step.c) */
+    double nan_sum = 0.0, vmax = 0.0;
+#define SK_ROS2_UPDATE(j, k2j)                                                             \
+    do {                                                                                   \
+        const double acc_ = 0.5 * (k1[j] + (k2j)), v0_ = qd[j], v1_ = v0_ + h * acc_;      \
+        const double q1_ = q[j] + hh * (v0_ + v1_);                                        \
+        qdd[j] = acc_;                                                                     \
+        q[j] = q1_;                                                                        \
+        qd[j] = v1_;                                                                       \
+        nan_sum += ((q1_ + v1_) + acc_) * 0.0; /* NaN: one not finite (or overflow) */      \
+        const double av_ = fabs(v1_);                                                      \
+        vmax = av_ > vmax ? av_ : vmax;                                                    \
+    } while (0)
+    a0 = -(bi[0] * q0 + bi[1] * q1 + bi[2] * q2);
+    a1 = -(bi[1] * q0 + bi[3] * q1 + bi[4] * q2);
+    a2 = -(bi[2] * q0 + bi[4] * q1 + bi[5] * q2);
+    SK_ROS2_UPDATE(0, a1 - L[0].cb1);
+    SK_ROS2_UPDATE(1, a2 - L[0].cb2);
+    SK_ROS2_UPDATE(2, a0);
+    for (int i = 1; i < n; i++) {
+        const sk_link_ws *k = &L[i];
+        const double b1 = a1 + k->cb1, b2 = a2 + k->cb2;
+        const double a0n = (k->ud - k->kb * b1 - k->kc * b2) + k->h * a0;
+        a1 = b1 - a0 * L[i - 1].ry;
+        a2 = b2 + a0 * L[i - 1].rx;
+        a0 = a0n;
+        SK_ROS2_UPDATE(2 + i, a0);
+    }
+#undef SK_ROS2_UPDATE
+    (void)nq;
+    return nan_sum == 0.0 && !(vmax > m->runaway_speed);
 }
 
-void sk__step_rosenbrock(const sk_model *m, sk_workspace *ws, double *q, double *qd,
-                         const double *tau, const double *fext, double h, double *ffric,
-                         double *qdd)
+/* With GCC on x86-64 the step is compiled twice, for AVX and for the baseline, and the
+ * loader picks one (an ifunc): the same operations in the same order without FMA, so the
+ * same bits, in about a fifth fewer instructions (three-operand forms, no register
+ * copies).  docs/kernel-step.md has the measurement. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__has_attribute)
+#if __has_attribute(target_clones)
+#define SK_ROS2_CLONES __attribute__((target_clones("avx", "default")))
+#endif
+#endif
+#ifndef SK_ROS2_CLONES
+#define SK_ROS2_CLONES
+#endif
+
+SK_ROS2_CLONES
+int sk__step_rosenbrock(const sk_model *m, sk_workspace *ws, double *q, double *qd,
+                        const double *tau, const double *fext, double h, double *ffric,
+                        double *qdd)
 {
-    if (m->friction == SK_FRICTION_COULOMB) {
-        if (fext)
-            ros2_run(m, ws, q, qd, tau, 1, fext, SK_FRICTION_COULOMB, ffric, h, qdd);
-        else
-            ros2_run(m, ws, q, qd, tau, 0, NULL, SK_FRICTION_COULOMB, ffric, h, qdd);
-    } else if (m->friction == SK_FRICTION_VISCOUS) {
-        ros2_run(m, ws, q, qd, tau, fext != NULL, fext, SK_FRICTION_VISCOUS, ffric, h, qdd);
-    } else {
-        ros2_run(m, ws, q, qd, tau, fext != NULL, fext, SK_FRICTION_NONE, NULL, h, qdd);
-        if (ffric)
-            for (int i = 0; i < 3 * m->n; i++)
-                ffric[i] = 0.0;
+    /* zero wrenches (the usual case) take the loops without them: the bits of all of them
+     * but the signs ORed together (a branch-free loop) are zero only if each is +-0 */
+    uint64_t bits = 0;
+    if (fext) {
+        const int nw = 3 * m->n;
+        int k = 0;
+#if defined(__GNUC__)
+        typedef uint64_t sk_v2u __attribute__((vector_size(16)));
+        sk_v2u acc = {0, 0};
+        for (; k + 1 < nw; k += 2) {
+            sk_v2u u;
+            memcpy(&u, &fext[k], sizeof u);
+            acc |= u;
+        }
+        bits = acc[0] | acc[1];
+#endif
+        for (; k < nw; k++) {
+            uint64_t u;
+            memcpy(&u, &fext[k], sizeof u);
+            bits |= u;
+        }
     }
+    const int wext = (bits << 1) != 0;
+    if (m->friction == SK_FRICTION_COULOMB) {
+        if (wext)
+            return ros2_run(m, ws, q, qd, tau, 1, fext, SK_FRICTION_COULOMB, ffric, h, qdd);
+        return ros2_run(m, ws, q, qd, tau, 0, NULL, SK_FRICTION_COULOMB, ffric, h, qdd);
+    }
+    if (m->friction == SK_FRICTION_VISCOUS)
+        return ros2_run(m, ws, q, qd, tau, wext, fext, SK_FRICTION_VISCOUS, ffric, h, qdd);
+    if (ffric)
+        for (int i = 0; i < 3 * m->n; i++)
+            ffric[i] = 0.0;
+    return ros2_run(m, ws, q, qd, tau, wext, fext, SK_FRICTION_NONE, NULL, h, qdd);
 }

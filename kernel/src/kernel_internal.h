@@ -68,9 +68,10 @@ void sk__forward_implicit_again(const sk_model *m, sk_workspace *ws, const doubl
                                 double h, double *qdd);
 
 /* One SK_ROSENBROCK step of h in place on q, qd (N+2 each), inputs held: qdd gets the
- * step's mean acceleration, ffric (or NULL) the friction of the first stage.  The scheme
- * is documented at sk_step (step.c) and in docs/kernel-step.md.  No allocation. */
-void sk__step_rosenbrock(const sk_model *m, sk_workspace *ws, double *q, double *qd,
+ * step's mean acceleration, ffric (or NULL) the friction of the first stage.  Returns 1
+ * when the new state is finite and within m->runaway_speed (then step.c's check_state has
+ * nothing to find), else 0.  The scheme: aba.c, docs/kernel-step.md.  No allocation. */
+int sk__step_rosenbrock(const sk_model *m, sk_workspace *ws, double *q, double *qd,
                          const double *tau, const double *fext, double h, double *ffric,
                          double *qdd);
 

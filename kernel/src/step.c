@@ -166,12 +166,20 @@ static void step_rk4(const sk_model *m, sk_data *d, double h)
 
 sk_status sk_step(const sk_model *m, sk_data *d, double h, sk_integrator integ)
 {
+    if (integ == SK_ROSENBROCK) {
+        /* it checks the state as it writes it: check_state only to find what it saw */
+        const int ok =
+            sk__step_rosenbrock(m, d->ws, d->q, d->qd, d->tau, d->fext, h, d->ffric, d->qdd);
+        d->t += h;
+        d->step++;
+        if (!ok)
+            check_state(m, d);
+        return d->warn.code;
+    }
     if (integ == SK_EULER)
         step_euler(m, d, h);
     else if (integ == SK_IMPLICIT)
         step_implicit(m, d, h);
-    else if (integ == SK_ROSENBROCK)
-        sk__step_rosenbrock(m, d->ws, d->q, d->qd, d->tau, d->fext, h, d->ffric, d->qdd);
     else
         step_rk4(m, d, h);
     d->t += h;
