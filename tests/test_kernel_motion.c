@@ -242,7 +242,7 @@ static void test_euler_order(void **st)
 static void test_repeatable(void **st)
 {
     (void)st;
-    for (int integ = 0; integ < 3; integ++) {
+    for (int integ = 0; integ < 4; integ++) {
         double *traj[2];
         sk_model *m = sk_model_new(6);
         for (int r = 0; r < 2; r++) {

@@ -508,7 +508,8 @@ void sk_friction_eval(const sk_model *m, sk_data *d)
 /* ---- SK_ROSENBROCK: two stages at the midpoint position sharing one factorisation ----
  *
  * With q_m = q + h qd / 2 held, the velocities take one step of the W-method ROS2
- * (Verwer et al. 1999; second order whatever W, L-stable for g = 1 + 1/sqrt 2):
+ * (Verwer et al. 1999; second order whatever W and g, L-stable for g = 1 -+ 1/sqrt 2;
+ * 1 - 1/sqrt 2 has the smaller error, docs/kernel-step.md):
  *   W k1 = a(q_m, v0),  W k2 = a(q_m, v0 + h k1) - 2 k1,  v1 = v0 + h (3 k1 + k2) / 2,
  * W = I + g h M^-1 K, K = J^T D J at (q_m, v0).  Multiplied by M, with k2' = k2 + 2 k1:
  *   (M + g h K) k1 = F(q_m, v0),  (M + g h K) k2' = F(q_m, v0 + h k1) + 2 g h K k1,

@@ -59,7 +59,7 @@ static int crosscheck(void)
 }
 
 typedef struct {
-    double sk_fwd, sk_aba, mj, sk_damped;
+    double sk_fwd, sk_aba, mj, sk_damped, st_imp, st_ros;
 } timing;
 
 static char mj_note[100]; /* why MuJoCo could not be timed, for the table */
@@ -125,6 +125,11 @@ static timing time_links(int n)
         snprintf(mj_note, sizeof mj_note, "%s",
                  strstr(err, "XML_ELEMENT_DEPTH_EXCEEDED") ? "XML_ELEMENT_DEPTH_EXCEEDED"
                                                            : "model load failed");
+    /* the two friction-implicit steps of 2 ms, each on its own data stepping on from the
+     * timed state (friction keeps it bounded) */
+    sk_data *di = sk_data_new(m), *dr = sk_data_new(m);
+    bench_state(m, di);
+    bench_state(m, dr);
     sk_model *mf = sk_model_new(n); /* same, frictionless, for the ABA alone */
     mf->friction = SK_FRICTION_NONE;
     sk_model_finish(mf, NULL, 0);
@@ -142,7 +147,7 @@ static timing time_links(int n)
         c_mj = calibrate((now_ns() - t0) / 5);
     }
 
-    double a[REPS], b[REPS], c[REPS], e[REPS];
+    double a[REPS], b[REPS], c[REPS], e[REPS], fi[REPS], fr[REPS];
     for (int r = 0; r < REPS; r++) { /* interleaved, so that noise hits all alike */
         t0 = now_ns();
         for (long k = 0; k < c_sk; k++)
@@ -156,6 +161,14 @@ static timing time_links(int n)
         for (long k = 0; k < c_sk; k++)
             sk_forward_damped(m, d, 2e-3);
         e[r] = (now_ns() - t0) / (double)c_sk;
+        t0 = now_ns();
+        for (long k = 0; k < c_sk / 3; k++)
+            sk_step(m, di, 2e-3, SK_IMPLICIT);
+        fi[r] = (now_ns() - t0) / (double)(c_sk / 3);
+        t0 = now_ns();
+        for (long k = 0; k < c_sk / 3; k++)
+            sk_step(m, dr, 2e-3, SK_ROSENBROCK);
+        fr[r] = (now_ns() - t0) / (double)(c_sk / 3);
         c[r] = NAN;
         if (md) {
             t0 = now_ns();
@@ -167,9 +180,15 @@ static timing time_links(int n)
     qsort(a, REPS, sizeof a[0], cmp_double);
     qsort(b, REPS, sizeof b[0], cmp_double);
     qsort(e, REPS, sizeof e[0], cmp_double);
+    qsort(fi, REPS, sizeof fi[0], cmp_double);
+    qsort(fr, REPS, sizeof fr[0], cmp_double);
     if (md)
         qsort(c, REPS, sizeof c[0], cmp_double);
-    timing t = {a[REPS / 2], b[REPS / 2], c[REPS / 2], e[REPS / 2]};
+    timing t = {a[REPS / 2], b[REPS / 2], c[REPS / 2], e[REPS / 2], fi[REPS / 2], fr[REPS / 2]};
+    if (di->warn.code != SK_OK || dr->warn.code != SK_OK)
+        fprintf(stderr, "bench_kernel: N = %d: a timed step went wrong\n", n);
+    sk_data_free(di);
+    sk_data_free(dr);
     if (md)
         mj_deleteData(md);
     if (mm)
@@ -213,21 +232,24 @@ int main(int argc, char **argv)
     printf("\nns of thread CPU time per call, median of %d interleaved batches of ~%.0f ms each "
            "(sk_forward: the paper's links with Coulomb friction; sk_aba: ABA alone; "
            "sk_forward_damped: sk_forward with the friction implicit over h = 2 ms, one "
-           "third of an SK_IMPLICIT step; mj_forward: MuJoCo %s, no friction, contacts off)\n\n",
+           "third of an SK_IMPLICIT step; sk_step: one step of 2 ms, SK_IMPLICIT and "
+           "SK_ROSENBROCK; mj_forward: MuJoCo %s, no friction, contacts off)\n\n",
            REPS, BATCH_NS / 1e6, mj_versionString());
-    printf("| N | sk_forward (ns) | sk_aba (ns) | sk_forward_damped (ns) | mj_forward (ns) | "
-           "mj_forward / sk_forward | sk_forward / sk_forward(N=6) | ns per link |\n"
-           "|---|---|---|---|---|---|---|---|\n");
+    printf("| N | sk_forward (ns) | sk_aba (ns) | sk_forward_damped (ns) | sk_step IMPLICIT (ns) | "
+           "sk_step ROSENBROCK (ns) | mj_forward (ns) | mj_forward / sk_forward | "
+           "sk_forward / sk_forward(N=6) | ns per link |\n"
+           "|---|---|---|---|---|---|---|---|---|---|\n");
     for (int k = 0; k < 7; k++) {
         mj_note[0] = '\0';
         t[k] = time_links(ns[k]);
         if (isnan(t[k].mj))
-            printf("| %d | %.0f | %.0f | %.0f | n/a | n/a | %.2f | %.1f |\n", ns[k], t[k].sk_fwd,
-                   t[k].sk_aba, t[k].sk_damped, t[k].sk_fwd / t[0].sk_fwd, t[k].sk_fwd / ns[k]);
-        else
-            printf("| %d | %.0f | %.0f | %.0f | %.0f | %.1f | %.2f | %.1f |\n", ns[k],
-                   t[k].sk_fwd, t[k].sk_aba, t[k].sk_damped, t[k].mj, t[k].mj / t[k].sk_fwd,
+            printf("| %d | %.0f | %.0f | %.0f | %.0f | %.0f | n/a | n/a | %.2f | %.1f |\n", ns[k],
+                   t[k].sk_fwd, t[k].sk_aba, t[k].sk_damped, t[k].st_imp, t[k].st_ros,
                    t[k].sk_fwd / t[0].sk_fwd, t[k].sk_fwd / ns[k]);
+        else
+            printf("| %d | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.1f | %.2f | %.1f |\n", ns[k],
+                   t[k].sk_fwd, t[k].sk_aba, t[k].sk_damped, t[k].st_imp, t[k].st_ros, t[k].mj,
+                   t[k].mj / t[k].sk_fwd, t[k].sk_fwd / t[0].sk_fwd, t[k].sk_fwd / ns[k]);
         if (mj_note[0])
             notes++, snprintf(note_text, sizeof note_text, "%s", mj_note);
         fflush(stdout);

@@ -12,7 +12,8 @@ import csv, json, math, os, subprocess, sys, tempfile, time
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 RUN = os.path.join(ROOT, "build", "bin", "snake-run")
 DEFAULT = ["tuned_heading_45.json", "tuned_velocity_017.json", "paper_nav_obstacle.json"]
-VARIANTS = [("rk4", None), ("rk4", 0.002), ("implicit", 0.002), ("implicit", 0.001)]
+VARIANTS = [("rk4", None), ("rk4", 0.002), ("implicit", 0.002), ("implicit", 0.001),
+            ("rosenbrock", 0.002), ("rosenbrock", 0.001)]
 
 
 def run(tmp, scen, integ, step, tag):

@@ -26,6 +26,7 @@
  * loop itself unstable on this robot (kd T / J > 2 for the lightest joint mode, J ~ 1e-4
  * kg m^2): the links spin whatever the integrator step (see docs/kernel-step.md). */
 #define CONTROL_PERIOD_DEFAULT 1e-3
+#define N_INTEG 4 /* SK_RK4, SK_EULER, SK_IMPLICIT, SK_ROSENBROCK */
 #define REF_SUBSTEPS 128 /* reference step = control period / 128 */
 
 #define STABLE_ANGLE_TOL 1e-4 /* rad: the accuracy asked of the default step */
@@ -36,7 +37,10 @@
 
 static const char *integ_name(sk_integrator integ)
 {
-    return integ == SK_RK4 ? "rk4" : integ == SK_EULER ? "euler" : "implicit";
+    return integ == SK_RK4        ? "rk4"
+           : integ == SK_EULER    ? "euler"
+           : integ == SK_IMPLICIT ? "implicit"
+                                  : "rosenbrock";
 }
 
 static double CONTROL_PERIOD = CONTROL_PERIOD_DEFAULT;
@@ -122,7 +126,7 @@ static void energy_study(void)
            ENERGY_T);
     printf("| integrator | h (ms) | largest deviation | at the end |\n|---|---|---|---|\n");
     const double hs[] = {2e-3, 1e-3, 0.25e-3};
-    for (int integ = 0; integ < 3; integ++) {
+    for (int integ = 0; integ < N_INTEG; integ++) {
         for (size_t k = 0; k < sizeof hs / sizeof hs[0]; k++) {
             sk_model *m = sk_model_new(6);
             m->friction = SK_FRICTION_NONE;
@@ -215,7 +219,7 @@ int main(int argc, char **argv)
     printf("| integrator | h (ms) | max angle error (rad) | final CoM error (m) | cost (ms per "
            "simulated s) |\n|---|---|---|---|---|\n");
     const int subs[] = {1, 2, 4, 8, 16, 32};
-    for (int integ = 0; integ < 3; integ++) {
+    for (int integ = 0; integ < N_INTEG; integ++) {
         for (size_t k = 0; k < sizeof subs / sizeof subs[0]; k++) {
             run_result r = run(v_eps, duration, subs[k], (sk_integrator)integ);
             compare(&r, &ref, n);

@@ -41,9 +41,9 @@ typedef enum {
  * velocity Jacobian taken implicitly (qdd from (M + h J^T D J) qdd = F(q, qd), D = -df/dv
  * per link centre), extrapolated from two half steps and one full step: second order,
  * 3 forward-dynamics calls, damps the friction at steps far above v_eps / (mu g).
- * ROSENBROCK: a two-stage Rosenbrock (W-) method, L-stable, second order, on the
- * velocities at the step's midpoint position q + h qd / 2 (both stages share one set of
- * articulated inertias, M + g h J^T D J with g = 1 + 1/sqrt 2; the second stage reruns
+ * ROSENBROCK: a two-stage Rosenbrock W-method (ROS2, g = 1 - 1/sqrt 2: second order,
+ * L-stable) on the velocities at the step's midpoint position q + h qd / 2, both stages
+ * solved with one set of articulated inertias, M + g h J^T D J (the second reruns only
  * the velocity terms, the bias and the solve), then q += h (qd + qd_new) / 2. */
 typedef enum { SK_RK4 = 0, SK_EULER = 1, SK_IMPLICIT = 2, SK_ROSENBROCK = 3 } sk_integrator;
 
