@@ -515,8 +515,12 @@ void sk_friction_eval(const sk_model *m, sk_data *d)
  *   (M + g h K) k1 = F(q_m, v0),  (M + g h K) k2' = F(q_m, v0 + h k1) + 2 g h K k1,
  *   v1 = v0 + h (k1 + k2') / 2,
  * so both solves use the articulated inertias of the first (pass 2's inertia half and the
- * base's inverse are kept), and 2 g h K k1 is a force 2 g D (v_c2 - v_c1) at each link
- * centre (v_c the centre velocities of the two stages).  Then q1 = q_m + h v1 / 2.
+ * base's inverse are kept).  The friction of stage 2 is stage 1's linearised,
+ * f(v0) - D (v_c2 - v_c1): it differs from f(v_c2) by O(h^2), which keeps the order, and at
+ * steps far above v_eps / (mu g) one linearisation in the step is far more accurate than
+ * the stiff sign evaluated where stage 1 overshoots (docs/kernel-step.md); with
+ * 2 g h K k1 = 2 g D (v_c2 - v_c1) the centre force of stage 2 is
+ * f(v0) + (2 g - 1) D (v_c2 - v_c1).  Then q1 = q_m + h v1 / 2.
  *
  * Everything at a link centre is taken in the link frame (e, n) = ((c, s), (-s, c)):
  * there D = diag(kt, kn) / (g h), the centre velocity is (vt, vn) = (v_P . e, v_P . n +
@@ -635,11 +639,7 @@ static SK_INLINE int ros2_run(const sk_model *m, sk_workspace *ws, double *restr
                 kn = hd * sn * k->dzn;
                 st *= k->zt;
                 sn *= k->zn;
-                k->ft = fp.mu_t[i] * mg;
-                k->fn = fp.mu_n[i] * mg;
             } else {
-                k->ft = fp.c_t[i];
-                k->fn = fp.c_n[i];
                 st = fp.c_t[i] * k->vt;
                 sn = fp.c_n[i] * k->vn;
                 kt = hd * fp.c_t[i];
@@ -652,6 +652,8 @@ static SK_INLINE int ros2_run(const sk_model *m, sk_workspace *ws, double *restr
             }
             k->kt = kt;
             k->kn = kn;
+            k->ft = st;
+            k->fn = sn;
             /* the damping acts on the whole acceleration J qdd + c^_i; the bias takes back
              * H c^_i (c^_i = sum_{j<=i} c_j, pure linear), a force at the centre */
             chx += k->cb1;
@@ -740,13 +742,14 @@ static SK_INLINE int ros2_run(const sk_model *m, sk_workspace *ws, double *restr
     }
     /* stage 1's base and pass 3 (as aba_run's) into k1, fused with stage 2's velocity
      * terms, friction and bias at (q_m, v2 = v0 + h k1), link by link tail to head; the
-     * force 2 g D (v_c2 - v_c1) is (2 / h) diag(kt, kn) (dvt, dvn) in the link frame */
+     * friction f(v0) + (2 g - 1) D (v_c2 - v_c1) is -(ft, fn) + (2 g - 1) / (g h) diag(kt, kn)
+     * (dvt, dvn) in the link frame */
     double a0 = -(bi[0] * q0 + bi[1] * q1 + bi[2] * q2);
     double a1 = -(bi[1] * q0 + bi[3] * q1 + bi[4] * q2);
     double a2 = -(bi[2] * q0 + bi[4] * q1 + bi[5] * q2);
     k1[0] = a1 - L[0].cb1;
     k1[1] = a2 - L[0].cb2;
-    const double kf = 2.0 / h;
+    const double kf = (2.0 * SK_ROS2_GAMMA - 1.0) / (SK_ROS2_GAMMA * h);
     vx = qd[0] + h * k1[0];
     vy = qd[1] + h * k1[1];
     wprev = 0.0;
@@ -767,14 +770,11 @@ static SK_INLINE int ros2_run(const sk_model *m, sk_workspace *ws, double *restr
             Fn = k->en;
         }
         if (damp) {
-            double zt = vt, zn = vn;
-            if (mode == SK_FRICTION_COULOMB)
-                sgn_eps2(vt, vn, eps2, &zt, &zn);
             chx += cb1;
             chy += cb2;
             const double cht = chx * cs + chy * sn, chn = chy * cs - chx * sn;
-            Ft += k->kt * (cht + kf * (vt - k->vt)) - k->ft * zt;
-            Fn += k->kn * (chn + kf * (vn - k->vn)) - k->fn * zn;
+            Ft += k->kt * (cht + kf * (vt - k->vt)) - k->ft;
+            Fn += k->kn * (chn + kf * (vn - k->vn)) - k->fn;
         }
         const double mw = mass[i] * w;
         const double Pt = -mw * vn - Ft, Pn = mw * vt - Fn;

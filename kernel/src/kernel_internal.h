@@ -26,7 +26,8 @@ typedef struct {
     double vt, vn;      /* centre velocity along / across the link, first stage       */
     double kt, kn;      /* the damping g h D in the link frame (Coulomb: g h mu m g
                            sgn_eps'(v); viscous: g h c)                               */
-    double ft, fn;      /* friction scale along / across (mu m g or c)                */
+    double ft, fn;      /* friction along / across at the first stage (its force is
+                           -(ft, fn) in the link frame)                                */
     double et, en;      /* fext's force in the link frame                             */
     double id, sa;      /* 1 / D and s of pass 2                                      */
     double ba, ca;      /* U's translational part (b, c) of pass 2                    */
