@@ -5,6 +5,7 @@
 # against this tree's build/.  Exit status: that of the checks.
 #   tools/sim/check_paper_plant.sh implicit          # its default step (sk_default_dt)
 #   tools/sim/check_paper_plant.sh implicit 0.002    # one plant step per 2 ms period
+#   tools/sim/check_paper_plant.sh rosenbrock 0.002
 set -eu
 root=$(cd "$(dirname "$0")/../.." && pwd)
 integ=${1:?usage: check_paper_plant.sh INTEGRATOR [PLANT_STEP]}
@@ -13,8 +14,9 @@ tmp=$(mktemp -d /tmp/check_paper_plant.XXXXXX)
 trap 'rm -rf "$tmp"' EXIT
 mkdir -p "$tmp/tests/paper" "$tmp/tests/nav" "$tmp/scenarios"
 ln -s "$root/build" "$tmp/build"
-cp "$root/tests/paper/paper_results.py" "$tmp/tests/paper/"
-cp "$root/tests/nav/paper_nav.py" "$tmp/tests/nav/"
+# the checks and the independent recomputations they import
+cp "$root/tests/paper/paper_results.py" "$root/tests/paper/recompute.py" "$tmp/tests/paper/"
+cp "$root/tests/nav/paper_nav.py" "$root/tests/nav/recompute_nav.py" "$tmp/tests/nav/"
 python3 - "$root/scenarios" "$tmp/scenarios" "$integ" "$step" <<'PY'
 import glob, json, os, sys
 src, dst, integ, step = sys.argv[1:]
