@@ -64,7 +64,18 @@ uint8_t sw_crc8(const uint8_t *p, size_t n)
 
 /* E2E profile 1 style, data ID mode "both bytes": the 16-bit data ID (here the CAN
  * identifier) enters first, low byte then high byte, then the frame's bytes after
- * the CRC byte. */
+ * the CRC byte.  The host build runs the table in one loop over the frame (no calls). */
+#if defined(SW_CRC_TABLE) && SW_CRC_TABLE
+uint8_t sw_frame_crc(const sw_frame *f)
+{
+    uint8_t crc = sw_crc8_table[(uint8_t)(0xFFu ^ (f->id & 0xFFu))];
+    crc = sw_crc8_table[(uint8_t)(crc ^ (uint8_t)(f->id >> 8))];
+    for (uint8_t i = 1u; i < f->dlc; i++) {
+        crc = sw_crc8_table[(uint8_t)(crc ^ f->data[i])];
+    }
+    return (uint8_t)(crc ^ 0xFFu);
+}
+#else
 uint8_t sw_frame_crc(const sw_frame *f)
 {
     uint8_t id[2] = { (uint8_t)(f->id & 0xFFu), (uint8_t)(f->id >> 8) };
@@ -73,59 +84,70 @@ uint8_t sw_frame_crc(const sw_frame *f)
         crc = sw_crc8_update(crc, &f->data[1], (size_t)(f->dlc - 1));
     return (uint8_t)(crc ^ 0xFFu);
 }
+#endif
 
 /* ---- frame table --------------------------------------------------------- */
 
+/* Counter slots: the fixed frames, then torque groups, joints, telemetry. */
+#define SLOT_NAV 0
+#define SLOT_SYNC 1
+#define SLOT_STATUS 2
+#define SLOT_REJECTS 3
+#define SLOT_IMU 4
+#define SLOT_VEL 5
 #define SLOT_TORQUE 6
 #define SLOT_JOINT (SLOT_TORQUE + SW_MAX_TORQUE_GROUPS)
 #define SLOT_TELEM (SLOT_JOINT + SW_MAX_JOINTS)
 
 int sw_slot(uint16_t id)
 {
+    /* the joints first: most of the bus's frames */
+    if (id >= SW_ID_JOINT_BASE && id < SW_ID_JOINT_BASE + SW_MAX_JOINTS)
+        return SLOT_JOINT + (int)(id - SW_ID_JOINT_BASE);
     switch (id) {
-    case SW_ID_NAV_CMD: return 0;
-    case SW_ID_SYNC: return 1;
-    case SW_ID_STATUS: return 2;
-    case SW_ID_REJECTS: return 3;
-    case SW_ID_IMU: return 4;
-    case SW_ID_BODY_VEL: return 5;
+    case SW_ID_NAV_CMD: return SLOT_NAV;
+    case SW_ID_SYNC: return SLOT_SYNC;
+    case SW_ID_STATUS: return SLOT_STATUS;
+    case SW_ID_REJECTS: return SLOT_REJECTS;
+    case SW_ID_IMU: return SLOT_IMU;
+    case SW_ID_BODY_VEL: return SLOT_VEL;
     case SW_ID_TELEM: return SLOT_TELEM;
     default: break;
     }
     if (id >= SW_ID_TORQUE_BASE && id < SW_ID_TORQUE_BASE + SW_MAX_TORQUE_GROUPS)
         return SLOT_TORQUE + (int)(id - SW_ID_TORQUE_BASE);
-    if (id >= SW_ID_JOINT_BASE && id < SW_ID_JOINT_BASE + SW_MAX_JOINTS)
-        return SLOT_JOINT + (int)(id - SW_ID_JOINT_BASE);
     return -1;
+}
+
+/* The DLC of the frame in counter slot s (-1: no slot), 0 when this robot has none. */
+static uint8_t slot_dlc(int s, uint8_t n_joints)
+{
+    static const uint8_t fixed[SLOT_TORQUE] = { SW_DLC_NAV_CMD, SW_DLC_SYNC, SW_DLC_STATUS,
+                                               SW_DLC_REJECTS, SW_DLC_IMU, SW_DLC_BODY_VEL };
+    const unsigned nj = (n_joints > SW_MAX_JOINTS) ? SW_MAX_JOINTS : n_joints;
+    uint8_t dlc = 0u;
+    if (s < 0) {
+        /* not in the frame table */
+    } else if (s < SLOT_TORQUE) {
+        dlc = fixed[s];
+    } else if (s < SLOT_JOINT) {
+        /* torque group g: k = min(3, J - 3g) joints, none past the robot's last */
+        const unsigned first = (unsigned)(s - SLOT_TORQUE) * SW_TORQUE_PER_FRAME;
+        if (first < nj) {
+            const unsigned k = nj - first;
+            dlc = (uint8_t)(2u + (2u * ((k > SW_TORQUE_PER_FRAME) ? SW_TORQUE_PER_FRAME : k)));
+        }
+    } else if (s < SLOT_TELEM) {
+        dlc = ((unsigned)(s - SLOT_JOINT) < nj) ? SW_DLC_JOINT : 0u;
+    } else {
+        dlc = SW_DLC_TELEM;
+    }
+    return dlc;
 }
 
 uint8_t sw_dlc(uint16_t id, uint8_t n_joints)
 {
-    switch (id) {
-    case SW_ID_NAV_CMD: return SW_DLC_NAV_CMD;
-    case SW_ID_SYNC: return SW_DLC_SYNC;
-    case SW_ID_STATUS: return SW_DLC_STATUS;
-    case SW_ID_REJECTS: return SW_DLC_REJECTS;
-    case SW_ID_IMU: return SW_DLC_IMU;
-    case SW_ID_BODY_VEL: return SW_DLC_BODY_VEL;
-    case SW_ID_TELEM: return SW_DLC_TELEM;
-    default: break;
-    }
-    if (id >= SW_ID_TORQUE_BASE && id < SW_ID_TORQUE_BASE + SW_MAX_TORQUE_GROUPS) {
-        unsigned g = id - SW_ID_TORQUE_BASE;
-        unsigned first = g * SW_TORQUE_PER_FRAME;
-        if (n_joints > SW_MAX_JOINTS)
-            n_joints = SW_MAX_JOINTS;
-        if (first >= n_joints)
-            return 0; /* no such group on this robot */
-        unsigned k = n_joints - first;
-        if (k > SW_TORQUE_PER_FRAME)
-            k = SW_TORQUE_PER_FRAME;
-        return (uint8_t)(2u + 2u * k);
-    }
-    if (id >= SW_ID_JOINT_BASE && id < SW_ID_JOINT_BASE + SW_MAX_JOINTS)
-        return (id - SW_ID_JOINT_BASE) < n_joints ? SW_DLC_JOINT : 0;
-    return 0;
+    return slot_dlc(sw_slot(id), n_joints);
 }
 
 /* ---- scaled integers ----------------------------------------------------- */
@@ -182,9 +204,9 @@ void sw_tx_init(sw_tx *tx)
     memset(tx, 0, sizeof *tx);
 }
 
-void sw_protect(sw_tx *tx, sw_frame *f)
+/* Sets the alive counter of slot s (-1: none, counter 0) and writes the CRC. */
+static void protect_slot(sw_tx *tx, sw_frame *f, int s)
 {
-    int s = sw_slot(f->id);
     uint8_t ctr = 0;
     if (s >= 0) {
         ctr = tx->next[s];
@@ -192,6 +214,11 @@ void sw_protect(sw_tx *tx, sw_frame *f)
     }
     f->data[1] = (uint8_t)((f->data[1] & 0xF0u) | ctr);
     f->data[0] = sw_frame_crc(f);
+}
+
+void sw_protect(sw_tx *tx, sw_frame *f)
+{
+    protect_slot(tx, f, sw_slot(f->id));
 }
 
 static void start(sw_frame *f, uint16_t id, uint8_t dlc, uint8_t flags)
@@ -208,14 +235,14 @@ void sw_pack_nav_cmd(sw_tx *tx, sw_frame *f, float heading, float speed, uint8_t
     put16(&f->data[2], scale(heading, SW_RES_HEADING, SW_MAX_HEADING));
     int32_t s = scale(speed, SW_RES_SPEED, SW_MAX_SPEED);
     put16(&f->data[4], s < 0 ? 0 : s);
-    sw_protect(tx, f);
+    protect_slot(tx, f, SLOT_NAV);
 }
 
 void sw_pack_sync_flags(sw_tx *tx, sw_frame *f, uint16_t step, uint8_t flags)
 {
     start(f, SW_ID_SYNC, SW_DLC_SYNC, flags & SW_SYNC_FLAG_END);
     put16(&f->data[2], step);
-    sw_protect(tx, f);
+    protect_slot(tx, f, SLOT_SYNC);
 }
 
 void sw_pack_sync(sw_tx *tx, sw_frame *f, uint16_t step)
@@ -239,7 +266,7 @@ void sw_pack_status(sw_tx *tx, sw_frame *f, uint8_t mode, uint8_t faults, uint16
     f->data[2] = mode;
     f->data[3] = faults;
     put16(&f->data[4], step);
-    sw_protect(tx, f);
+    protect_slot(tx, f, SLOT_STATUS);
 }
 
 static uint8_t sat8(uint32_t v)
@@ -255,7 +282,7 @@ void sw_pack_rejects(sw_tx *tx, sw_frame *f, const sw_counts *c)
     f->data[4] = sat8(c->crc);
     f->data[5] = sat8(c->counter);
     f->data[6] = sat8(c->range);
-    sw_protect(tx, f);
+    protect_slot(tx, f, SLOT_REJECTS);
 }
 
 /* The yaw in counts of SW_RES_YAW.  A yaw whose count does not fit int32_t (|yaw| beyond
@@ -273,7 +300,7 @@ void sw_pack_imu(sw_tx *tx, sw_frame *f, float yaw, float rate)
     int32_t raw = yaw_counts(yaw);
     put16(&f->data[2], (int32_t)(uint16_t)(uint32_t)raw);
     put16(&f->data[4], scale(rate, SW_RES_RATE, SW_MAX_RATE));
-    sw_protect(tx, f);
+    protect_slot(tx, f, SLOT_IMU);
 }
 
 void sw_pack_body_vel(sw_tx *tx, sw_frame *f, float vx, float vy)
@@ -281,7 +308,7 @@ void sw_pack_body_vel(sw_tx *tx, sw_frame *f, float vx, float vy)
     start(f, SW_ID_BODY_VEL, SW_DLC_BODY_VEL, 0);
     put16(&f->data[2], scale(vx, SW_RES_VEL, SW_MAX_VEL));
     put16(&f->data[4], scale(vy, SW_RES_VEL, SW_MAX_VEL));
-    sw_protect(tx, f);
+    protect_slot(tx, f, SLOT_VEL);
 }
 
 void sw_pack_joint(sw_tx *tx, sw_frame *f, uint8_t joint, float angle, float rate)
@@ -302,37 +329,42 @@ void sw_pack_telem(sw_tx *tx, sw_frame *f, uint8_t index, float value)
     f->data[4] = (uint8_t)((u >> 8) & 0xFFu);
     f->data[5] = (uint8_t)((u >> 16) & 0xFFu);
     f->data[6] = (uint8_t)(u >> 24);
-    sw_protect(tx, f);
+    protect_slot(tx, f, SLOT_TELEM);
 }
 
 /* ---- receive side -------------------------------------------------------- */
 
-sw_result sw_unpack(const sw_frame *f, uint8_t n_joints, sw_msg *m)
+/* The receiver's checks but the alive counter's, in its order (identifier, length, the
+ * CRC when crc is true, signals), and the signals into m: the verdict, the frame's counter
+ * slot in *slot. */
+static sw_result decode(const sw_frame *f, uint8_t n_joints, bool crc, sw_msg *m, int *slot)
 {
-    if (sw_slot(f->id) < 0)
+    const int s = sw_slot(f->id);
+    const uint8_t want = slot_dlc(s, n_joints); /* 0: not a frame of this robot */
+    *slot = s;
+    if (want == 0u)
         return SW_REJ_UNKNOWN_ID;
-    uint8_t want = sw_dlc(f->id, n_joints);
-    if (want == 0)
-        return SW_REJ_UNKNOWN_ID; /* a joint or group this robot does not have */
     if (f->dlc != want)
         return SW_REJ_LENGTH;
+    if (crc && (f->data[0] != sw_frame_crc(f)))
+        return SW_REJ_CRC;
     const uint8_t *d = f->data;
     uint8_t flags = (uint8_t)(d[1] >> 4);
     memset(m, 0, sizeof *m);
     m->counter = (uint8_t)(d[1] & 0x0Fu);
-    if (f->id == SW_ID_NAV_CMD) {
-        int16_t h = get16(&d[2]), s = get16(&d[4]);
+    if (s == SLOT_NAV) {
+        int16_t h = get16(&d[2]), sp = get16(&d[4]);
         if ((flags & ~(SW_NAV_FLAG_START | SW_NAV_FLAG_STOP)) != 0 ||
-            !in_range(h, SW_RES_HEADING, SW_MAX_HEADING) || s < 0 ||
-            !in_range(s, SW_RES_SPEED, SW_MAX_SPEED))
+            !in_range(h, SW_RES_HEADING, SW_MAX_HEADING) || sp < 0 ||
+            !in_range(sp, SW_RES_SPEED, SW_MAX_SPEED))
             return SW_REJ_RANGE;
         m->type = SW_T_NAV_CMD;
         m->u.nav.heading = (float)h * SW_RES_HEADING;
-        m->u.nav.speed = (float)s * SW_RES_SPEED;
+        m->u.nav.speed = (float)sp * SW_RES_SPEED;
         m->u.nav.flags = flags;
         return SW_OK;
     }
-    if (f->id == SW_ID_SYNC) {
+    if (s == SLOT_SYNC) {
         if ((flags & ~SW_SYNC_FLAG_END) != 0)
             return SW_REJ_RANGE;
         m->type = SW_T_SYNC;
@@ -342,8 +374,8 @@ sw_result sw_unpack(const sw_frame *f, uint8_t n_joints, sw_msg *m)
     }
     if (flags != 0)
         return SW_REJ_RANGE; /* reserved bits must be zero */
-    switch (f->id) {
-    case SW_ID_STATUS:
+    switch (s) {
+    case SLOT_STATUS:
         if (d[2] > SW_MAX_MODE)
             return SW_REJ_RANGE;
         m->type = SW_T_STATUS;
@@ -351,7 +383,7 @@ sw_result sw_unpack(const sw_frame *f, uint8_t n_joints, sw_msg *m)
         m->u.status.faults = d[3];
         m->u.status.step = getu16(&d[4]);
         return SW_OK;
-    case SW_ID_REJECTS:
+    case SLOT_REJECTS:
         m->type = SW_T_REJECTS;
         m->u.rejects.length = d[2];
         m->u.rejects.unknown_id = d[3];
@@ -359,7 +391,7 @@ sw_result sw_unpack(const sw_frame *f, uint8_t n_joints, sw_msg *m)
         m->u.rejects.counter = d[5];
         m->u.rejects.range = d[6];
         return SW_OK;
-    case SW_ID_IMU: {
+    case SLOT_IMU: {
         int16_t r = get16(&d[4]);
         if (!in_range(r, SW_RES_RATE, SW_MAX_RATE))
             return SW_REJ_RANGE;
@@ -369,7 +401,7 @@ sw_result sw_unpack(const sw_frame *f, uint8_t n_joints, sw_msg *m)
         m->u.imu.rate = (float)r * SW_RES_RATE;
         return SW_OK;
     }
-    case SW_ID_BODY_VEL: {
+    case SLOT_VEL: {
         int16_t vx = get16(&d[2]), vy = get16(&d[4]);
         if (!in_range(vx, SW_RES_VEL, SW_MAX_VEL) || !in_range(vy, SW_RES_VEL, SW_MAX_VEL))
             return SW_REJ_RANGE;
@@ -378,7 +410,7 @@ sw_result sw_unpack(const sw_frame *f, uint8_t n_joints, sw_msg *m)
         m->u.vel.vy = (float)vy * SW_RES_VEL;
         return SW_OK;
     }
-    case SW_ID_TELEM: {
+    case SLOT_TELEM: {
         uint32_t u = (uint32_t)d[3] | ((uint32_t)d[4] << 8) | ((uint32_t)d[5] << 16) |
                      ((uint32_t)d[6] << 24);
         float v;
@@ -393,10 +425,10 @@ sw_result sw_unpack(const sw_frame *f, uint8_t n_joints, sw_msg *m)
     default:
         break;
     }
-    if (f->id >= SW_ID_TORQUE_BASE && f->id < SW_ID_TORQUE_BASE + SW_MAX_TORQUE_GROUPS) {
+    if (s < SLOT_JOINT) {
         uint8_t k = (uint8_t)((f->dlc - 2u) / 2u);
         m->type = SW_T_TORQUE;
-        m->index = (uint8_t)(f->id - SW_ID_TORQUE_BASE);
+        m->index = (uint8_t)(s - SLOT_TORQUE);
         m->u.torque.n = k;
         for (uint8_t i = 0; i < k; i++) {
             int16_t t = get16(&d[2 + 2 * i]);
@@ -412,11 +444,17 @@ sw_result sw_unpack(const sw_frame *f, uint8_t n_joints, sw_msg *m)
         if (!in_range(a, SW_RES_ANGLE, SW_MAX_ANGLE) || !in_range(r, SW_RES_RATE, SW_MAX_RATE))
             return SW_REJ_RANGE;
         m->type = SW_T_JOINT;
-        m->index = (uint8_t)(f->id - SW_ID_JOINT_BASE);
+        m->index = (uint8_t)(s - SLOT_JOINT);
         m->u.joint.angle = (float)a * SW_RES_ANGLE;
         m->u.joint.rate = (float)r * SW_RES_RATE;
         return SW_OK;
     }
+}
+
+sw_result sw_unpack(const sw_frame *f, uint8_t n_joints, sw_msg *m)
+{
+    int s;
+    return decode(f, n_joints, false, m, &s);
 }
 
 void sw_rx_init(sw_rx *rx)
@@ -472,15 +510,8 @@ static bool counter_accept(sw_rx *rx, int s, uint8_t ctr)
 
 sw_result sw_rx_accept(sw_rx *rx, const sw_frame *f, uint8_t n_joints, sw_msg *m)
 {
-    int s = sw_slot(f->id);
-    uint8_t want = s < 0 ? 0 : sw_dlc(f->id, n_joints);
-    if (want == 0)
-        return count(rx, SW_REJ_UNKNOWN_ID);
-    if (f->dlc != want)
-        return count(rx, SW_REJ_LENGTH);
-    if (f->data[0] != sw_frame_crc(f))
-        return count(rx, SW_REJ_CRC);
-    sw_result r = sw_unpack(f, n_joints, m);
+    int s;
+    sw_result r = decode(f, n_joints, true, m, &s);
     if ((r == SW_OK) && !counter_accept(rx, s, (uint8_t)(f->data[1] & 0x0Fu))) {
         r = SW_REJ_COUNTER;
     }
