@@ -183,9 +183,11 @@ static double uni(uint32_t *s, double lo, double hi)
     return lo + (hi - lo) * (double)xs32(s) / 4294967296.0;
 }
 
-/* sp_body_clearance (one walk, pairs skipped by a bounding circle) and sp_range_scan (one
- * cos and sin per beam) against every pair and every beam, bit for bit: random bodies and
- * fields, obstacles repeated so that equal distances occur (the first pair must win). */
+/* sp_body_clearance (one walk, pairs skipped by a bounding circle), sp_body_clearance_below
+ * and sp_range_scan (one cos and sin per beam, beams culled by angle) against every pair
+ * and every beam, bit for bit: random bodies and fields, obstacles repeated so that equal
+ * distances occur (the first pair must win), and one obstacle in three fields tangent to
+ * a beam. */
 static void test_clearance_and_scan_match_every_pair(void **st)
 {
     (void)st;
@@ -238,13 +240,44 @@ static void test_clearance_and_scan_match_every_pair(void **st)
         assert_memory_equal(&cl, &best, sizeof cl);
         assert_int_equal(link, bl);
         assert_int_equal(ob, bo);
+        /* below a limit: the clearance itself, or INFINITY when it is the limit or more;
+         * limits far off, at the clearance and a hair either side of it */
+        const double limits[] = { INFINITY, 0.0, best, nextafter(best, INFINITY),
+                                  nextafter(best, -INFINITY), best + uni(&seed, -0.5, 0.5),
+                                  uni(&seed, -0.2, 1.0) };
+        for (size_t j = 0; j < sizeof limits / sizeof limits[0]; j++) {
+            int lb = -2, obb = -2;
+            const double c2 = sp_body_clearance_below(m, d, obs, n, limits[j], &lb, &obb);
+            if (best < limits[j]) {
+                assert_memory_equal(&c2, &best, sizeof c2);
+                assert_int_equal(lb, bl);
+                assert_int_equal(obb, bo);
+            } else {
+                assert_true(c2 >= limits[j]);
+            }
+        }
+        /* one obstacle tangent to a beam of this scan (up to rounding): the beam culling
+         * must leave it, and its neighbours, to the exact test */
+        if (trial % 3 == 0 && n < 12) {
+            double hp[3];
+            sp_range_pose(&s, m, d, hp);
+            const int bt = (int)(xs32(&seed) % (uint32_t)s.n_beams);
+            const double at = hp[2] + s.angle_min + bt * s.cfg.resolution;
+            const double dd = uni(&seed, 0.1, 1.6), rr = uni(&seed, 0.02, 0.3);
+            const double side = (xs32(&seed) & 1u) ? 1.0 : -1.0;
+            const double ac = at + side * asin(rr / dd);
+            obs[n].x = hp[0] + dd * cos(ac);
+            obs[n].y = hp[1] + dd * sin(ac);
+            obs[n].r = rr;
+        }
+        const int nt = (trial % 3 == 0 && n < 12) ? n + 1 : n;
 
         double pose[3], r[SP_RANGE_MAX_BEAMS];
-        const int nb = sp_range_scan(&s, m, d, obs, n, pose, r);
+        const int nb = sp_range_scan(&s, m, d, obs, nt, pose, r);
         for (int b = 0; b < nb; b++) {
             const double a = pose[2] + s.angle_min + b * s.cfg.resolution;
             double t = INFINITY;
-            for (int k = 0; k < n; k++) {
+            for (int k = 0; k < nt; k++) {
                 const double tk = sp_ray_circle(pose, a, &obs[k]);
                 if (tk < t) t = tk;
             }

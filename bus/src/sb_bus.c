@@ -94,6 +94,7 @@ typedef struct {
     sw_fdframe *q; /* classic frames have flags 0 */
     size_t cap, head, len;
     int refs;
+    int fd; /* an FD frame was sent: slots may hold bytes past 8 */
 } mem_ring;
 
 typedef struct {
@@ -113,17 +114,46 @@ static int mem_send_fd(sb_bus *b, const sw_fdframe *f)
         tail -= r->cap;
     r->q[tail] = *f;
     r->len++;
+    r->fd = 1;
     return 0;
+}
+
+/* dst[0..7] = the first n (<= 8) bytes of src, zeros after them. */
+static void copy8(uint8_t *dst, const uint8_t *src, unsigned n)
+{
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    uint64_t u;
+    memcpy(&u, src, 8);
+    if (n < 8) u &= ((uint64_t)1 << (8 * n)) - 1; /* byte i is bits 8i..8i+7 */
+    memcpy(dst, &u, 8);
+#else
+    memset(dst, 0, 8);
+    memcpy(dst, src, n);
+#endif
 }
 
 static int mem_send(sb_bus *b, const sw_frame *f)
 {
-    sw_fdframe g;
-    memset(&g, 0, sizeof g);
-    g.id = f->id;
-    g.len = f->dlc > 8 ? 8 : f->dlc;
-    memcpy(g.data, f->data, g.len);
-    return mem_send_fd(b, &g);
+    mem_ring *r = ((mem_end *)b->impl)->out;
+    if (r->fd || r->len == r->cap) {
+        sw_fdframe g;
+        memset(&g, 0, sizeof g);
+        g.id = f->id;
+        g.len = f->dlc > 8 ? 8 : f->dlc;
+        memcpy(g.data, f->data, g.len);
+        return mem_send_fd(b, &g);
+    }
+    /* in place: classic frames only so far, so bytes 8.. of every slot are zero */
+    size_t tail = r->head + r->len;
+    if (tail >= r->cap)
+        tail -= r->cap;
+    sw_fdframe *g = &r->q[tail];
+    g->id = f->id;
+    g->len = f->dlc > 8 ? 8 : f->dlc;
+    g->flags = 0;
+    copy8(g->data, f->data, g->len);
+    r->len++;
+    return 0;
 }
 
 static int mem_recv_fd(sb_bus *b, sw_fdframe *f, int64_t timeout_us)
@@ -141,15 +171,19 @@ static int mem_recv_fd(sb_bus *b, sw_fdframe *f, int64_t timeout_us)
 
 static int mem_recv(sb_bus *b, sw_frame *f, int64_t timeout_us)
 {
-    sw_fdframe g;
-    int r = mem_recv_fd(b, &g, timeout_us);
-    if (r != 1) return r;
-    memset(f, 0, sizeof *f);
+    (void)timeout_us;
+    mem_ring *r = ((mem_end *)b->impl)->in;
+    if (r->len == 0) return 0;
+    const sw_fdframe *g = &r->q[r->head];
     /* an FD frame longer than 8 bytes is no classic frame: an unknown identifier for the
      * receiver (as the SocketCAN backend hands over what it cannot represent) */
-    f->id = g.len > 8 ? 0x7FF : g.id;
-    f->dlc = g.len > 8 ? 8 : g.len;
-    memcpy(f->data, g.data, f->dlc);
+    memset(f, 0, sizeof *f);
+    f->id = g->len > 8 ? 0x7FF : g->id;
+    f->dlc = g->len > 8 ? 8 : g->len;
+    copy8(f->data, g->data, f->dlc);
+    if (++r->head == r->cap)
+        r->head = 0;
+    r->len--;
     return 1;
 }
 

@@ -5,6 +5,8 @@
 #include "snakectl/sc_math.h"
 #include "sc_check.h" /* sc_ranges, first_bad */
 
+#include <string.h>
+
 void sc_config_default(sc_config *cfg, uint8_t n_links)
 {
     if (!cfg) return;
@@ -152,17 +154,18 @@ static uint32_t accept_inputs(sc_ctrl *c, const sc_input *in, uint64_t *joints,
     return faults;
 }
 
-static void zero_joints(float a[], int n)
+/* The outputs' joint arrays to 0 (all bits zero is 0.0f in IEEE 754). */
+static void zero_joints(sc_output *out)
 {
-    for (int j = 0; j < n; j++) a[j] = 0.0f;
+    (void)memset(out->tau, 0, sizeof out->tau);
+    (void)memset(out->phi_ref, 0, sizeof out->phi_ref);
+    (void)memset(out->phi_rate_ref, 0, sizeof out->phi_rate_ref);
 }
 
 void sc_step(sc_ctrl *c, const sc_input *in, sc_output *out)
 {
     if (!out) return;
-    zero_joints(out->tau, SC_MAX_JOINTS);
-    zero_joints(out->phi_ref, SC_MAX_JOINTS);
-    zero_joints(out->phi_rate_ref, SC_MAX_JOINTS);
+    zero_joints(out);
     if (!c || !in || c->magic != SC_CTRL_MAGIC) {
         /* Not initialised: drives off. */
         out->heading = out->speed = out->gamma_c = out->omega_c = 0.0f;

@@ -93,11 +93,64 @@ double sp_ray_circle(const double o[2], double a, const sp_circle *c)
     return ray_circle_cs(o, cos(a), sin(a), c);
 }
 
+/* Beam culling of sp_range_scan_pose.  A beam at angle theta from the direction to an
+ * obstacle's centre (distance D from the sensor, radius r) passes the centre at D sin theta;
+ * it misses the circle by CULL_MISS or more when |theta| >= asin((r + CULL_MISS) / D), and
+ * when |theta| >= pi/2 + CULL_BEHIND the circle lies behind it (b > 0 by far more than its
+ * rounding): ray_circle_cs gives INFINITY for both, as the exact test would.  An obstacle
+ * whose nearest point is beyond range_max + CULL_MISS cannot return a range below range_max.
+ * The beams that may hit are found per obstacle from the beam angles' arithmetic sequence,
+ * widened by a beam on each side; only they run the exact test, so every range (and every
+ * draw of the noise) is the one of testing every beam against every obstacle. */
+#define CULL_MISS 1e-5   /* m per m of D (and 1e-5 m): far above the rounding of disc = b^2 - k */
+#define CULL_BEHIND 1e-6 /* rad: far above the rounding of b                                 */
+
+/* Marks in hit[] the beams that may meet obstacle c from o (beam i at a0 + i res). */
+static void mark_beams(const double o[2], double a0, double res, int n, const sp_circle *c,
+                       double range_max, unsigned char *hit)
+{
+    const double wx = c->x - o[0], wy = c->y - o[1];
+    const double dist = hypot(wx, wy);
+    const double miss = CULL_MISS * (1.0 + dist);
+    if (!(dist - c->r <= range_max + miss))
+        return; /* beyond range (or not finite: then the exact test below never runs for it) */
+    if (!(dist * cos(CULL_BEHIND) >= c->r + miss)) {
+        memset(hit, 1, (size_t)n); /* at (or in) the circle: every beam exactly */
+        return;
+    }
+    const double half = asin((c->r + miss) / dist);
+    double th0 = fmod(a0 - atan2(wy, wx), 2.0 * PI); /* beam 0 from the centre direction */
+    if (th0 > PI)
+        th0 -= 2.0 * PI;
+    else if (th0 <= -PI)
+        th0 += 2.0 * PI;
+    for (int turn = 0; turn < 2; turn++) { /* theta_i = th0 + i res - 2 pi turn */
+        const double base = th0 - 2.0 * PI * turn;
+        double lo = ceil((-half - base) / res) - 1.0, hi = floor((half - base) / res) + 1.0;
+        if (lo < 0.0)
+            lo = 0.0;
+        if (hi > n - 1)
+            hi = n - 1;
+        if (lo <= hi) /* (false for NaN: an angle that is not finite meets nothing) */
+            for (int i = (int)lo; i <= (int)hi; i++)
+                hit[i] = 1;
+    }
+}
+
 int sp_range_scan_pose(sp_range_sensor *s, const double pose[3], const sp_circle *obs,
                        int n_obs, double *ranges)
 {
     const double o[2] = {pose[0], pose[1]};
+    unsigned char hit[SP_RANGE_MAX_BEAMS];
+    memset(hit, 0, (size_t)s->n_beams);
+    for (int k = 0; k < n_obs; k++)
+        mark_beams(o, pose[2] + s->angle_min, s->cfg.resolution, s->n_beams, &obs[k],
+                   s->cfg.range_max, hit);
     for (int i = 0; i < s->n_beams; i++) {
+        if (!hit[i]) {
+            ranges[i] = s->cfg.range_max; /* every obstacle misses, or is out of range */
+            continue;
+        }
         double a = pose[2] + s->angle_min + i * s->cfg.resolution;
         const double ca = cos(a), sa = sin(a); /* once per beam, for every obstacle */
         double best = INFINITY;
@@ -218,4 +271,33 @@ double sp_body_clearance(const sk_model *m, const sk_data *d, const sp_circle *o
     if (obstacle)
         *obstacle = bo;
     return best;
+}
+
+double sp_body_clearance_below(const sk_model *m, const sk_data *d, const sp_circle *obs,
+                               int n_obs, double limit, int *link, int *obstacle)
+{
+    if (n_obs > 0 && limit < INFINITY) {
+        /* every pair's lower bound |centre - obstacle| - (half diagonal) - r above limit by
+         * BOUND_MARGIN (as sp_body_clearance skips pairs): the clearance is limit or more */
+        const double *ls = sk_link_states(m, d);
+        int far = 1;
+        for (int i = 0; i < m->n && far; i++) {
+            const double *lp = ls + SK_LINK_STATE * i;
+            const double hl = m->half_len[i], hw = m->half_wid[i];
+            const double diag = sqrt(hl * hl + hw * hw);
+            for (int k = 0; k < n_obs && far; k++) {
+                const double lim = limit + diag + obs[k].r + BOUND_MARGIN;
+                const double dx = obs[k].x - lp[0], dy = obs[k].y - lp[1];
+                far = lim > 0.0 && dx * dx + dy * dy > lim * lim;
+            }
+        }
+        if (far) {
+            if (link)
+                *link = -1;
+            if (obstacle)
+                *obstacle = -1;
+            return INFINITY;
+        }
+    }
+    return sp_body_clearance(m, d, obs, n_obs, link, obstacle);
 }

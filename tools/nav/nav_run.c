@@ -38,8 +38,7 @@ static long every(double rate, double tc)
 /* The pose motion capture reports: centre of mass and mean absolute link angle. */
 static void plant_pose(const run_loop *L, sn_pose *p)
 {
-    double com[2], comd[2];
-    sk_com(L->model, L->data, com, comd);
+    const double *com = L->sens.com; /* sk_com of this state, from run_sense */
     double hb = 0.0;
     for (int i = 0; i < L->model->n; i++)
         hb += L->data->q[2 + i];
@@ -60,7 +59,10 @@ static int command(void *self, const run_loop *L, double *heading_cmd, double *s
 
     /* judge the body against the true obstacles, every period */
     int link, ob;
-    double cl = sp_body_clearance(L->model, L->data, st->setup.obs, st->setup.n_obs, &link, &ob);
+    /* only a clearance below the minimum so far, or below 0 (a collision), changes anything */
+    const double limit = st->min_clearance > 0.0 ? st->min_clearance : 0.0;
+    double cl = sp_body_clearance_below(L->model, L->data, st->setup.obs, st->setup.n_obs, limit,
+                                        &link, &ob);
     if (cl < st->min_clearance) {
         st->min_clearance = cl;
         st->min_clearance_t = L->data->t;

@@ -105,8 +105,7 @@ void run_sense(const run_loop *L, run_sensors *s)
     int imu = L->scn->robot.imu_link - 1;
     s->imu_yaw = run_wrap_pi(d->q[2 + imu]); /* a real IMU reports yaw in (-pi, pi] */
     s->imu_rate = d->qd[2 + imu];
-    double com[2];
-    sk_com(m, d, com, s->vel);
+    sk_com(m, d, s->com, s->vel);
 }
 
 /* ---- stages 3 and 5 with the direct link ------------------------------------------- */
@@ -449,8 +448,8 @@ static int record(run_loop *L)
     const sk_model *m = L->model;
     const sk_data *d = L->data;
     int n = m->n;
-    double com[2], comd[2];
-    sk_com(m, d, com, comd);
+    /* the state run_sense read this period (the plant steps after record) */
+    const double *com = L->sens.com, *comd = L->sens.vel;
     double hb = truth_heading(L);
 
     run_series *r = &L->series;

@@ -26,6 +26,8 @@ typedef struct {
     double imu_yaw;                /* absolute angle of the IMU link, (-pi, pi]    */
     double imu_rate;               /* its rate, rad/s                              */
     double vel[2];                 /* centre-of-mass velocity, world frame, m/s    */
+    double com[2];                 /* centre of mass, world, m (sk_com of the state;
+                                      for the loop's own use, no sensor reads it)  */
 } run_sensors;
 
 typedef struct run_loop run_loop;
