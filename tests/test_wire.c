@@ -273,6 +273,7 @@ static void test_slots_one_per_identifier(void **state)
         if (s > top) top = s;
     }
     assert_int_equal(n_ids, 7 + SW_MAX_TORQUE_GROUPS + SW_MAX_JOINTS);
+    assert_int_equal(sw_slot(SW_ID_SYNC), SW_SLOT_SYNC); /* the constant sc_port keeps */
     assert_int_equal(top, n_ids - 1);
     /* joints and torque groups interleaved, three rounds: counters 0, 1, 2 on each */
     sw_tx tx;

@@ -50,7 +50,7 @@ sw_result sc_port_rx(sc_port *p, const sw_frame *f)
     sw_msg m;
     /* A SYNC the step window refuses must leave the receiver as it was: keep its
      * counter slot to put back (sw_rx_accept has moved it by then). */
-    const int ss = sw_slot(SW_ID_SYNC);
+    const int ss = SW_SLOT_SYNC;
     const uint8_t s_last = p->rx.last[ss];
     const uint8_t s_seen = p->rx.seen[ss];
     sw_result r = sw_rx_accept(&p->rx, f, p->n_joints, &m);

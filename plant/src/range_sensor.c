@@ -276,28 +276,36 @@ double sp_body_clearance(const sk_model *m, const sk_data *d, const sp_circle *o
 double sp_body_clearance_below(const sk_model *m, const sk_data *d, const sp_circle *obs,
                                int n_obs, double limit, int *link, int *obstacle)
 {
-    if (n_obs > 0 && limit < INFINITY) {
-        /* every pair's lower bound |centre - obstacle| - (half diagonal) - r above limit by
-         * BOUND_MARGIN (as sp_body_clearance skips pairs): the clearance is limit or more */
-        const double *ls = sk_link_states(m, d);
-        int far = 1;
-        for (int i = 0; i < m->n && far; i++) {
-            const double *lp = ls + SK_LINK_STATE * i;
-            const double hl = m->half_len[i], hw = m->half_wid[i];
-            const double diag = sqrt(hl * hl + hw * hw);
-            for (int k = 0; k < n_obs && far; k++) {
-                const double lim = limit + diag + obs[k].r + BOUND_MARGIN;
+    if (n_obs <= 0 || !(limit < INFINITY))
+        return sp_body_clearance(m, d, obs, n_obs, link, obstacle);
+    /* every pair in link-then-obstacle order, the first smallest below limit kept; a pair
+     * is skipped when its lower bound (as in sp_body_clearance) exceeds the best so far,
+     * limit to begin with, by more than BOUND_MARGIN: it could not be below it */
+    const double *ls = sk_link_states(m, d);
+    double best = limit;
+    int bl = -1, bo = -1;
+    for (int i = 0; i < m->n; i++) {
+        const double *lp = ls + SK_LINK_STATE * i;
+        const double hl = m->half_len[i], hw = m->half_wid[i];
+        const double diag = sqrt(hl * hl + hw * hw);
+        for (int k = 0; k < n_obs; k++) {
+            const double lim = best + diag + obs[k].r + BOUND_MARGIN;
+            if (lim > 0.0) {
                 const double dx = obs[k].x - lp[0], dy = obs[k].y - lp[1];
-                far = lim > 0.0 && dx * dx + dy * dy > lim * lim;
+                if (dx * dx + dy * dy > lim * lim)
+                    continue;
+            }
+            const double dist = rect_circle_cs(lp, lp[6], lp[7], hl, hw, &obs[k]);
+            if (dist < best) {
+                best = dist;
+                bl = i;
+                bo = k;
             }
         }
-        if (far) {
-            if (link)
-                *link = -1;
-            if (obstacle)
-                *obstacle = -1;
-            return INFINITY;
-        }
     }
-    return sp_body_clearance(m, d, obs, n_obs, link, obstacle);
+    if (link)
+        *link = bl;
+    if (obstacle)
+        *obstacle = bo;
+    return bl < 0 ? INFINITY : best;
 }

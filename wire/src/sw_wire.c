@@ -90,7 +90,7 @@ uint8_t sw_frame_crc(const sw_frame *f)
 
 /* Counter slots: the fixed frames, then torque groups, joints, telemetry. */
 #define SLOT_NAV 0
-#define SLOT_SYNC 1
+#define SLOT_SYNC SW_SLOT_SYNC
 #define SLOT_STATUS 2
 #define SLOT_REJECTS 3
 #define SLOT_IMU 4

@@ -81,9 +81,9 @@ double sp_rect_circle_distance(const double c[2], double th, double hl, double h
  * without obstacles. */
 double sp_body_clearance(const sk_model *m, const sk_data *d, const sp_circle *obs, int n_obs,
                          int *link, int *obstacle);
-/* sp_body_clearance where it is below limit; INFINITY (link and obstacle -1) when a bound
- * shows it is limit or more (every pair's |centre - obstacle| - half diagonal - r above
- * limit), for a caller that only needs clearances below limit (a running minimum). */
+/* sp_body_clearance (value, link, obstacle) where it is below limit; INFINITY (link and
+ * obstacle -1) when it is limit or more.  For a caller that only needs clearances below
+ * limit (a running minimum): pairs whose bound shows them above it are not measured. */
 double sp_body_clearance_below(const sk_model *m, const sk_data *d, const sp_circle *obs,
                                int n_obs, double limit, int *link, int *obstacle);
 

@@ -98,6 +98,7 @@ typedef enum {
 
 /* Counter slots: one alive-counter sequence per identifier. */
 #define SW_NUM_SLOTS (6 + SW_MAX_TORQUE_GROUPS + SW_MAX_JOINTS + 1)
+#define SW_SLOT_SYNC 1 /* sw_slot(SW_ID_SYNC) */
 
 /* A decoded frame, physical units. */
 typedef struct {
