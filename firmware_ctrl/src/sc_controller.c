@@ -5,8 +5,6 @@
 #include "snakectl/sc_math.h"
 #include "sc_check.h" /* sc_ranges, first_bad */
 
-#include <string.h>
-
 void sc_config_default(sc_config *cfg, uint8_t n_links)
 {
     if (!cfg) return;
@@ -154,12 +152,14 @@ static uint32_t accept_inputs(sc_ctrl *c, const sc_input *in, uint64_t *joints,
     return faults;
 }
 
-/* The outputs' joint arrays to 0 (all bits zero is 0.0f in IEEE 754). */
+/* The outputs' joint arrays to 0, in one loop over the three. */
 static void zero_joints(sc_output *out)
 {
-    (void)memset(out->tau, 0, sizeof out->tau);
-    (void)memset(out->phi_ref, 0, sizeof out->phi_ref);
-    (void)memset(out->phi_rate_ref, 0, sizeof out->phi_rate_ref);
+    for (int j = 0; j < SC_MAX_JOINTS; j++) {
+        out->tau[j] = 0.0f;
+        out->phi_ref[j] = 0.0f;
+        out->phi_rate_ref[j] = 0.0f;
+    }
 }
 
 void sc_step(sc_ctrl *c, const sc_input *in, sc_output *out)

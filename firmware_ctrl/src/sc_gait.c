@@ -36,20 +36,16 @@ bool sc_gait_step(sc_gait *g, float omega, float gamma, float s, float s_rate,
      * rounding grows by about one ulp per joint, far below the drives' resolution. */
     float sn, cs;
     sc_sincosf(g->psi, &sn, &cs);
-    /* the settings in locals: the stores to phi_d could alias them otherwise */
-    const float alpha = g->alpha, phi_max = g->phi_max;
-    const float cb = g->cos_beta, sb = g->sin_beta;
-    const uint8_t nj = g->n_joints;
-    const float a = s * alpha;
-    for (uint8_t i = 0; i < nj; i++) {
+    const float a = s * g->alpha;
+    for (uint8_t i = 0; i < g->n_joints; i++) {
         float p = a * sn + s * gamma;
-        float r = a * omega * cs + s_rate * (alpha * sn + gamma);
-        if (p > phi_max) { p = phi_max; r = 0.0f; limited = true; }
-        else if (p < -phi_max) { p = -phi_max; r = 0.0f; limited = true; }
+        float r = a * omega * cs + s_rate * (g->alpha * sn + gamma);
+        if (p > g->phi_max) { p = g->phi_max; r = 0.0f; limited = true; }
+        else if (p < -g->phi_max) { p = -g->phi_max; r = 0.0f; limited = true; }
         phi_d[i] = p;
         phi_rate_d[i] = r;
-        const float sn1 = sn * cb + cs * sb;
-        cs = cs * cb - sn * sb;
+        const float sn1 = sn * g->cos_beta + cs * g->sin_beta;
+        cs = cs * g->cos_beta - sn * g->sin_beta;
         sn = sn1;
     }
 

@@ -428,7 +428,7 @@ static sw_result decode(const sw_frame *f, uint8_t n_joints, bool crc, sw_msg *m
     if (s < SLOT_JOINT) {
         uint8_t k = (uint8_t)((f->dlc - 2u) / 2u);
         m->type = SW_T_TORQUE;
-        m->index = (uint8_t)(s - SLOT_TORQUE);
+        m->index = (uint8_t)(f->id - SW_ID_TORQUE_BASE);
         m->u.torque.n = k;
         for (uint8_t i = 0; i < k; i++) {
             int16_t t = get16(&d[2 + 2 * i]);
@@ -444,7 +444,7 @@ static sw_result decode(const sw_frame *f, uint8_t n_joints, bool crc, sw_msg *m
         if (!in_range(a, SW_RES_ANGLE, SW_MAX_ANGLE) || !in_range(r, SW_RES_RATE, SW_MAX_RATE))
             return SW_REJ_RANGE;
         m->type = SW_T_JOINT;
-        m->index = (uint8_t)(s - SLOT_JOINT);
+        m->index = (uint8_t)(f->id - SW_ID_JOINT_BASE);
         m->u.joint.angle = (float)a * SW_RES_ANGLE;
         m->u.joint.rate = (float)r * SW_RES_RATE;
         return SW_OK;
