@@ -150,14 +150,15 @@ def nav_table(tmp):
     return imp_log, imp_nolog
 
 
-# Parts of the run, by function (inclusive instructions): (label, functions summed)
+# Parts of the run, by function (inclusive instructions): (label, functions); a part is the
+# largest of its functions' (a build has one of them, or one calls the other)
 PARTS = [
     ("plant: sk_step (dynamics, SK_IMPLICIT)", ["sk_step"]),
     ("in-memory CAN bus, plant -> controller (to_ctrl)", ["to_ctrl"]),
     ("in-memory CAN bus, controller -> plant (to_plant)", ["to_plant"]),
     ("  of the bus: frame CRC (sw_frame_crc)", ["sw_frame_crc"]),
     ("navigation, range sensor, clearance (command)", ["command"]),
-    ("  of it: body clearance (sp_body_clearance)", ["sp_body_clearance"]),
+    ("  of it: body clearance (sp_body_clearance[_below])", ["sp_body_clearance_below", "sp_body_clearance"]),
     ("  of it: range scan (sp_range_scan)", ["sp_range_scan"]),
     ("controller (sc_step)", ["sc_step"]),
     ("plant sensors (run_sense)", ["run_sense"]),
@@ -212,7 +213,7 @@ def where_table(tmp, imp_log, imp_nolog):
     for label, fns in PARTS:
         cells = ""
         for _, (incl, total) in cols:
-            v = sum(incl.get(f, 0) for f in fns)
+            v = max(incl.get(f, 0) for f in fns)
             cells += f" {v / 1e6:15.1f} {100 * v / total:3.0f} %  "
         print(f"{label:52s}{cells}")
     if BASE:
