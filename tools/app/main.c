@@ -18,6 +18,7 @@
 #include "budget.h"
 #include "bus_link.h"
 #include "loop.h"
+#include "run_logs.h"
 #include "seams.h"
 #include "sweep.h" /* --sweep: cluttered-field sweeps (tools/app/sweep.c, docs/nav.md) */
 
@@ -31,7 +32,8 @@ static void on_signal(int sig)
 
 static void usage(FILE *f)
 {
-    fputs("Usage: snake-run SCENARIO.json --out DIR [--duration S] [--faults SPEC] [--quiet]\n"
+    fputs("Usage: snake-run SCENARIO.json --out DIR [--duration S] [--faults SPEC]\n"
+          "                 [--log-format csv|binary|both] [--quiet]\n"
           "       snake-run --sweep SCENARIO --seeds K [--jobs J] [--shard I/N] [--resume]\n"
           "                 [--out DIR]\n"
           "       snake-run --merge DIR... --out DIR\n"
@@ -44,6 +46,10 @@ static void usage(FILE *f)
           "Options:\n"
           "  -o, --out DIR        output folder (required)\n"
           "  -d, --duration S     simulated seconds, instead of the scenario's timing.duration\n"
+          "      --log-format F   csv (log.csv, the default), binary (log.bin, the same rows\n"
+          "                       as float64: faster to write; snake-log csv prints the\n"
+          "                       log.csv) or both, instead of the scenario's\n"
+          "                       analysis.log_format (docs/logs.md)\n"
           "      --faults SPEC    inject faults into the frames both ends of the in-memory bus\n"
           "                       send (drop=P, burst=P:S, dup=P, delay=P:S, reorder=P,\n"
           "                       corrupt=P, replay=P:N, stall=T:S, kill=T, seed=N; times in\n"
@@ -123,13 +129,14 @@ int main(int argc, char **argv)
         {"resume", no_argument, NULL, 'R'},
         {"merge", no_argument, NULL, 'M'},
         {"faults", required_argument, NULL, 'F'},
+        {"log-format", required_argument, NULL, 'L'},
         {NULL, 0, NULL, 0},
     };
     const char *sweep = NULL, *seeds = NULL;
     int jobs = 0;
     const char *out_dir = NULL, *faults = NULL;
     double duration = NAN;
-    int quiet = 0, c, resume = 0, merge = 0;
+    int quiet = 0, c, resume = 0, merge = 0, log_format = -1;
     long jobs_l = 0, shard_i = 0, shard_n = 0;
     cli_init("snake-run");
     opterr = 0;
@@ -142,6 +149,12 @@ int main(int argc, char **argv)
         case 'q': quiet = 1; break;
         case 'S': sweep = optarg; break;
         case 'F': faults = optarg; break; /* checked with the scenario */
+        case 'L':
+            for (int i = 0; scn_log_format_names[i]; i++)
+                if (strcmp(optarg, scn_log_format_names[i]) == 0) log_format = i;
+            if (log_format < 0)
+                return cli_error("--log-format: expected csv, binary or both, got '%s'", optarg);
+            break;
         case 'K': seeds = optarg; break;
         case 'J':
             if (cli_int("--jobs", optarg, 1, 256, &jobs_l)) return 2;
@@ -167,6 +180,7 @@ int main(int argc, char **argv)
     if (sweep || seeds) {
         if (!sweep || !seeds) return cli_error("--sweep SCENARIO and --seeds K go together");
         if (faults) return cli_error("--faults applies to one run, not to --sweep (use the scenario's bus.faults)");
+        if (log_format >= 0) return cli_error("--log-format applies to one run (a sweep writes no log)");
         if (optind < argc) return cli_error("--sweep: unexpected argument %s", argv[optind]);
         if (shard_n && !out_dir)
             return cli_error("--shard %ld/%ld: --out DIR is required (the results to merge)",
@@ -193,6 +207,7 @@ int main(int argc, char **argv)
         if (s.analysis.settle_time >= duration) s.analysis.settle_time = 0.5 * duration;
     }
     run_fill_defaults(&s);
+    if (log_format >= 0) s.analysis.log_format = log_format;
     if (faults && run_bus_set_faults(&s, faults, faults, err, sizeof err)) {
         scn_free(&s);
         return cli_error("%s", err);
@@ -212,27 +227,30 @@ int main(int argc, char **argv)
         scn_free(&s);
         return 1;
     }
-    atomic_file log = {0}, sum = {0};
-    char log_path[4096], sum_path[4096];
-    snprintf(log_path, sizeof log_path, "%s/log.csv", out_dir);
+    run_logs log;
+    atomic_file sum = {0};
+    char sum_path[4096];
     snprintf(sum_path, sizeof sum_path, "%s/summary.json", out_dir);
-    if (atomic_file_open(&log, log_path, err, sizeof err) ||
+    if (run_logs_open(&log, out_dir, s.analysis.log_format, err, sizeof err) ||
         atomic_file_open(&sum, sum_path, err, sizeof err)) {
         fprintf(stderr, "snake-run: %s\n", err);
-        atomic_file_abort(&log);
+        run_logs_abort(&log);
         atomic_file_abort(&sum);
         app_seams_close(&link, &cmd);
         scn_free(&s);
         return 1;
     }
-    static char logbuf[1 << 20];
-    setvbuf(log.f, logbuf, _IOFBF, sizeof logbuf);
 
     run_loop *L = malloc(sizeof *L);
-    if (!L || run_loop_init(L, &s, &link, &cmd, log.f, err, sizeof err)) {
+    int lrc = !L || run_loop_init(L, &s, &link, &cmd, run_logs_csv(&log), err, sizeof err);
+    if (!lrc && run_logs_attach(&log, L, err, sizeof err)) {
+        run_loop_free(L);
+        lrc = 1;
+    }
+    if (lrc) {
         fprintf(stderr, "snake-run: %s\n", L ? err : "out of memory");
         free(L);
-        atomic_file_abort(&log);
+        run_logs_abort(&log);
         atomic_file_abort(&sum);
         app_seams_close(&link, &cmd);
         scn_free(&s);
@@ -263,7 +281,7 @@ int main(int argc, char **argv)
     double wall = wall_seconds() - w0;
     if (rc < 0) {
         fprintf(stderr, "snake-run: %s\n", err);
-        atomic_file_abort(&log);
+        run_logs_abort(&log);
         atomic_file_abort(&sum);
         run_loop_free(L);
         free(L);
@@ -313,10 +331,14 @@ int main(int argc, char **argv)
             snprintf(follow, sizeof follow, "; CANNOT FOLLOW: %s (likely: %s)",
                      what[0] ? what + 2 : "?", json_is_string(lc) ? json_string_value(lc) : "?");
         }
-        printf("snake-run: %s: %.3g s simulated in %.3g s (%.0fx real time)%s%s; wrote %s/log.csv, "
+        char names[4200];
+        run_logs_names(&log, names, sizeof names);
+        if (strcmp(names, "log.csv and log.bin") == 0)
+            snprintf(names, sizeof names, "log.csv, %s/log.bin", out_dir);
+        printf("snake-run: %s: %.3g s simulated in %.3g s (%.0fx real time)%s%s; wrote %s/%s, "
                "%s/summary.json%s\n",
-               path, sim, wall, wall > 0 ? sim / wall : 0.0, steady, follow, out_dir, out_dir,
-               interrupted ? " (interrupted)" : "");
+               path, sim, wall, wall > 0 ? sim / wall : 0.0, steady, follow, out_dir, names,
+               out_dir, interrupted ? " (interrupted)" : "");
         print_mission(json_object_get(root, "nav"));
     }
     json_decref(root);
@@ -325,10 +347,10 @@ int main(int argc, char **argv)
     app_seams_close(&link, &cmd);
     scn_free(&s);
     if (werr) snprintf(err, sizeof err, "%s: cannot write: %s", sum_path, strerror(errno));
-    if (werr || atomic_file_commit(&log, err, sizeof err) ||
+    if (werr || run_logs_commit(&log, !interrupted, err, sizeof err) ||
         atomic_file_commit(&sum, err, sizeof err)) {
         fprintf(stderr, "snake-run: %s\n", err);
-        atomic_file_abort(&log);
+        run_logs_abort(&log);
         atomic_file_abort(&sum);
         return 1;
     }

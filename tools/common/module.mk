@@ -1,6 +1,7 @@
 # tools/common: helpers shared by the programs (scenario loader, CSV and JSON writers,
 # atomic output files, output folders).  Uses kernel/ and firmware_ctrl/ (their settings).
 TOOLS_COMMON_SRCS := tools/common/scenario.c tools/common/csv.c tools/common/atomic_file.c \
+                     tools/common/binlog.c \
                      tools/common/dirs.c tools/common/cli.c
 TOOLS_COMMON_CPPFLAGS = -Itools/common $(KERNEL_CPPFLAGS) $(SC_CPPFLAGS) $(JANSSON_CFLAGS)
 TOOLS_COMMON_LIB := $(LIB)/libsnaketools.a

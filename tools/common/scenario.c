@@ -93,6 +93,7 @@ static void preset_paper(scn_scenario *s)
     s->analysis.settle_time = NAN; /* half the duration, resolved by the program */
     s->analysis.heading_tol = 5.0 * DEG;
     s->analysis.log_every = 1;
+    s->analysis.log_format = SCN_LOG_CSV;
 }
 
 /* The paper's robot and experiments with the gains that reproduce the paper's figures
@@ -551,16 +552,21 @@ static int parse_initial(scn_ctx *c, const json_t *root, scn_scenario *s)
                ? -1 : 0;
 }
 
+const char *const scn_log_format_names[] = {"csv", "binary", "both", NULL};
+
 static int parse_analysis(scn_ctx *c, const json_t *root, scn_scenario *s)
 {
-    static const char *const keys[] = {"settle_time", "heading_tol_deg", "log_every", NULL};
+    static const char *const keys[] = {"settle_time", "heading_tol_deg", "log_every",
+                                       "log_format", NULL};
     const json_t *o;
     if (get_section(c, root, "analysis", keys, &o)) return -1;
     if (!o) return 0;
     double tol = NAN;
     if (scn_get_number(c, o, "analysis", "settle_time", 0.0, 1e6, &s->analysis.settle_time) ||
         scn_get_number(c, o, "analysis", "heading_tol_deg", 0.0, 90.0, &tol) ||
-        scn_get_int(c, o, "analysis", "log_every", 1, 1000000, &s->analysis.log_every))
+        scn_get_int(c, o, "analysis", "log_every", 1, 1000000, &s->analysis.log_every) ||
+        scn_get_enum(c, o, "analysis", "log_format", scn_log_format_names,
+                     &s->analysis.log_format))
         return -1;
     if (!isnan(tol)) {
         if (!(tol > 0.0)) return scn_fail(c, "analysis", "heading_tol_deg", "must be > 0");
@@ -867,6 +873,10 @@ json_t *scn_settings_json(const scn_scenario *s)
     put_num(o, "settle_time", s->analysis.settle_time);
     put_num(o, "heading_tol_deg", s->analysis.heading_tol / DEG);
     json_object_set_new(o, "log_every", json_integer(s->analysis.log_every));
+    /* only when not the default, so that a csv run's summary.json keeps its bytes */
+    if (s->analysis.log_format != SCN_LOG_CSV)
+        json_object_set_new(o, "log_format",
+                            json_string(scn_log_format_names[s->analysis.log_format]));
     json_object_set_new(root, "analysis", o);
 
     for (int i = 0; i < s->n_ext; i++)

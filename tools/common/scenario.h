@@ -123,6 +123,7 @@ typedef struct {
         double settle_time;       /* metrics use t >= settle_time, s (NaN: duration / 2) */
         double heading_tol;       /* "reached" band around the heading command, rad */
         int log_every;            /* one log.csv row every log_every periods    */
+        int log_format;           /* SCN_LOG_CSV (default), _BINARY, _BOTH      */
     } analysis;
 
     scn_ext ext[SCN_MAX_EXT];     /* extension sections present in the file      */
@@ -175,6 +176,10 @@ int scn_get_enum(scn_ctx *ctx, const json_t *obj, const char *path, const char *
 int scn_expect_object(scn_ctx *ctx, const json_t *obj, const char *path);
 
 /* ---- loading ------------------------------------------------------------------ */
+
+/* analysis.log_format: log.csv, log.bin (docs/logs.md) or both; names NULL-terminated. */
+enum { SCN_LOG_CSV = 0, SCN_LOG_BINARY = 1, SCN_LOG_BOTH = 2 };
+extern const char *const scn_log_format_names[];
 
 /* Names of the presets ("paper", ...), NULL-terminated. */
 extern const char *const scn_preset_names[];

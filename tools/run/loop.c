@@ -27,6 +27,7 @@
 #include "loop.h"
 #include "autotune.h"
 #include "run_fmt.h"
+#include "binlog.h"
 #include "snakectl/sc_config_check.h"
 
 #include <math.h>
@@ -213,6 +214,46 @@ static void write_header(run_loop *L)
     fputs(",mode", f);
     for (int c = 0; c < L->cmd.n_cols; c++) fprintf(f, ",%s", L->cmd.col_names[c]);
     fputc('\n', f);
+}
+
+int run_log_columns(const run_loop *L, const char **names, const char **units,
+                    char (*namebuf)[24])
+{
+    int n = L->model->n, k = 0, b = 0;
+#define RUN_COL(nm, un) (names[k] = (nm), units[k++] = (un))
+#define RUN_COLN(fmt, i, un) (snprintf(namebuf[b], 24, fmt, i), RUN_COL(namebuf[b++], un))
+    RUN_COL("t", "s");
+    RUN_COL("x", "m");
+    RUN_COL("y", "m");
+    for (int i = 1; i <= n; i++) RUN_COLN("theta%d", i, "rad");
+    static const char *const mid[8][2] = {{"com_x", "m"},     {"com_y", "m"},
+                                          {"heading", "rad"}, {"heading_cmd", "rad"},
+                                          {"vt", "m/s"},      {"vt_cmd", "m/s"},
+                                          {"gamma_c", "rad"}, {"omega_c", "rad/s"}};
+    for (int c = 0; c < 8; c++) RUN_COL(mid[c][0], mid[c][1]);
+    for (int j = 1; j < n; j++) RUN_COLN("phi%d", j, "rad");
+    for (int j = 1; j < n; j++) RUN_COLN("phi_ref%d", j, "rad");
+    for (int j = 1; j < n; j++) RUN_COLN("tau%d", j, "N m");
+    RUN_COL("mode", "");
+    int nc = L->cmd.n_cols < 64 ? L->cmd.n_cols : 64;
+    for (int c = 0; c < nc; c++) {
+        /* navigation's columns (docs/logs.md): positions in m, the others codes */
+        const char *nm = L->cmd.col_names[c];
+        RUN_COL(nm, strcmp(nm, "target_x") == 0 || strcmp(nm, "target_y") == 0 ? "m" : "");
+    }
+#undef RUN_COL
+#undef RUN_COLN
+    return k;
+}
+
+int run_loop_binlog(run_loop *L, blog_writer *w, FILE *f, char *err, size_t errlen)
+{
+    const char *names[RUN_LOG_MAX_COLS], *units[RUN_LOG_MAX_COLS];
+    char buf[RUN_LOG_MAX_COLS][24];
+    int nc = run_log_columns(L, names, units, buf);
+    if (blog_begin(w, f, nc, names, units, err, errlen)) return -1;
+    L->blog = w;
+    return 0;
 }
 
 /* Where each controller setting comes from in a scenario, for naming the one refused. */
@@ -466,28 +507,44 @@ static int record(run_loop *L)
         r->n++;
     }
 
-    if (!L->log || L->period % L->scn->analysis.log_every) return 0;
-    /* One row, formatted by run_fmt_g9 (snprintf's "%.9g", byte for byte) into a buffer
-     * written when nearly full and at the end of the row. */
-    log_row w = {L->log, 0, {0}};
+    if ((!L->log && !L->blog) || L->period % L->scn->analysis.log_every) return 0;
+    /* One row of values in log.csv's column order (run_log_columns). */
+    double v[RUN_LOG_MAX_COLS];
+    int nv = 0;
     const sc_output *o = &L->out;
-    row_num(&w, L->sens.t, 0);
-    row_num(&w, d->q[0], 1);
-    row_num(&w, d->q[1], 1);
-    for (int i = 0; i < n; i++) row_num(&w, d->q[2 + i], 1);
-    const double mid[8] = {com[0], com[1], (double)o->heading, (double)o->heading_cmd,
-                           (double)o->speed, (double)o->speed_cmd, (double)o->gamma_c,
-                           (double)o->omega_c};
-    for (int c = 0; c < 8; c++) row_num(&w, mid[c], 1);
-    for (int j = 0; j < n - 1; j++) row_num(&w, (double)L->in.phi[j], 1);
-    for (int j = 0; j < n - 1; j++) row_num(&w, (double)o->phi_ref[j], 1);
-    for (int j = 0; j < n - 1; j++) row_num(&w, L->tau[j], 1);
-    row_int(&w, (int)o->mode);
+    v[nv++] = L->sens.t;
+    v[nv++] = d->q[0];
+    v[nv++] = d->q[1];
+    for (int i = 0; i < n; i++) v[nv++] = d->q[2 + i];
+    v[nv++] = com[0];
+    v[nv++] = com[1];
+    v[nv++] = (double)o->heading;
+    v[nv++] = (double)o->heading_cmd;
+    v[nv++] = (double)o->speed;
+    v[nv++] = (double)o->speed_cmd;
+    v[nv++] = (double)o->gamma_c;
+    v[nv++] = (double)o->omega_c;
+    for (int j = 0; j < n - 1; j++) v[nv++] = (double)L->in.phi[j];
+    for (int j = 0; j < n - 1; j++) v[nv++] = (double)o->phi_ref[j];
+    for (int j = 0; j < n - 1; j++) v[nv++] = L->tau[j];
+    const int imode = nv;
+    v[nv++] = (double)o->mode;
     if (L->cmd.n_cols > 0 && L->cmd.cols) {
         double vals[64];
         int nc = L->cmd.n_cols < 64 ? L->cmd.n_cols : 64;
         L->cmd.cols(L->cmd.self, vals);
-        for (int c = 0; c < nc; c++) row_num(&w, vals[c], 1);
+        for (int c = 0; c < nc; c++) v[nv++] = vals[c];
+    }
+    if (L->blog) blog_row(L->blog, v);
+    if (!L->log) return 0;
+    /* The row formatted by run_fmt_g9 (snprintf's "%.9g", byte for byte; mode by "%d") into a
+     * buffer written when nearly full and at the end of the row. */
+    log_row w = {L->log, 0, {0}};
+    for (int c = 0; c < nv; c++) {
+        if (c == imode)
+            row_int(&w, (int)o->mode);
+        else
+            row_num(&w, v[c], c > 0);
     }
     if (w.len == sizeof w.buf) row_flush(&w);
     w.buf[w.len++] = '\n';

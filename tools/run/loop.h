@@ -96,6 +96,7 @@ struct run_loop {
     run_commander cmd;
     run_series series;
     FILE *log;               /* log.csv being written, or NULL                    */
+    struct blog_writer_s *blog; /* log.bin being written (run_loop_binlog), or NULL */
 };
 
 /* Fills the settings the scenario left to the libraries (NaN / 0) with the kernel's
@@ -116,6 +117,17 @@ int run_check_settings(const scn_scenario *s, char *err, size_t errlen);
  * or -1 with a one-line message. */
 int run_loop_init(run_loop *L, const scn_scenario *s, const run_link *link,
                   const run_commander *cmd, FILE *log, char *err, size_t errlen);
+/* log.bin (docs/logs.md, tools/common/binlog.h) beside or instead of log.csv: writes its
+ * header (log.csv's columns with their units) to f through w, and from then on each
+ * period's row, the same rows and values as log.csv.  Call after run_loop_init; close with
+ * blog_finish(w, complete, ...).  0, or -1 with a message. */
+#define RUN_LOG_MAX_COLS 256
+int run_loop_binlog(run_loop *L, struct blog_writer_s *w, FILE *f, char *err, size_t errlen);
+/* log.csv's columns: names[c] and units[c] (SI: "s", "m", "rad", "m/s", "rad/s", "N m";
+ * "" for a code or an index), at most RUN_LOG_MAX_COLS; namebuf holds the numbered names.
+ * The count. */
+int run_log_columns(const run_loop *L, const char **names, const char **units,
+                    char (*namebuf)[24]);
 /* One control period (the stages in loop.c).  Returns 0 to go on, 1 when the run is
  * over (duration reached or mission over), -1 on error (message in err). */
 int run_loop_period(run_loop *L, char *err, size_t errlen);

@@ -6,7 +6,8 @@ RUN_CPPFLAGS = -Itools/run $(TOOLS_COMMON_CPPFLAGS) $(KERNEL_CPPFLAGS) $(SC_CPPF
 RUN_LIB := $(LIB)/libsnakerun.a
 RUN_LIBS = $(RUN_LIB) $(TOOLS_COMMON_LIBS) $(PLANT_LIBS) $(BUS_LIBS) $(SCHOST_LIBS) $(KERNEL_LIBS)
 RUN_LDLIBS = $(TOOLS_COMMON_LDLIBS) $(BUS_LDLIBS) $(LDLIBS_M)
-RUN_LIB_SRCS := tools/run/loop.c tools/run/metrics.c tools/run/bus_link.c tools/run/autotune.c
+RUN_LIB_SRCS := tools/run/loop.c tools/run/metrics.c tools/run/bus_link.c tools/run/autotune.c \
+                tools/run/run_logs.c
 
 $(call objs,$(RUN_LIB_SRCS)): CPPFLAGS += $(RUN_CPPFLAGS)
 $(call objs,tools/run/bus_link.c): CPPFLAGS += $(PLANT_CPPFLAGS) $(BUS_CPPFLAGS) $(SCHOST_CPPFLAGS)
