@@ -26,7 +26,7 @@ for p in "$BIN"/*; do [ -f "$p" ] && [ -x "$p" ] && progs+=("$p"); done
 declare -A value_flag=(
   [snake-run]=--out [snake-sim]=--out [snake-ctrl]=--bus [snake-nav]=--bus
   [snake-render]=--out [snake-plot]=--out [snake-busload]=--rate [snake-canframe]=--links
-  [snake-step-study]=--duration [snake-canbridge]=--bus [snake-fwconfig]=none
+  [snake-step-study]=--duration [snake-canbridge]=--bus [snake-fwconfig]=none [snake-log]=--out
 )
 
 # run NAME ARGS...: stdout in $T/out, stderr in $T/err, exit status in rc (5 s at most:

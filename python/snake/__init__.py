@@ -12,8 +12,8 @@ when the package is installed (``pip install ./python``).  Docs: docs/python.md.
 """
 from .controller import Config, Controller
 from .kernel import Data, KernelWarning, Model, default_dt
-from .runner import Run, find_program, read_log, run_scenario
+from .runner import Run, find_program, log_path, read_log, run_scenario
 
 __all__ = ["Model", "Data", "KernelWarning", "default_dt", "Config", "Controller",
-           "run_scenario", "read_log", "find_program", "Run"]
+           "run_scenario", "read_log", "log_path", "find_program", "Run"]
 __version__ = "0.1.0"

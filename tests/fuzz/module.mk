@@ -32,12 +32,12 @@ endef
 
 
 # ---- targets ----
-RENDER_FUZZ_FLAGS := -Itools/render -I$(GEN) $(JANSSON_CFLAGS) $(LCM_CFLAGS)
+RENDER_FUZZ_FLAGS := -Itools/render -Itools/common -I$(GEN) $(JANSSON_CFLAGS) $(LCM_CFLAGS)
 RENDER_FUZZ_LIBS  := $(LCM_LIBS) $(JANSSON_LIBS) -lm
 
-$(eval $(call fuzz_target,render_csv,tests/fuzz/fuzz_render_csv.c tools/render/runlog.c,$(RENDER_FUZZ_FLAGS),$(RENDER_FUZZ_LIBS)))
-$(eval $(call fuzz_target,render_summary,tests/fuzz/fuzz_render_summary.c tools/render/runlog.c,$(RENDER_FUZZ_FLAGS),$(RENDER_FUZZ_LIBS)))
-$(eval $(call fuzz_target,render_lcmlog,tests/fuzz/fuzz_render_lcmlog.c tools/render/lcmlog.c tools/render/runlog.c $(GEN)/lcmtypes/snake_pose_t.c,$(RENDER_FUZZ_FLAGS),$(RENDER_FUZZ_LIBS)))
+$(eval $(call fuzz_target,render_csv,tests/fuzz/fuzz_render_csv.c tools/render/runlog.c tools/common/binlog.c,$(RENDER_FUZZ_FLAGS),$(RENDER_FUZZ_LIBS)))
+$(eval $(call fuzz_target,render_summary,tests/fuzz/fuzz_render_summary.c tools/render/runlog.c tools/common/binlog.c,$(RENDER_FUZZ_FLAGS),$(RENDER_FUZZ_LIBS)))
+$(eval $(call fuzz_target,render_lcmlog,tests/fuzz/fuzz_render_lcmlog.c tools/render/lcmlog.c tools/render/runlog.c tools/common/binlog.c $(GEN)/lcmtypes/snake_pose_t.c,$(RENDER_FUZZ_FLAGS),$(RENDER_FUZZ_LIBS)))
 
 # The sources are named here, not through the other modules' variables: this file may be
 # read before them (MODULE_ORDER=reverse).

@@ -15,6 +15,7 @@
 
 #include "cli.h"
 #include "dirs.h"
+#include "run_fmt.h"
 #include "runlog.h"
 
 #define EXIT_USAGE 2
@@ -24,7 +25,8 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "Usage: snake-plot LOG --out DIR [options]\n"
-            "Plots a run's log.csv (LOG may be the run's folder) with gnuplot (pngcairo) into DIR:\n"
+            "Plots a run's log.csv or log.bin (LOG may be the run's folder) with gnuplot\n"
+            "(pngcairo) into DIR:\n"
             "  heading.png   heading estimate and its command, deg\n"
             "  velocity.png  forward speed estimate and its command, m/s\n"
             "  joints.png    joint angles and their references (eq. 7), deg, one panel a joint\n"
@@ -165,6 +167,28 @@ static void empty_panel(FILE *g, const char *note)
     fprintf(g, "plot 0 with lines lt nodraw notitle\nunset label 1\nset autoscale y\n");
 }
 
+/* The table as log.csv's text: its header, then each number as "%.9g" (run_fmt_g9). */
+static int write_csv(const rl_table *t, const char *path)
+{
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return -1;
+    for (int c = 0; c < t->ncols; c++)
+        fprintf(f, "%s%s", c ? "," : "", t->names[c]);
+    fputc('\n', f);
+    char num[RUN_FMT_G9_MAX];
+    for (size_t k = 0; k < t->nrows; k++) {
+        for (int c = 0; c < t->ncols; c++) {
+            if (c)
+                fputc(',', f);
+            fwrite(num, 1, (size_t)run_fmt_g9(num, t->v[k * (size_t)t->ncols + (size_t)c]), f);
+        }
+        fputc('\n', f);
+    }
+    int bad = ferror(f);
+    return fclose(f) || bad ? -1 : 0;
+}
+
 int main(int argc, char **argv)
 {
     const char *out = NULL, *title = NULL;
@@ -214,13 +238,10 @@ int main(int argc, char **argv)
     if (strlen(out) > 1000)
         return bad_usage("%s", "--out: path longer than 1000 characters");
     const char *log = argv[optind];
-    /* A run's folder stands for its log.csv. */
+    /* A run's folder stands for its log.csv, or its log.bin when it has no log.csv. */
     char logbuf[1100];
-    struct stat lst;
-    if (stat(log, &lst) == 0 && S_ISDIR(lst.st_mode) && strlen(log) < 1000) {
-        snprintf(logbuf, sizeof logbuf, "%s/log.csv", log);
+    if (strlen(log) < 1000 && rl_log_in_dir(log, logbuf, sizeof logbuf))
         log = logbuf;
-    }
     if (strchr(log, '\n') || strchr(out, '\n'))
         return bad_usage("%s", "paths with newlines are not supported");
 
@@ -232,19 +253,22 @@ int main(int argc, char **argv)
         return EXIT_USAGE;
     }
     if (tb.nrows == 0) {
-        fprintf(stderr, "snake-plot: %s:2: no data rows\n", log);
+        char wb[RL_WHERE_LEN];
+        fprintf(stderr, "snake-plot: %s: no data rows\n", rl_where(&tb, 0, wb));
         rl_table_free(&tb);
         return EXIT_USAGE;
     }
     int ct0 = rl_col(&tb, "t");
     if (ct0 < 0) {
-        fprintf(stderr, "snake-plot: %s:1: no column 't'\n", log);
+        char wb[RL_WHERE_LEN];
+        fprintf(stderr, "snake-plot: %s: no column 't'\n", rl_where(&tb, -1, wb));
         rl_table_free(&tb);
         return EXIT_USAGE;
     }
     for (size_t k = 0; k < tb.nrows; k++)
         if (!isfinite(tb.v[k * (size_t)tb.ncols + (size_t)ct0])) {
-            fprintf(stderr, "snake-plot: %s:%zu: column 't': not finite\n", log, k + 2);
+            char wb[RL_WHERE_LEN];
+            fprintf(stderr, "snake-plot: %s: column 't': not finite\n", rl_where(&tb, (long)k, wb));
             rl_table_free(&tb);
             return EXIT_USAGE;
         }
@@ -301,18 +325,33 @@ int main(int argc, char **argv)
         snprintf(outs[i].tmp, sizeof outs[i].tmp, "%s/.%s.png.tmp", out, outs[i].name);
         snprintf(outs[i].fin, sizeof outs[i].fin, "%s/%s.png", out, outs[i].name);
     }
+    /* gnuplot reads CSV: a log.bin is given to it as the log.csv of the same run (the same
+     * bytes, snake-log csv), a temporary file in DIR. */
+    char csvtmp[1200] = "";
+    const char *data = log;
+    if (tb.binary) {
+        snprintf(csvtmp, sizeof csvtmp, "%s/.log.csv.tmp", out);
+        if (write_csv(&tb, csvtmp)) {
+            fprintf(stderr, "snake-plot: %s: %s\n", csvtmp, strerror(errno));
+            unlink(csvtmp);
+            rl_table_free(&tb);
+            return 1;
+        }
+        data = csvtmp;
+    }
     char script[1200];
     snprintf(script, sizeof script, "%s/.plot.gp.tmp", out);
     FILE *g = fopen(script, "w");
     if (!g) {
         fprintf(stderr, "snake-plot: %s: %s\n", script, strerror(errno));
+        if (csvtmp[0]) unlink(csvtmp);
         rl_table_free(&tb);
         return 1;
     }
     plotctx P = {&tb, g, every, t0, t1, ct0 + 1, quiet};
     fprintf(g, "set datafile separator ','\nset encoding utf8\nset grid\nset key inside top right box opaque\n");
     fprintf(g, "set xrange [%.9g:%.9g]\nset xlabel 't [s]'\nd = 180/pi\nf = ", t0, t1);
-    gp_quote(g, log);
+    gp_quote(g, data);
     fprintf(g, "\nset title ");
     gp_quote(g, title);
     fprintf(g, " noenhanced\n");
@@ -422,6 +461,7 @@ int main(int argc, char **argv)
     if (ndrawn == 0) {
         fclose(g);
         unlink(script);
+        if (csvtmp[0]) unlink(csvtmp);
         fprintf(stderr, "snake-plot: %s: nothing to plot (no series has a finite value)\n", log);
         return EXIT_USAGE;
     }
@@ -429,6 +469,7 @@ int main(int argc, char **argv)
     if (fclose(g) != 0) {
         fprintf(stderr, "snake-plot: %s: %s\n", script, strerror(errno));
         unlink(script);
+        if (csvtmp[0]) unlink(csvtmp);
         return 1;
     }
 
@@ -449,6 +490,7 @@ int main(int argc, char **argv)
             ok = 0;
     }
     unlink(script);
+        if (csvtmp[0]) unlink(csvtmp);
     if (!ok) {
         for (int i = 0; i < nout; i++)
             unlink(outs[i].tmp);

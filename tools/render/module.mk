@@ -14,7 +14,7 @@ $(call objs,$(RENDER_SRCS) tools/render/snake_render.c): CPPFLAGS += $(RENDER_CP
 $(RENDER_LIB): $(call objs,$(RENDER_SRCS)) ; $(archive)
 # lcmlog.c decodes the generated types (lcmtypes/module.mk): headers first, library at link.
 $(call objs,tools/render/lcmlog.c): | $$(LCMTYPES_HDRS)
-RENDER_LIBS = $(RENDER_LIB) $(LCMTYPES_LIBS) $(NAV_LIBS)
+RENDER_LIBS = $(RENDER_LIB) $(LCMTYPES_LIBS) $(NAV_LIBS) $(TOOLS_COMMON_LIBS)
 
 $(BIN)/snake-render: $(call objs,tools/render/snake_render.c) $$(RENDER_LIBS) $$(TOOLS_COMMON_LIBS) ; $(link)
 $(BIN)/snake-render: LDLIBS += $(RENDER_LDLIBS)

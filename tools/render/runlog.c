@@ -1,6 +1,8 @@
 /* Reading log.csv and summary.json (docs/logs.md) into memory for the figures. */
 #include "runlog.h"
 
+#include "binlog.h"
+
 #include <errno.h>
 #include <jansson.h>
 #include <math.h>
@@ -8,7 +10,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <stdint.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 static void seterr(char err[RL_ERR_LEN], const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 static void seterr(char err[RL_ERR_LEN], const char *fmt, ...)
@@ -207,9 +211,93 @@ fail:
     return -1;
 }
 
+const char *rl_where(const rl_table *t, long k, char buf[RL_WHERE_LEN])
+{
+    if (!t->binary)
+        snprintf(buf, RL_WHERE_LEN, "%.500s:%ld", t->path ? t->path : "?", k + 2);
+    else if (k < 0)
+        snprintf(buf, RL_WHERE_LEN, "%.500s: header", t->path ? t->path : "?");
+    else
+        snprintf(buf, RL_WHERE_LEN, "%.500s: row %ld", t->path ? t->path : "?", k + 1);
+    return buf;
+}
+
+const char *rl_log_in_dir(const char *dir, char *buf, size_t len)
+{
+    struct stat st;
+    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode))
+        return NULL;
+    snprintf(buf, len, "%s/log.csv", dir);
+    if (access(buf, F_OK) != 0) {
+        char bin[4200];
+        snprintf(bin, sizeof bin, "%s/log.bin", dir);
+        if (access(bin, F_OK) == 0)
+            snprintf(buf, len, "%s", bin);
+    }
+    return buf;
+}
+
+/* A binary log (docs/logs.md) from an open stream of size bytes into t. */
+static int table_read_binary(rl_table *t, const char *path, FILE *f, uint64_t size, char err[RL_ERR_LEN])
+{
+    memset(t, 0, sizeof *t);
+    t->path = strdup(path);
+    t->binary = 1;
+    blog_reader br;
+    char e[BLOG_ERR_LEN];
+    if (blog_open_stream(&br, f, path, size, e)) {
+        seterr(err, "%s", e);
+        blog_close(&br);
+        rl_table_free(t);
+        return -1;
+    }
+    if (br.ncols > RL_MAX_COLS || br.nrows > (uint64_t)RL_MAX_FILE_BYTES / (8u * (uint64_t)br.ncols)) {
+        seterr(err, "%s: header: %llu rows of %d columns, more than the limit of %ld bytes of values", path,
+               (unsigned long long)br.nrows, br.ncols, RL_MAX_FILE_BYTES);
+        goto fail;
+    }
+    t->names = calloc((size_t)br.ncols, sizeof *t->names);
+    t->v = malloc((br.nrows ? (size_t)br.nrows : 1) * (size_t)br.ncols * sizeof *t->v);
+    if (!t->names || !t->v) {
+        seterr(err, "%s: out of memory for %llu rows", path, (unsigned long long)br.nrows);
+        goto fail;
+    }
+    for (int c = 0; c < br.ncols; c++) {
+        if (!(t->names[c] = strdup(br.names[c]))) {
+            seterr(err, "%s: out of memory", path);
+            goto fail;
+        }
+        t->ncols = c + 1;
+    }
+    if (blog_read_rows(&br, t->v, (long)br.nrows, e) != (long)br.nrows) {
+        seterr(err, "%s", e);
+        goto fail;
+    }
+    t->nrows = (size_t)br.nrows;
+    blog_close(&br);
+    return 0;
+fail:
+    blog_close(&br);
+    rl_table_free(t);
+    return -1;
+}
+
 int rl_table_read(rl_table *t, const char *path, char err[RL_ERR_LEN])
 {
     memset(t, 0, sizeof *t);
+    FILE *f = fopen(path, "rb");
+    if (f) {
+        unsigned char head[BLOG_MAGIC_LEN];
+        size_t got = fread(head, 1, sizeof head, f);
+        struct stat st;
+        if (blog_is_binary(head, got) && fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode)) {
+            rewind(f);
+            int rc = table_read_binary(t, path, f, (uint64_t)st.st_size, err);
+            fclose(f);
+            return rc;
+        }
+        fclose(f);
+    }
     size_t len;
     char *buf = slurp(path, &len, err);
     if (!buf)
@@ -220,6 +308,16 @@ int rl_table_read(rl_table *t, const char *path, char err[RL_ERR_LEN])
 int rl_table_parse(rl_table *t, const char *path, const char *buf, size_t len, char err[RL_ERR_LEN])
 {
     memset(t, 0, sizeof *t);
+    if (blog_is_binary(buf, len)) {
+        FILE *f = fmemopen((void *)(uintptr_t)buf, len, "rb");
+        if (!f) {
+            seterr(err, "%s: cannot read from memory: %s", path, strerror(errno));
+            return -1;
+        }
+        int rc = table_read_binary(t, path, f, len, err);
+        fclose(f);
+        return rc;
+    }
     char *copy = malloc(len + 1);
     if (!copy) {
         seterr(err, "%s: out of memory", path);
@@ -560,10 +658,11 @@ static int column_copies(rl_run *r, const rl_table *tb, const int col[5], int tx
 static int run_from_table(rl_run *r, rl_table *tb, const char *log_path, char err[RL_ERR_LEN])
 {
     static const char *const needed[] = {"t", "x", "y", "com_x", "com_y"};
+    char wb[RL_WHERE_LEN];
     int col[5];
     for (int i = 0; i < 5; i++)
         if ((col[i] = rl_col(tb, needed[i])) < 0) {
-            seterr(err, "%s:1: no column '%s'", log_path, needed[i]);
+            seterr(err, "%s: no column '%s'", rl_where(tb, -1, wb), needed[i]);
             goto fail;
         }
     int nth = 0;
@@ -573,21 +672,22 @@ static int run_from_table(rl_run *r, rl_table *tb, const char *log_path, char er
         if (rl_col(tb, name) < 0)
             break;
         if (nth == RL_MAX_LINKS) {
-            seterr(err, "%s:1: more than %d theta columns (links), the limit", log_path, RL_MAX_LINKS);
+            seterr(err, "%s: more than %d theta columns (links), the limit", rl_where(tb, -1, wb), RL_MAX_LINKS);
             goto fail;
         }
     }
     if (nth == 0) {
-        seterr(err, "%s:1: no column 'theta1'", log_path);
+        seterr(err, "%s: no column 'theta1'", rl_where(tb, -1, wb));
         goto fail;
     }
     if (r->nlinks && r->nlinks != nth) {
-        seterr(err, "%s:1: %d theta columns but summary.json settings.robot.links is %d", log_path, nth, r->nlinks);
+        seterr(err, "%s: %d theta columns but summary.json settings.robot.links is %d", rl_where(tb, -1, wb), nth,
+               r->nlinks);
         goto fail;
     }
     r->nlinks = nth;
     if (tb->nrows == 0) {
-        seterr(err, "%s:2: no data rows", log_path);
+        seterr(err, "%s: no data rows", rl_where(tb, 0, wb));
         goto fail;
     }
     r->n = tb->nrows;
@@ -619,18 +719,19 @@ static int run_from_table(rl_run *r, rl_table *tb, const char *log_path, char er
             double v = row[ci], lim = c < 0 ? RL_MAX_TIME : c < 6 ? RL_MAX_COORD : RL_MAX_ANGLE;
             const char *unit = c < 0 ? "s" : c < 6 ? "m" : "rad";
             if (!isfinite(v)) {
-                seterr(err, "%s:%zu: column '%s': not finite", log_path, k + 2, tb->names[ci]);
+                seterr(err, "%s: column '%s': not finite", rl_where(tb, (long)k, wb), tb->names[ci]);
                 free(thc);
                 goto fail;
             }
             if (fabs(v) > lim) {
-                seterr(err, "%s:%zu: column '%s': %g is beyond +-%g %s", log_path, k + 2, tb->names[ci], v, lim, unit);
+                seterr(err, "%s: column '%s': %g is beyond +-%g %s", rl_where(tb, (long)k, wb), tb->names[ci], v, lim,
+                       unit);
                 free(thc);
                 goto fail;
             }
         }
         if (k > 0 && r->t[k] < r->t[k - 1]) {
-            seterr(err, "%s:%zu: column 't': time goes backwards", log_path, k + 2);
+            seterr(err, "%s: column 't': time goes backwards", rl_where(tb, (long)k, wb));
             free(thc);
             goto fail;
         }

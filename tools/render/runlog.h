@@ -30,14 +30,24 @@ typedef struct {
     char **names;   /* column names (ncols) */
     size_t nrows;   /* number of data rows */
     double *v;      /* values, row-major (nrows x ncols) */
+    int binary;     /* read from a log.bin (docs/logs.md): messages name rows, not lines */
 } rl_table;
 
-/* Reads a CSV log (at most RL_MAX_FILE_BYTES, RL_MAX_COLS columns).  Returns 0, or -1 with
- * a one-line "file:line: why" in err. */
+/* Reads a log: log.csv, or log.bin when the file starts with its magic (docs/logs.md), at
+ * most RL_MAX_FILE_BYTES of values and RL_MAX_COLS columns.  Returns 0, or -1 with a
+ * one-line "file:line: why" (log.bin: "file: row K: why", "file: header: why") in err. */
 int rl_table_read(rl_table *t, const char *path, char err[RL_ERR_LEN]);
 void rl_table_free(rl_table *t);
-/* Reads a CSV log held in memory (buf[len], need not end in NUL); path names it in messages. */
+/* Reads a log held in memory (buf[len], need not end in NUL; CSV or binary as above);
+ * path names it in messages. */
 int rl_table_parse(rl_table *t, const char *path, const char *buf, size_t len, char err[RL_ERR_LEN]);
+/* Where row k (0-based; -1: the header) of t is, for messages: "path:LINE" for a CSV,
+ * "path: row K" (1-based) or "path: header" for a binary log.  Returns buf. */
+#define RL_WHERE_LEN 600
+const char *rl_where(const rl_table *t, long k, char buf[RL_WHERE_LEN]);
+/* The log of a run's folder: DIR/log.csv, or DIR/log.bin when there is no log.csv; NULL
+ * when dir is not a folder.  Returns buf. */
+const char *rl_log_in_dir(const char *dir, char *buf, size_t len);
 /* Index of the column with this name, or -1. */
 int rl_col(const rl_table *t, const char *name);
 

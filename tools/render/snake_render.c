@@ -71,7 +71,7 @@ static void usage(FILE *f)
             "Usage: snake-render LOG --out DIR [options]\n"
             "Draws a run as a snapshot figure (DIR/snapshot.png), a frame sequence\n"
             "(DIR/frames/frame_NNNNN.png) and, when ffmpeg is installed, DIR/video.mp4.\n"
-            "LOG is a run's log.csv (summary.json is read from beside it), the run's folder,\n"
+            "LOG is a run's log.csv or log.bin (summary.json is read from beside it), the run's folder,\n"
             "or an LCM log recorded with lcm-logger holding snake.pose_t on SNAKE_POSE\n"
             "(snake-sim --pose);\n"
             "for an LCM log, geometry and navigation come from --summary, or a summary.json\n"
@@ -459,13 +459,10 @@ int main(int argc, char **argv)
     if (strlen(out) > 1000)
         return bad_usage("%s", "--out: path longer than 1000 characters");
     const char *log = argv[optind];
-    /* A run's folder stands for its log.csv. */
+    /* A run's folder stands for its log.csv, or its log.bin when it has no log.csv. */
     char logbuf[1100];
-    struct stat lst;
-    if (stat(log, &lst) == 0 && S_ISDIR(lst.st_mode) && strlen(log) < 1000) {
-        snprintf(logbuf, sizeof logbuf, "%s/log.csv", log);
+    if (strlen(log) < 1000 && rl_log_in_dir(log, logbuf, sizeof logbuf))
         log = logbuf;
-    }
 
     rl_run run;
     char err[RL_ERR_LEN];

@@ -22,6 +22,7 @@
 #include <jansson.h>
 
 #include "atomic_file.h"
+#include "run_logs.h"
 #include "budget.h"
 #include "bus_link.h"
 #include "dirs.h"
@@ -598,14 +599,16 @@ static int run_bus(const sim_options *o)
     }
     run_link link = { .name = lockstep ? "bus-lockstep" : "bus-realtime", .self = &b,
                       .to_ctrl = to_ctrl, .to_plant = to_plant, .step = step };
-    char log_path[4200], sum_path[4200];
-    snprintf(log_path, sizeof log_path, "%s/log.csv", out_dir);
+    char sum_path[4200];
     snprintf(sum_path, sizeof sum_path, "%s/summary.json", out_dir);
-    atomic_file log = { 0 }, sum = { 0 };
-    if (dirs_make(out_dir) || atomic_file_open(&log, log_path, err, sizeof err) ||
+    /* log.csv and/or log.bin as the scenario's analysis.log_format says (run_logs.h) */
+    atomic_file sum = { 0 };
+    run_logs log;
+    memset(&log, 0, sizeof log);
+    if (dirs_make(out_dir) || run_logs_open(&log, out_dir, s.analysis.log_format, err, sizeof err) ||
         atomic_file_open(&sum, sum_path, err, sizeof err)) {
         fprintf(stderr, "snake-sim: %s\n", errno ? strerror(errno) : err);
-        atomic_file_abort(&log);
+        run_logs_abort(&log);
         sb_close(b.bus);
         sim_bus_free(&b, &cyc);
         return 1;
@@ -616,7 +619,7 @@ static int run_bus(const sim_options *o)
     if (nt_scn_present(&s)) {
         if (remote_nav_open(&rn, &b, &s, &navcmd, err, sizeof err)) {
             fprintf(stderr, "snake-sim: %s\n", err);
-            atomic_file_abort(&log);
+            run_logs_abort(&log);
             atomic_file_abort(&sum);
             sb_close(b.bus);
             sim_bus_free(&b, &cyc);
@@ -625,9 +628,14 @@ static int run_bus(const sim_options *o)
         cmdp = &navcmd;
     }
     run_loop *L = calloc(1, sizeof *L);
-    if (!L || run_loop_init(L, &s, &link, cmdp, log.f, err, sizeof err)) {
+    int lrc = !L || run_loop_init(L, &s, &link, cmdp, run_logs_csv(&log), err, sizeof err);
+    if (!lrc && run_logs_attach(&log, L, err, sizeof err)) {
+        run_loop_free(L);
+        lrc = 1;
+    }
+    if (lrc) {
         fprintf(stderr, "snake-sim: %s\n", L ? err : "out of memory");
-        atomic_file_abort(&log);
+        run_logs_abort(&log);
         atomic_file_abort(&sum);
         sb_close(b.bus);
         sim_bus_free(&b, &cyc);
@@ -684,16 +692,18 @@ static int run_bus(const sim_options *o)
     int werr = json_dumpf(root, sum.f, JSON_INDENT(2) | JSON_REAL_PRECISION(15)) != 0;
     werr |= fputc('\n', sum.f) == EOF;
     if (!quiet) {
+        char lognames[64];
+        run_logs_names(&log, lognames, sizeof lognames);
         json_t *bs = json_object_get(root, "bus");
         json_t *r = json_object_get(bs, "round_trip_us");
         printf("snake-sim: %s %s: %ld periods in %.3g s; round trip median %.1f us, p99 %.1f us, "
                "max %.1f us; %ld deadline misses, %ld stale periods, %lld frames lost; wrote "
-               "%s/log.csv, %s/summary.json%s\n",
+               "%s/%s, %s/summary.json%s\n",
                sb_name(b.bus), lockstep ? "lockstep" : "realtime", b.periods, wall,
                json_number_value(json_object_get(r, "median")),
                json_number_value(json_object_get(r, "p99")),
                json_number_value(json_object_get(r, "max")), misses, b.stale,
-               (long long)json_integer_value(json_object_get(bs, "frames_lost")), out_dir, out_dir,
+               (long long)json_integer_value(json_object_get(bs, "frames_lost")), out_dir, lognames, out_dir,
                interrupted ? " (interrupted)" : failed ? " (incomplete)" : "");
     }
     json_decref(root);
@@ -703,9 +713,10 @@ static int run_bus(const sim_options *o)
     sb_close(b.bus);
     sim_bus_free(&b, &cyc);
     scn_free(&s);
-    if (werr || atomic_file_commit(&log, err, sizeof err) || atomic_file_commit(&sum, err, sizeof err)) {
+    if (werr || run_logs_commit(&log, !interrupted && !failed, err, sizeof err) ||
+        atomic_file_commit(&sum, err, sizeof err)) {
         fprintf(stderr, "snake-sim: %s\n", err);
-        atomic_file_abort(&log);
+        run_logs_abort(&log);
         atomic_file_abort(&sum);
         return 1;
     }
