@@ -6,3 +6,4 @@ $(BIN)/snake-log: $(call objs,tools/log/snake_log.c) $$(TOOLS_COMMON_LIBS)
 	$(link)
 $(BIN)/snake-log: LDLIBS += $(TOOLS_COMMON_LDLIBS) $(LDLIBS_M)
 PROGRAMS += $(BIN)/snake-log
+SCRIPT_TESTS += tests/log/test_binlog.sh
