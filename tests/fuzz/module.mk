@@ -39,6 +39,9 @@ $(eval $(call fuzz_target,render_csv,tests/fuzz/fuzz_render_csv.c tools/render/r
 $(eval $(call fuzz_target,render_summary,tests/fuzz/fuzz_render_summary.c tools/render/runlog.c tools/common/binlog.c,$(RENDER_FUZZ_FLAGS),$(RENDER_FUZZ_LIBS)))
 $(eval $(call fuzz_target,render_lcmlog,tests/fuzz/fuzz_render_lcmlog.c tools/render/lcmlog.c tools/render/runlog.c tools/common/binlog.c $(GEN)/lcmtypes/snake_pose_t.c,$(RENDER_FUZZ_FLAGS),$(RENDER_FUZZ_LIBS)))
 
+# log.bin: snake-log's streaming reader and the renderer's table reader (binary logs)
+$(eval $(call fuzz_target,binlog,tests/fuzz/fuzz_binlog.c tools/common/binlog.c tools/render/runlog.c,$(RENDER_FUZZ_FLAGS) -Itools/run,$(RENDER_FUZZ_LIBS)))
+
 # The sources are named here, not through the other modules' variables: this file may be
 # read before them (MODULE_ORDER=reverse).
 FUZZ_WIRE_SRCS   := wire/src/sw_wire.c
