@@ -72,3 +72,53 @@ def test_read_log_checks_rows(tmp_path):
     p.write_text("t,x\n0,1,5\n")
     with pytest.raises(ValueError, match="header"):
         snake.read_log(p, frame=False)
+
+
+def test_binary_log_reads_as_the_csv(tmp_path):
+    """log.bin (docs/logs.md) read by read_log: the log.csv's values, which are log.bin's
+    printed with %.9g; found in the run's folder when there is no log.csv."""
+    scn = os.path.join(snake.runner.REPO_ROOT, "scenarios", "paper_nav_obstacle.json")
+    c = snake.run_scenario(scn, duration=1.0, out_dir=tmp_path / "csv")
+    b = snake.run_scenario(scn, duration=1.0, out_dir=tmp_path / "bin", log_format="binary")
+    assert sorted(os.listdir(tmp_path / "bin")) == ["log.bin", "summary.json"]
+    assert b.columns == c.columns and "target_x" in b.columns
+    assert b.summary["settings"]["analysis"]["log_format"] == "binary"
+    for k in c.columns:
+        # %.9g of the binary value is the CSV's text, so reading it back gives its value
+        rounded = np.array([float("%.9g" % v) for v in b.log[k]])
+        np.testing.assert_array_equal(rounded, c.log[k], err_msg=k)
+    both = snake.run_scenario(scn, duration=1.0, out_dir=tmp_path / "both", log_format="both")
+    assert snake.log_path(tmp_path / "both").endswith("log.csv")
+    assert snake.log_path(tmp_path / "bin").endswith("log.bin")
+    direct = snake.read_log(tmp_path / "both" / "log.bin")
+    for k in c.columns:
+        np.testing.assert_array_equal(direct[k], b.log[k], err_msg=k)
+    assert both.columns == c.columns
+
+
+def test_binary_log_bad_files(tmp_path):
+    import struct
+    good = tmp_path / "run"
+    snake.run_scenario(os.path.join(snake.runner.REPO_ROOT, "scenarios", "tuned_heading_45.json"),
+                       duration=0.1, out_dir=good, log_format="binary")
+    b = (good / "log.bin").read_bytes()
+    cases = {
+        "cut": (b[:-3], "not a whole number of 33-column rows"),
+        "short": (b[:20], "shorter than the 32-byte header"),
+        "cols": (b[:16] + struct.pack("<I", 10 ** 9) + b[20:], "header declares 1000000000 columns, outside 1..4096"),
+        "rows": (b[:24] + struct.pack("<Q", 1 << 62) + b[32:], "header declares 4611686018427387904 rows"),
+        "version": (b[:8] + struct.pack("<I", 7) + b[12:], "format version 7"),
+    }
+    for name, (data, msg) in cases.items():
+        p = tmp_path / f"{name}.bin"
+        p.write_bytes(data)
+        with pytest.raises(ValueError) as e:
+            snake.read_log(p)
+        text = str(e.value)
+        assert text.startswith(str(p) + ": ") and msg in text and "\n" not in text, (name, text)
+    # NaN is a value like any other
+    ncols, nlen = struct.unpack_from("<2I", b, 16)
+    m = bytearray(b)
+    struct.pack_into("<d", m, 32 + nlen + 8 * (3 * ncols + 1), float("nan"))
+    (tmp_path / "nan.bin").write_bytes(bytes(m))
+    assert np.isnan(snake.read_log(tmp_path / "nan.bin")["x"][3])
