@@ -6,7 +6,7 @@
 #     files; the csv default keeps summary.json without a log_format key; an independent
 #     reader (Python's struct and "%.9g") gives the same text;
 #  2. the scenario key selects it, a bad value is refused; a binary run removes an earlier
-#     run's log.csv from its folder;
+#     run's log.csv from its folder; snake-sim (the plant process) writes it too;
 #  3. SIGTERM: what ran is written whole, marked incomplete, the rows a prefix of the full
 #     run's;
 #  4. snake-plot draws the same PNGs from log.bin as from log.csv; snake-render draws the
@@ -23,7 +23,7 @@ mkdir -p build/test-logs
 WORK=$(mktemp -d "build/test-logs/test_binlog.XXXXXX")
 trap 'rc=$?; [ $rc -eq 0 ] && rm -rf "$WORK"; exit $rc' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
-for f in $BIN/snake-run $BIN/snake-log $BIN/snake-render $BIN/snake-plot; do
+for f in $BIN/snake-run $BIN/snake-log $BIN/snake-render $BIN/snake-plot $BIN/snake-sim $BIN/snake-ctrl; do
   [ -x "$f" ] || fail "missing $f (run make all)"
 done
 PY=/usr/bin/python3
@@ -103,6 +103,21 @@ $BIN/snake-run "$WORK/key.json" --out "$WORK/badrun" --log-format xml 2> "$WORK/
   fail "--log-format xml: exit $rc: $(cat "$WORK/err")"
 [ -e "$WORK/badrun" ] && fail "a refused run created its folder"
 echo "ok: analysis.log_format selects the log, --log-format overrides it, bad values refused, an earlier run's other log removed"
+
+# snake-sim (plant process, lockstep over LCM on loopback, ttl=0) writes the scenario's format
+PORT=$(( 20000 + ($$ % 20000) ))
+BUS="lcm:udpm://239.255.76.67:${PORT}?ttl=0"
+cat > "$WORK/simboth.json" <<EOF
+{ "preset": "tuned", "timing": { "duration": 2 }, "analysis": { "log_format": "both" } }
+EOF
+$BIN/snake-run "$WORK/simboth.json" --out "$WORK/sim.inproc" --log-format csv -q || fail "snake-run for snake-sim"
+timeout 120 $BIN/snake-ctrl --bus "$BUS" --lockstep "$WORK/simboth.json" --quiet &
+cpid=$!
+timeout 120 $BIN/snake-sim --bus "$BUS" --lockstep "$WORK/simboth.json" --out "$WORK/sim" --quiet || fail "snake-sim"
+wait $cpid || fail "snake-ctrl exited $?"
+cmp "$WORK/sim.inproc/log.csv" "$WORK/sim/log.csv" || fail "snake-sim's log.csv differs from snake-run's"
+$BIN/snake-log csv "$WORK/sim" | cmp - "$WORK/sim.inproc/log.csv" || fail "snake-sim's log.bin is not snake-run's log.csv"
+echo "ok: snake-sim with analysis.log_format both: log.csv and log.bin, both snake-run's log.csv"
 
 # ---- 3. SIGTERM ----
 $BIN/snake-run scenarios/paper_nav_obstacle.json --duration 600 --out "$WORK/term" --log-format binary -q &

@@ -13,7 +13,9 @@ within one run).
    the wall time; x real = simulated / CPU.  The targets: the implicit 2 ms run at
    >= 500x real time with its log and >= 1000x without, on one core.
    The logs of the two formatters are compared byte for byte, and bench_fmt times the two
-   formatters alone on the numbers of the log.
+   formatters alone on the numbers of the log.  The binary log (log.bin, docs/logs.md:
+   analysis.log_format "binary") in the same rounds, its snake-log csv compared byte for
+   byte with the log.csv.
 2. Where the time goes: instructions per part of the implicit 2 ms run (valgrind's
    callgrind, inclusive, so independent of the machine's load), when valgrind is there.
 3. The sweep (snake-run --sweep scenarios/nav_clutter.json --jobs 1, one core): fields per
@@ -48,7 +50,7 @@ def timed_once(args):
     return cpu, wall
 
 
-def variant(tmp, name, integrator=None, plant_step=None, log=True, src=NAV):
+def variant(tmp, name, integrator=None, plant_step=None, log=True, src=NAV, log_format=None):
     with open(src) as fh:
         sc = json.load(fh)
     t = sc.setdefault("timing", {})
@@ -58,6 +60,8 @@ def variant(tmp, name, integrator=None, plant_step=None, log=True, src=NAV):
         t["plant_step"] = plant_step
     if not log:
         sc.setdefault("analysis", {})["log_every"] = NO_LOG
+    if log_format:
+        sc.setdefault("analysis", {})["log_format"] = log_format
     path = os.path.join(tmp, name + ".json")
     with open(path, "w") as fh:
         json.dump(sc, fh)
@@ -76,6 +80,7 @@ def nav_table(tmp):
     # (label, program, scenario variant); the first is the reference of "vs first"
     imp_log = variant(tmp, "imp_2ms_log", "implicit", 0.002)
     imp_nolog = variant(tmp, "imp_2ms_nolog", "implicit", 0.002, False)
+    imp_bin = variant(tmp, "imp_2ms_bin", "implicit", 0.002, log_format="binary")
     rows = [
         ("rk4 0.25 ms, log by snprintf", RUN_PRINTF, variant(tmp, "rk4_log")),
         ("rk4 0.25 ms, log by run_fmt_g9", RUN, variant(tmp, "rk4_log")),
@@ -85,8 +90,10 @@ def nav_table(tmp):
         ("implicit 2 ms, log by snprintf", RUN_PRINTF, imp_log),
         ("implicit 2 ms, log by run_fmt_g9", RUN, imp_log),
         ("implicit 2 ms, no log", RUN, imp_nolog),
+        ("rk4 0.25 ms, binary log", RUN, variant(tmp, "rk4_bin", log_format="binary")),
+        ("implicit 2 ms, binary log", RUN, imp_bin),
     ]
-    I_LOG, I_NOLOG = 6, 7
+    I_LOG, I_NOLOG, R_BIN, I_BIN = 6, 7, 8, 9
     pairs = []  # (this build's row, baseline row): outputs compared
     if BASE:
         for i, lab in ((1, "rk4 0.25 ms, log"), (I_LOG, "implicit 2 ms, log"),
@@ -128,15 +135,32 @@ def nav_table(tmp):
           if lf[1] > 0 else "log cost below the noise")
     print(f"log.csv by run_fmt_g9 byte-identical to snprintf's: rk4 {'yes' if same_rk4 else 'NO'}, "
           f"implicit {'yes' if same_imp else 'NO'}")
+    lb = [med[1] - med[R_BIN], med[I_LOG] - med[I_BIN]]
+    print(f"log.bin against log.csv by run_fmt_g9, CPU s saved: rk4 0.25 ms {lb[0]:.3f}, implicit "
+          f"2 ms {lb[1]:.3f}; log writing (log - no log): log.csv {med[1] - med[2]:.3f} / "
+          f"{med[I_LOG] - med[I_NOLOG]:.3f}, log.bin {med[R_BIN] - med[2]:.3f} / "
+          f"{med[I_BIN] - med[I_NOLOG]:.3f}")
+    same_bin = []
+    for b, c in ((R_BIN, 1), (I_BIN, I_LOG)):
+        conv = subprocess.run([os.path.join(ROOT, "build", "bin", "snake-log"), "csv", outs[b]],
+                              capture_output=True, check=True).stdout
+        with open(os.path.join(outs[c], "log.csv"), "rb") as fh:
+            same_bin.append(conv == fh.read())
+    print(f"snake-log csv of log.bin byte-identical to log.csv: rk4 "
+          f"{'yes' if same_bin[0] else 'NO'}, implicit {'yes' if same_bin[1] else 'NO'}; log.bin "
+          f"{os.path.getsize(os.path.join(outs[I_BIN], 'log.bin')) / 1e6:.1f} MB, log.csv "
+          f"{os.path.getsize(os.path.join(outs[I_LOG], 'log.csv')) / 1e6:.1f} MB")
     print()
     print("targets, implicit 2 ms (x real time on one core, medians above):")
     print(f"{'':44s} {'x real':>7s} {'target':>7s} {'of target':>9s}"
           + (f" {'vs ' + BASE_LABEL:>14s}" if BASE else ""))
-    for i, tgt, lab in ((I_LOG, TARGET_LOG, "with log.csv"), (I_NOLOG, TARGET_NOLOG, "without log")):
+    for i, tgt, lab in ((I_LOG, TARGET_LOG, "with log.csv"), (I_BIN, TARGET_LOG, "with binary log"),
+                        (I_NOLOG, TARGET_NOLOG, "without log")):
         xr = sims[i] / med[i]
         extra = ""
         if BASE:
-            j = [b for a, b in pairs if a == i][0]
+            # the binary log against the baseline's log.csv (a build without log.bin)
+            j = [b for a, b in pairs if a == (I_LOG if i == I_BIN else i)][0]
             extra = f" {med[j] / med[i]:13.2f}x"
         print(f"{lab:44s} {xr:7.0f} {tgt:7.0f} {xr / tgt:8.2f}x{extra}  "
               f"{'met' if xr >= tgt else 'not met'}")
@@ -147,7 +171,7 @@ def nav_table(tmp):
     subprocess.run([os.path.join(ROOT, "build", "bench", "bench_fmt"),
                     os.path.join(outs[1], "log.csv")], check=True)
     print()
-    return imp_log, imp_nolog
+    return imp_log, imp_nolog, imp_bin
 
 
 # Parts of the run, by function (inclusive instructions): (label, functions); a part is the
@@ -163,7 +187,8 @@ PARTS = [
     ("controller (sc_step)", ["sc_step"]),
     ("plant sensors (run_sense)", ["run_sense"]),
     ("record: metric series and log.csv row (record)", ["record"]),
-    ("  of it: number formatting (run_fmt_g9_fast)", ["run_fmt_g9_fast"]),
+    ("  of it: number formatting (row_num: run_fmt_g9)", ["row_num"]),
+    ("  of it: log.bin rows (blog_row)", ["blog_row"]),
 ]
 
 
@@ -193,14 +218,15 @@ def callgrind_parts(prog, scen, tmp, tag):
     return (incl, total) if total else None
 
 
-def where_table(tmp, imp_log, imp_nolog):
+def where_table(tmp, imp_log, imp_nolog, imp_bin):
     if not shutil.which("valgrind") or not shutil.which("callgrind_annotate"):
         print("where the time goes: valgrind not installed (skipped)\n")
         return
-    progs = [("this build", RUN)] + ([(BASE_LABEL, BASE)] if BASE else [])
+    mine = (("no log", imp_nolog), ("log", imp_log), ("binary log", imp_bin))
+    progs = [("this build", RUN, mine)] + ([(BASE_LABEL, BASE, mine[:2])] if BASE else [])
     cols = []
-    for lab, prog in progs:
-        for sl, scen in (("no log", imp_nolog), ("log", imp_log)):
+    for lab, prog, scens in progs:
+        for sl, scen in scens:
             r = callgrind_parts(prog, scen, tmp, f"{len(cols)}")
             if r is None:
                 print("where the time goes: callgrind failed (skipped)\n")
@@ -216,10 +242,19 @@ def where_table(tmp, imp_log, imp_nolog):
             v = max(incl.get(f, 0) for f in fns)
             cells += f" {v / 1e6:15.1f} {100 * v / total:3.0f} %  "
         print(f"{label:52s}{cells}")
+    ir = {c[0]: c[1] for c in cols}
+    rec = {k: v[0].get("record", 0) for k, v in ir.items()}
+    print(f"record (metric series and log row), instructions: log.csv {rec['this build, log'] / 1e6:.1f} M, "
+          f"log.bin {rec['this build, binary log'] / 1e6:.1f} M, no log {rec['this build, no log'] / 1e6:.1f} M; "
+          f"the log's part (record - no log) {(rec['this build, log'] - rec['this build, no log']) / 1e6:.1f} M "
+          f"against {(rec['this build, binary log'] - rec['this build, no log']) / 1e6:.1f} M: "
+          f"{(rec['this build, log'] - rec['this build, no log']) / max(1, rec['this build, binary log'] - rec['this build, no log']):.0f}x "
+          f"fewer with log.bin; whole run with log.bin / with log.csv "
+          f"{ir['this build, binary log'][1] / ir['this build, log'][1]:.2f}")
     if BASE:
         print("instructions, this build / " + BASE_LABEL + ": "
-              + ", ".join(f"{cols[k][0].split(', ')[1]} {cols[k][1][1] / cols[k + 2][1][1]:.2f}"
-                          for k in (0, 1)))
+              + ", ".join(f"{sl} {ir['this build, ' + sl][1] / ir[BASE_LABEL + ', ' + sl][1]:.2f}"
+                          for sl in ("no log", "log")))
     print()
 
 
@@ -297,8 +332,8 @@ def main():
     print(f"load average {load()} at the start")
     tmp = tempfile.mkdtemp(prefix="bench_run_")
     try:
-        imp_log, imp_nolog = nav_table(tmp)
-        where_table(tmp, imp_log, imp_nolog)
+        imp_log, imp_nolog, imp_bin = nav_table(tmp)
+        where_table(tmp, imp_log, imp_nolog, imp_bin)
         sweep_table(tmp)
         scenario_table(tmp)
     finally:

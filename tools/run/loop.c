@@ -458,7 +458,8 @@ static void row_flush(log_row *w)
 
 /* ",%.9g" (without the comma when comma is 0).  RUN_LOG_PRINTF: with snprintf instead
  * of run_fmt_g9, the same bytes (the baseline of tools/run/bench_run.py). */
-static void row_num(log_row *w, double x, int comma)
+/* (not inlined, so that callgrind shows the formatting apart: tools/run/bench_run.py) */
+__attribute__((noinline)) static void row_num(log_row *w, double x, int comma)
 {
     if (w->len + RUN_FMT_G9_MAX + 1 > sizeof w->buf) row_flush(w);
     if (comma) w->buf[w->len++] = ',';
