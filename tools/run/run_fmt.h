@@ -4,7 +4,8 @@
  * length (at most RUN_FMT_G9_MAX - 1 characters, NUL-terminated).  Byte-identical for every
  * double: zeros and |x| in [1e-14, 1e9) take an exact fast path (x 10^s, s <= 22, as an
  * exact double-double product, rounded half to even like glibc); NaN, Inf and other
- * magnitudes call snprintf.  tests/test_run_fmt.c checks it against snprintf.
+ * magnitudes call snprintf.  tests/test_run_fmt.c checks it against snprintf.  It may write
+ * any of buf's RUN_FMT_G9_MAX bytes past the NUL.
  * run_fmt_g9_fast is the fast path alone: -1 where it does not apply. */
 #ifndef SNAKE_RUN_FMT_H
 #define SNAKE_RUN_FMT_H
@@ -61,73 +62,86 @@ static inline int run_fmt_g9_fast(char *buf, double x)
     s = s < 0 ? 0 : s > 22 ? 22 : s;
     /* est is floor(log10 a) or one below it: one rounded product tells which (only a product
      * that rounds onto 1e9 itself is left to the exact test below) */
-    if (a * p10[s] > 1e9 && s > 0)
-        s--;
-    double hi, lo;
-    for (;;) { /* exact: normally one pass */
-        run_fmt_two_prod(a, p10[s], &hi, &lo);
-        if (hi < 1e8 || (hi == 1e8 && lo < 0.0)) {
-            if (s == 22)
-                return -1;
-            s++;
-        } else if (hi > 1e9 || (hi == 1e9 && lo >= 0.0)) {
-            if (s == 0)
-                return -1;
-            s--;
-        } else {
-            break;
+    double p = a * p10[s];
+    if (p > 1e9 && s > 0)
+        p = a * p10[--s];
+    uint32_t n;
+    /* p is within half an ulp (at most 2^-24 below 2^30) of a 10^s: away from the range's ends
+     * and from a tie, its rounding to an integer is that of the exact product. */
+    const double fl = (double)(uint32_t)p; /* floor: 0 <= p <= 1e9 */
+    const double fr = p - fl;              /* exact */
+    if (p >= 100000001.0 && p < 999999999.0 && (fr < 0.499999 || fr > 0.500001)) {
+        n = (uint32_t)fl + (fr > 0.5);
+    } else {
+        double hi, lo;
+        for (;;) { /* exact */
+            run_fmt_two_prod(a, p10[s], &hi, &lo);
+            if (hi < 1e8 || (hi == 1e8 && lo < 0.0)) {
+                if (s == 22)
+                    return -1;
+                s++;
+            } else if (hi > 1e9 || (hi == 1e9 && lo >= 0.0)) {
+                if (s == 0)
+                    return -1;
+                s--;
+            } else {
+                break;
+            }
         }
+        /* round hi + lo to an integer, ties to even: hi < 2^30, so its fraction is exact */
+        const double n0 = (double)(uint32_t)hi; /* floor: hi is positive */
+        const double d = ((hi - n0) - 0.5) + lo; /* its sign is that of the exact difference */
+        n = (uint32_t)n0;
+        if (d > 0.0 || (d == 0.0 && (n & 1u)))
+            n++;
     }
     int e = 8 - s; /* decimal exponent of a */
-    /* round hi + lo to an integer, ties to even: hi < 2^30, so its fraction is exact */
-    const double n0 = (double)(uint32_t)hi; /* floor: hi is positive */
-    const double d = ((hi - n0) - 0.5) + lo; /* its sign is that of the exact difference */
-    uint32_t n = (uint32_t)n0;
-    if (d > 0.0 || (d == 0.0 && (n & 1u)))
-        n++;
     if (n == 1000000000u) { /* rounded up to the next power of ten */
         n = 100000000u;
         e++;
     }
-    /* nine digits, two at a time from a table of "00" .. "99" */
+    /* nine digits: the first, then four pairs from a table of "00" .. "99" */
     static const char pairs[201] = "00010203040506070809101112131415161718192021222324"
                                    "25262728293031323334353637383940414243444546474849"
                                    "50515253545556575859606162636465666768697071727374"
                                    "75767778798081828384858687888990919293949596979899";
-    char dg[9];
-    for (int i = 7; i >= 1; i -= 2) {
-        const uint32_t r = n % 100u;
-        n /= 100u;
-        dg[i] = pairs[2 * r];
-        dg[i + 1] = pairs[2 * r + 1];
+    if (e >= -4 && e < 0) { /* %f style "0.000ddd": the zeros in one store */
+        memcpy(o, "0.000000", 8);
+        o += 1 - e;
     }
-    dg[0] = (char)('0' + n);
+    /* the digits at o (at most 16 bytes past buf: within RUN_FMT_G9_MAX) */
+    const uint32_t d0 = n / 100000000u, r8 = n - d0 * 100000000u;
+    const uint32_t h4 = r8 / 10000u, l4 = r8 - h4 * 10000u;
+    const uint32_t p1 = h4 / 100u, p3 = l4 / 100u;
+    o[0] = (char)('0' + d0);
+    memcpy(o + 1, pairs + 2 * p1, 2);
+    memcpy(o + 3, pairs + 2 * (h4 - 100u * p1), 2);
+    memcpy(o + 5, pairs + 2 * p3, 2);
+    memcpy(o + 7, pairs + 2 * (l4 - 100u * p3), 2);
     int nd = 9; /* significant digits left after dropping trailing zeros */
-    while (nd > 1 && dg[nd - 1] == '0')
+    while (nd > 1 && o[nd - 1] == '0')
         nd--;
-    if (e >= -4 && e < 9) { /* %f style with 8 - e decimals */
-        if (e < 0) {
-            *o++ = '0';
-            *o++ = '.';
-            for (int i = 0; i < -e - 1; i++)
-                *o++ = '0';
-            memcpy(o, dg, (size_t)nd);
-            o += nd;
+    if (e < 0 && e >= -4) {
+        o += nd;
+    } else if (e >= 0 && e < 9) { /* %f style: e + 1 digits, then the point and the rest */
+        if (nd > e + 1) {
+            char tail[8];
+            memcpy(tail, o + e + 1, 8);
+            o[e + 1] = '.';
+            memcpy(o + e + 2, tail, 8);
+            o += nd + 1;
         } else {
-            memcpy(o, dg, (size_t)e + 1);
             o += e + 1;
-            if (nd > e + 1) {
-                *o++ = '.';
-                memcpy(o, dg + e + 1, (size_t)(nd - e - 1));
-                o += nd - e - 1;
-            }
         }
     } else { /* %e style: d.dddddddde+XX */
-        *o++ = dg[0];
         if (nd > 1) {
-            *o++ = '.';
-            memcpy(o, dg + 1, (size_t)(nd - 1));
-            o += nd - 1;
+            char tail[8];
+            memcpy(tail, o + 1, 8);
+            o[1] = '.';
+            memcpy(o + 2, tail, 8);
+            o += nd + 1;
+        } else {
+            o += 1;
         }
         *o++ = 'e';
         int ae = e;
