@@ -470,11 +470,25 @@ __attribute__((noinline)) static void row_num(log_row *w, double x, int comma)
 #endif
 }
 
-/* ",%d" */
+/* ",%d", without snprintf */
 static void row_int(log_row *w, int v)
 {
     if (w->len + 16 > sizeof w->buf) row_flush(w);
-    w->len += (size_t)snprintf(w->buf + w->len, 16, ",%d", v);
+    char *o = w->buf + w->len;
+    *o++ = ',';
+    unsigned u = (unsigned)v;
+    if (v < 0) {
+        *o++ = '-';
+        u = 0u - u;
+    }
+    char t[12];
+    int k = 0;
+    do {
+        t[k++] = (char)('0' + u % 10u);
+        u /= 10u;
+    } while (u);
+    while (k) *o++ = t[--k];
+    w->len = (size_t)(o - w->buf);
 }
 
 /* Mean of the absolute link angles theta_bar (plant truth), continuous. */
