@@ -171,7 +171,7 @@ int main(int argc, char **argv)
         }
     }
     if (merge) {
-        if (sweep || seeds || shard_n || resume || jobs || faults)
+        if (sweep || seeds || shard_n || resume || jobs || faults || log_format >= 0)
             return cli_error("--merge takes the shards' folders and --out DIR only");
         if (optind >= argc) return cli_error("--merge: no folder given (the shards' --out)");
         if (!out_dir) return cli_error("--merge: --out DIR is required");
