@@ -120,21 +120,24 @@ $BIN/snake-log csv "$WORK/sim" | cmp - "$WORK/sim.inproc/log.csv" || fail "snake
 echo "ok: snake-sim with analysis.log_format both: log.csv and log.bin, both snake-run's log.csv"
 
 # ---- 3. SIGTERM ----
-$BIN/snake-run scenarios/paper_nav_obstacle.json --duration 600 --out "$WORK/term" --log-format binary -q &
+# a schedule scenario runs its whole duration (a navigation run ends with its mission)
+$BIN/snake-run scenarios/tuned_heading_45.json --duration 600 --out "$WORK/term" --log-format binary -q &
 pid=$!
-sleep 0.6
+sleep 1
 kill -TERM $pid
 wait $pid; rc=$?
-[ $rc -eq 130 ] || fail "SIGTERM: exit $rc (the run may have ended first: load?)"
+[ $rc -eq 130 ] || fail "SIGTERM: exit $rc"
 [ "$(ls -A "$WORK/term" | tr '\n' ' ')" = "log.bin summary.json " ] || fail "SIGTERM: left $(ls -A "$WORK/term")"
 $BIN/snake-log info "$WORK/term" > "$WORK/info" || fail "SIGTERM: snake-log info"
 grep -q "run interrupted" "$WORK/info" || fail "SIGTERM: not marked interrupted: $(head -1 "$WORK/info")"
 rows=$(sed -n 's/.*version 1, \([0-9]*\) rows.*/\1/p' "$WORK/info")
 periods=$($PY -c "import json,sys; d=json.load(open(sys.argv[1])); print(d['metrics']['periods'], d['completed'])" "$WORK/term/summary.json")
 [ "$periods" = "$rows False" ] || fail "SIGTERM: $rows rows, summary: periods and completed $periods"
-[ "$rows" -gt 0 ] && [ "$rows" -lt 20350 ] || fail "SIGTERM: $rows rows"
+[ "$rows" -gt 0 ] && [ "$rows" -lt 300000 ] || fail "SIGTERM: $rows rows"
+# the same scenario run to a little past that point, as log.csv
+$BIN/snake-run scenarios/tuned_heading_45.json --duration $(( rows / 500 + 2 )) --out "$WORK/term.full" -q || fail "SIGTERM: the reference run"
 $BIN/snake-log csv "$WORK/term" > "$WORK/term.csv"
-head -n $((rows + 1)) "$WORK/paper_nav_obstacle.csv/log.csv" | cmp - "$WORK/term.csv" ||
+head -n $((rows + 1)) "$WORK/term.full/log.csv" | cmp - "$WORK/term.csv" ||
   fail "SIGTERM: the rows written are not the first $rows of the full run's"
 grep -q "run completed" <($BIN/snake-log info "$WORK/paper_nav_obstacle.bin") || fail "a full run is not marked completed"
 echo "ok: SIGTERM after $rows periods: log.bin and summary.json whole, marked interrupted, the full run's first $rows rows"
