@@ -92,8 +92,13 @@ def nav_table(tmp):
         ("implicit 2 ms, no log", RUN, imp_nolog),
         ("rk4 0.25 ms, binary log", RUN, variant(tmp, "rk4_bin", log_format="binary")),
         ("implicit 2 ms, binary log", RUN, imp_bin),
+        ("rosenbrock 2 ms, log by run_fmt_g9", RUN, variant(tmp, "ros_2ms_log", "rosenbrock", 0.002)),
+        ("rosenbrock 2 ms, no log", RUN, variant(tmp, "ros_2ms_nolog", "rosenbrock", 0.002, False)),
+        ("rosenbrock 2 ms, binary log", RUN,
+         variant(tmp, "ros_2ms_bin", "rosenbrock", 0.002, log_format="binary")),
     ]
     I_LOG, I_NOLOG, R_BIN, I_BIN = 6, 7, 8, 9
+    S_LOG, S_NOLOG, S_BIN = 10, 11, 12
     pairs = []  # (this build's row, baseline row): outputs compared
     if BASE:
         for i, lab in ((1, "rk4 0.25 ms, log"), (I_LOG, "implicit 2 ms, log"),
@@ -151,16 +156,21 @@ def nav_table(tmp):
           f"{os.path.getsize(os.path.join(outs[I_BIN], 'log.bin')) / 1e6:.1f} MB, log.csv "
           f"{os.path.getsize(os.path.join(outs[I_LOG], 'log.csv')) / 1e6:.1f} MB")
     print()
-    print("targets, implicit 2 ms (x real time on one core, medians above):")
+    print("targets, implicit 2 ms and rosenbrock 2 ms (x real time on one core, medians above):")
     print(f"{'':44s} {'x real':>7s} {'target':>7s} {'of target':>9s}"
           + (f" {'vs ' + BASE_LABEL:>14s}" if BASE else ""))
     for i, tgt, lab in ((I_LOG, TARGET_LOG, "with log.csv"), (I_BIN, TARGET_LOG, "with binary log"),
-                        (I_NOLOG, TARGET_NOLOG, "without log")):
+                        (I_NOLOG, TARGET_NOLOG, "without log"),
+                        (S_LOG, TARGET_LOG, "rosenbrock, with log.csv"),
+                        (S_BIN, TARGET_LOG, "rosenbrock, with binary log"),
+                        (S_NOLOG, TARGET_NOLOG, "rosenbrock, without log")):
         xr = sims[i] / med[i]
         extra = ""
         if BASE:
-            # the binary log against the baseline's log.csv (a build without log.bin)
-            j = [b for a, b in pairs if a == (I_LOG if i == I_BIN else i)][0]
+            base_of = {I_BIN: I_LOG, S_LOG: I_LOG, S_BIN: I_LOG, S_NOLOG: I_NOLOG}
+            # against the baseline's implicit 2 ms run (log.csv, or no log): a build without
+            # log.bin or the Rosenbrock step
+            j = [b for a, b in pairs if a == base_of.get(i, i)][0]
             extra = f" {med[j] / med[i]:13.2f}x"
         print(f"{lab:44s} {xr:7.0f} {tgt:7.0f} {xr / tgt:8.2f}x{extra}  "
               f"{'met' if xr >= tgt else 'not met'}")
