@@ -4,6 +4,9 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
+
+#include "snakebus/sb_rt.h"
 
 sb_bus *sb_new(const sb_ops *ops, const char *name, void *impl)
 {
@@ -35,12 +38,51 @@ int sb_send(sb_bus *b, const sw_frame *f)
 
 int sb_flush(sb_bus *b) { return b->ops->flush ? b->ops->flush(b) : 0; }
 
-int sb_recv(sb_bus *b, sw_frame *f, int64_t timeout_us)
+static int64_t ns_of(const struct timespec *t)
 {
-    int r = b->ops->recv(b, f, timeout_us);
-    if (r == 1) b->stats.rx_frames++;
+    return (int64_t)t->tv_sec * 1000000000LL + t->tv_nsec;
+}
+
+int64_t sb_real_to_mono_ns(int64_t real_ns)
+{
+    /* the offset from a realtime reading between two monotonic ones (their midpoint),
+     * the tightest of three tries: a process preempted between the readings would
+     * otherwise shift the offset by the time it was away */
+    int64_t off = 0, best = -1;
+    for (int i = 0; i < 3; i++) {
+        struct timespec m1, rt, m2;
+        clock_gettime(CLOCK_MONOTONIC, &m1);
+        clock_gettime(CLOCK_REALTIME, &rt);
+        clock_gettime(CLOCK_MONOTONIC, &m2);
+        const int64_t w = ns_of(&m2) - ns_of(&m1);
+        if (best < 0 || w < best) {
+            best = w;
+            off = ns_of(&rt) - (ns_of(&m1) + w / 2);
+        }
+        if (w < 20000) break; /* within 20 us: good enough */
+    }
+    return real_ns - off;
+}
+
+int sb_recv_at(sb_bus *b, sw_frame *f, int64_t *rx_ns, int64_t timeout_us)
+{
+    int64_t t = 0;
+    int r;
+    if (b->ops->recv) {
+        r = b->ops->recv(b, f, &t, timeout_us);
+    } else {
+        sw_fdframe g;
+        r = b->ops->recv_fd(b, &g, &t, timeout_us);
+        if (r == 1) sb_fd_to_classic(&g, f);
+    }
+    if (r == 1) {
+        b->stats.rx_frames++;
+        if (rx_ns) *rx_ns = t;
+    }
     return r;
 }
+
+int sb_recv(sb_bus *b, sw_frame *f, int64_t timeout_us) { return sb_recv_at(b, f, NULL, timeout_us); }
 
 int sb_enable_fd(sb_bus *b)
 {
@@ -66,15 +108,24 @@ int sb_send_fd(sb_bus *b, const sw_fdframe *f)
     return r;
 }
 
-int sb_recv_fd(sb_bus *b, sw_fdframe *f, int64_t timeout_us)
+int sb_recv_fd_at(sb_bus *b, sw_fdframe *f, int64_t *rx_ns, int64_t timeout_us)
 {
     if (!b->ops->recv_fd) {
         sb_seterr(b, "%s: no CAN FD", b->name);
         return -1;
     }
-    int r = b->ops->recv_fd(b, f, timeout_us);
-    if (r == 1) b->stats.rx_frames++;
+    int64_t t = 0;
+    int r = b->ops->recv_fd(b, f, &t, timeout_us);
+    if (r == 1) {
+        b->stats.rx_frames++;
+        if (rx_ns) *rx_ns = t;
+    }
     return r;
+}
+
+int sb_recv_fd(sb_bus *b, sw_fdframe *f, int64_t timeout_us)
+{
+    return sb_recv_fd_at(b, f, NULL, timeout_us);
 }
 
 const char *sb_error(const sb_bus *b) { return b->err; }
@@ -91,7 +142,12 @@ void sb_close(sb_bus *b)
 /* ---- in-memory: two ends, a ring each way ----------------------------------------- */
 
 typedef struct {
-    sw_fdframe *q; /* classic frames have flags 0 */
+    sw_fdframe f; /* classic frames have flags 0 */
+    int64_t t_ns; /* the sending end's clock at the send */
+} mem_slot;
+
+typedef struct {
+    mem_slot *q;
     size_t cap, head, len;
     int refs;
     int fd; /* an FD frame was sent: slots may hold bytes past 8 */
@@ -99,6 +155,8 @@ typedef struct {
 
 typedef struct {
     mem_ring *in, *out;
+    int64_t (*clock)(void *); /* the time stamped on sent frames (NULL: sb_now_ns) */
+    void *clock_ctx;
 } mem_end;
 
 static int mem_send_fd(sb_bus *b, const sw_fdframe *f)
@@ -112,7 +170,8 @@ static int mem_send_fd(sb_bus *b, const sw_fdframe *f)
     size_t tail = r->head + r->len; /* < 2 cap: one wrap at most, no division */
     if (tail >= r->cap)
         tail -= r->cap;
-    r->q[tail] = *f;
+    r->q[tail].f = *f;
+    r->q[tail].t_ns = e->clock ? e->clock(e->clock_ctx) : sb_now_ns();
     r->len++;
     r->fd = 1;
     return 0;
@@ -134,53 +193,54 @@ static void copy8(uint8_t *dst, const uint8_t *src, unsigned n)
 
 static int mem_send(sb_bus *b, const sw_frame *f)
 {
-    mem_ring *r = ((mem_end *)b->impl)->out;
+    mem_end *e = b->impl;
+    mem_ring *r = e->out;
     if (r->fd || r->len == r->cap) {
         sw_fdframe g;
-        memset(&g, 0, sizeof g);
-        g.id = f->id;
-        g.len = f->dlc > 8 ? 8 : f->dlc;
-        memcpy(g.data, f->data, g.len);
+        sb_classic_to_fd(f, &g);
         return mem_send_fd(b, &g);
     }
     /* in place: classic frames only so far, so bytes 8.. of every slot are zero */
     size_t tail = r->head + r->len;
     if (tail >= r->cap)
         tail -= r->cap;
-    sw_fdframe *g = &r->q[tail];
-    g->id = f->id;
-    g->len = f->dlc > 8 ? 8 : f->dlc;
-    g->flags = 0;
-    copy8(g->data, f->data, g->len);
+    mem_slot *sl = &r->q[tail];
+    sl->f.id = f->id;
+    sl->f.len = f->dlc > 8 ? 8 : f->dlc;
+    sl->f.flags = 0;
+    copy8(sl->f.data, f->data, sl->f.len);
+    sl->t_ns = e->clock ? e->clock(e->clock_ctx) : sb_now_ns();
     r->len++;
     return 0;
 }
 
-static int mem_recv_fd(sb_bus *b, sw_fdframe *f, int64_t timeout_us)
+static int mem_recv_fd(sb_bus *b, sw_fdframe *f, int64_t *rx_ns, int64_t timeout_us)
 {
     (void)timeout_us; /* one process: nothing can arrive while waiting */
     mem_end *e = b->impl;
     mem_ring *r = e->in;
     if (r->len == 0) return 0;
-    *f = r->q[r->head];
+    *f = r->q[r->head].f;
+    *rx_ns = r->q[r->head].t_ns;
     if (++r->head == r->cap)
         r->head = 0;
     r->len--;
     return 1;
 }
 
-static int mem_recv(sb_bus *b, sw_frame *f, int64_t timeout_us)
+/* A classic frame read in place (sb_fd_to_classic's result without the copy of the slot). */
+static int mem_recv(sb_bus *b, sw_frame *f, int64_t *rx_ns, int64_t timeout_us)
 {
     (void)timeout_us;
     mem_ring *r = ((mem_end *)b->impl)->in;
     if (r->len == 0) return 0;
-    const sw_fdframe *g = &r->q[r->head];
-    /* an FD frame longer than 8 bytes is no classic frame: an unknown identifier for the
-     * receiver (as the SocketCAN backend hands over what it cannot represent) */
+    const mem_slot *sl = &r->q[r->head];
+    const sw_fdframe *g = &sl->f;
     memset(f, 0, sizeof *f);
     f->id = g->len > 8 ? 0x7FF : g->id;
     f->dlc = g->len > 8 ? 8 : g->len;
     copy8(f->data, g->data, f->dlc);
+    *rx_ns = sl->t_ns;
     if (++r->head == r->cap)
         r->head = 0;
     r->len--;
@@ -211,6 +271,14 @@ static void mem_close(sb_bus *b)
 
 static const sb_ops mem_ops = { mem_send, NULL, mem_recv, mem_close,
                                 mem_enable_fd, mem_send_fd, mem_recv_fd };
+
+void sb_mem_set_clock(sb_bus *b, int64_t (*now_ns)(void *ctx), void *ctx)
+{
+    if (!b || b->ops != &mem_ops) return;
+    mem_end *e = b->impl;
+    e->clock = now_ns;
+    e->clock_ctx = ctx;
+}
 
 static mem_ring *ring_new(size_t cap)
 {

@@ -9,10 +9,12 @@
 #include <string.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
+#include <sys/uio.h>
 #include <unistd.h>
 
 #include <linux/can.h>
 #include <linux/can/raw.h>
+#include <linux/sockios.h> /* SIOCGSTAMPNS */
 
 /* What to do when the interface is not there, for the interface the user named (a virtual
  * bus for tests; a real adapter is configured with its bit rate instead). */
@@ -103,7 +105,31 @@ static int can_send_fd(sb_bus *b, const sw_fdframe *f)
     return can_write(b, &cf, CANFD_MTU);
 }
 
-static int can_recv_fd(sb_bus *b, sw_fdframe *f, int64_t timeout_us)
+/* The kernel's receive time of the message just read (SCM_TIMESTAMPNS, asked for with
+ * SO_TIMESTAMPNS at open; SIOCGSTAMPNS if the message had none), CLOCK_REALTIME ns; -1
+ * when the kernel gave none. */
+static int64_t rx_stamp(int fd, struct msghdr *m)
+{
+    for (struct cmsghdr *c = CMSG_FIRSTHDR(m); c; c = CMSG_NXTHDR(m, c)) {
+        if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS &&
+            c->cmsg_len >= CMSG_LEN(sizeof(struct timespec))) {
+            struct timespec ts;
+            memcpy(&ts, CMSG_DATA(c), sizeof ts);
+            return (int64_t)ts.tv_sec * 1000000000LL + ts.tv_nsec;
+        }
+    }
+#ifdef SIOCGSTAMPNS
+    struct timespec ts;
+    if (ioctl(fd, SIOCGSTAMPNS, &ts) == 0) return (int64_t)ts.tv_sec * 1000000000LL + ts.tv_nsec;
+#else
+    (void)fd;
+#endif
+    return -1;
+}
+
+/* One frame, classic (CAN_MTU bytes) or, once enable_fd, FD (CANFD_MTU), with the
+ * kernel's receive time. */
+static int can_recv_fd(sb_bus *b, sw_fdframe *f, int64_t *rx_ns, int64_t timeout_us)
 {
     can_impl *c = b->impl;
     for (;;) {
@@ -117,72 +143,41 @@ static int can_recv_fd(sb_bus *b, sw_fdframe *f, int64_t timeout_us)
         }
         if (r == 0) return 0;
         struct canfd_frame cf;
-        ssize_t n = read(c->fd, &cf, sizeof cf);
+        struct iovec iov = { &cf, sizeof cf };
+        union {
+            char buf[CMSG_SPACE(sizeof(struct timespec)) + CMSG_SPACE(3 * sizeof(struct timespec))];
+            struct cmsghdr align;
+        } ctl;
+        struct msghdr m;
+        memset(&m, 0, sizeof m);
+        m.msg_iov = &iov;
+        m.msg_iovlen = 1;
+        m.msg_control = ctl.buf;
+        m.msg_controllen = sizeof ctl.buf;
+        ssize_t n = recvmsg(c->fd, &m, 0);
         if (n < 0) {
             if (errno == EINTR || errno == EAGAIN) return 0;
             sb_seterr(b, "%s: read: %s", b->name, strerror(errno));
             return -1;
         }
+        /* (FD frames come only after enable_fd) */
         if (n != (ssize_t)CANFD_MTU && n != (ssize_t)CAN_MTU) continue;
+        const int64_t t = rx_stamp(c->fd, &m);
+        if (t < 0) {
+            sb_seterr(b, "%s: the kernel gave no receive timestamp (SO_TIMESTAMPNS)", b->name);
+            return -1;
+        }
+        *rx_ns = sb_real_to_mono_ns(t);
         memset(f, 0, sizeof *f);
         const int fd = n == (ssize_t)CANFD_MTU;
         const unsigned max = fd ? CANFD_MAX_DLEN : CAN_MAX_DLEN;
         f->len = cf.len > max ? (uint8_t)max : cf.len;
         f->flags = fd ? (uint8_t)(SW_FD_FDF | ((cf.flags & CANFD_BRS) ? SW_FD_BRS : 0)) : 0;
-        /* not an 11-bit data frame: an identifier no table has (0x7FF) */
+        /* not an 11-bit data frame (extended, remote or error frame): an identifier no
+         * table has (0x7FF), so that the receiver counts it */
         f->id = (cf.can_id & (CAN_EFF_FLAG | CAN_RTR_FLAG | CAN_ERR_FLAG))
                     ? 0x7FF : (uint16_t)(cf.can_id & CAN_SFF_MASK);
         memcpy(f->data, cf.data, f->len);
-        return 1;
-    }
-}
-
-static int can_recv_fd(sb_bus *b, sw_fdframe *f, int64_t timeout_us);
-
-static int can_recv(sb_bus *b, sw_frame *f, int64_t timeout_us)
-{
-    can_impl *c = b->impl;
-    if (c->canfd) {
-        /* an FD socket: read either size, hand over what a classic frame can hold */
-        sw_fdframe g;
-        int r = can_recv_fd(b, &g, timeout_us);
-        if (r != 1) return r;
-        memset(f, 0, sizeof *f);
-        f->id = g.len > 8 ? 0x7FF : g.id;
-        f->dlc = g.len > 8 ? 8 : g.len;
-        memcpy(f->data, g.data, f->dlc);
-        return 1;
-    }
-    for (;;) {
-        struct pollfd p = { c->fd, POLLIN, 0 };
-        int ms = timeout_us < 0 ? -1 : (int)((timeout_us + 999) / 1000);
-        int r = poll(&p, 1, ms);
-        if (r < 0) {
-            if (errno == EINTR) return 0;
-            sb_seterr(b, "%s: poll: %s", b->name, strerror(errno));
-            return -1;
-        }
-        if (r == 0) return 0;
-        struct can_frame cf;
-        ssize_t n = read(c->fd, &cf, sizeof cf);
-        if (n < 0) {
-            if (errno == EINTR || errno == EAGAIN) return 0;
-            sb_seterr(b, "%s: read: %s", b->name, strerror(errno));
-            return -1;
-        }
-        if (n != (ssize_t)sizeof cf) continue; /* (FD frames come only after enable_fd) */
-        if (cf.can_id & (CAN_EFF_FLAG | CAN_RTR_FLAG | CAN_ERR_FLAG)) {
-            /* not an 11-bit data frame: pass it on as an unknown identifier so that the
-             * receiver counts it (0x7FF+1 never matches the table) */
-            f->id = 0x7FF;
-            f->dlc = cf.can_dlc > 8 ? 8 : cf.can_dlc;
-            memcpy(f->data, cf.data, 8);
-            return 1;
-        }
-        f->id = (uint16_t)(cf.can_id & CAN_SFF_MASK);
-        f->dlc = cf.can_dlc > 8 ? 8 : cf.can_dlc;
-        memset(f->data, 0, sizeof f->data);
-        memcpy(f->data, cf.data, f->dlc);
         return 1;
     }
 }
@@ -194,7 +189,9 @@ static void can_close(sb_bus *b)
     free(c);
 }
 
-static const sb_ops can_ops = { can_send, NULL, can_recv, can_close,
+/* (classic frames: sb_recv through can_recv_fd and sb_fd_to_classic; a classic socket
+ * reads CAN_MTU bytes into the canfd_frame, whose first 16 bytes are a can_frame) */
+static const sb_ops can_ops = { can_send, NULL, NULL, can_close,
                                 can_enable_fd, can_send_fd, can_recv_fd };
 
 sb_bus *sb_can_open(const char *iface, char *err, size_t errlen)
@@ -242,6 +239,14 @@ sb_bus *sb_can_open(const char *iface, char *err, size_t errlen)
     /* A large receive buffer: a lockstep peer may send a whole period before we read. */
     int rcv = 1 << 20;
     setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &rcv, sizeof rcv);
+    /* every frame with the kernel's receive time (sb_recv_at): a frame read late, after a
+     * stall, is known as old */
+    int on = 1;
+    if (setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) < 0) {
+        snprintf(err, errlen, "can:%s: setsockopt(SO_TIMESTAMPNS): %s", iface, strerror(errno));
+        close(fd);
+        return NULL;
+    }
     can_impl *c = malloc(sizeof *c);
     char name[64];
     snprintf(name, sizeof name, "can:%s", iface);

@@ -342,20 +342,20 @@ static void after_recv(sb_bus *b, fault_impl *x, int r)
     b->stats.tx_batches = in->tx_batches;
 }
 
-static int fault_recv(sb_bus *b, sw_frame *f, int64_t timeout_us)
+static int fault_recv(sb_bus *b, sw_frame *f, int64_t *rx_ns, int64_t timeout_us)
 {
     fault_impl *x = b->impl;
     before_recv(x);
-    int r = sb_recv(x->inner, f, timeout_us);
+    int r = sb_recv_at(x->inner, f, rx_ns, timeout_us);
     after_recv(b, x, r);
     return r;
 }
 
-static int fault_recv_fd(sb_bus *b, sw_fdframe *f, int64_t timeout_us)
+static int fault_recv_fd(sb_bus *b, sw_fdframe *f, int64_t *rx_ns, int64_t timeout_us)
 {
     fault_impl *x = b->impl;
     before_recv(x);
-    int r = sb_recv_fd(x->inner, f, timeout_us);
+    int r = sb_recv_fd_at(x->inner, f, rx_ns, timeout_us);
     after_recv(b, x, r);
     return r;
 }

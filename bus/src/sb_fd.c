@@ -16,6 +16,7 @@ typedef struct {
     float ang[SW_MAX_JOINTS], rate[SW_MAX_JOINTS], tau[SW_MAX_JOINTS];
     uint64_t have_j, have_t; /* joints whose state / torque waits for its packed frame */
     sw_frame q[FD_QUEUE];
+    int64_t q_ns; /* the receive time of the packed frame they stand for */
     int qh, qn;
 } fd_impl;
 
@@ -126,32 +127,35 @@ static void expand(fd_impl *d, const sw_fdmsg *m)
     }
 }
 
-static int fd_recv(sb_bus *b, sw_frame *f, int64_t timeout_us)
+static int fd_recv(sb_bus *b, sw_frame *f, int64_t *rx_ns, int64_t timeout_us)
 {
     fd_impl *d = b->impl;
     for (;;) {
         if (d->qn > 0) {
             *f = d->q[d->qh++];
+            *rx_ns = d->q_ns;
             d->qn--;
             return 1;
         }
         sw_fdframe g;
-        int r = sb_recv_fd(d->inner, &g, timeout_us);
+        int64_t t = 0;
+        int r = sb_recv_fd_at(d->inner, &g, &t, timeout_us);
         if (r < 0) sb_seterr(b, "%s", sb_error(d->inner));
         if (r != 1) return r;
         if (sw_fd_is_packed(g.id)) {
             sw_fdmsg m;
-            if (sw_fd_rx_accept(&d->rx, &g, d->nj, &m) == SW_OK) expand(d, &m);
+            if (sw_fd_rx_accept(&d->rx, &g, d->nj, &m) == SW_OK) {
+                expand(d, &m);
+                d->q_ns = t;
+            }
             continue; /* a rejected one is counted and changes nothing */
         }
         if (g.len > 8) { /* no frame of the table is that long */
             d->rx.n.length++;
             continue;
         }
-        memset(f, 0, sizeof *f);
-        f->id = g.id;
-        f->dlc = g.len;
-        memcpy(f->data, g.data, g.len);
+        sb_fd_to_classic(&g, f);
+        *rx_ns = t;
         return 1;
     }
 }

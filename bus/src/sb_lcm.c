@@ -12,6 +12,7 @@
 
 #include "lcmtypes/snake_can_batch_t.h"
 #include "lcmtypes/snake_canfd_batch_t.h"
+#include "snakebus/sb_rt.h"
 #include "snakelcm/lcm_rx.h"
 
 #define LCM_BATCH_MAX SNAKE_RX_MAX_FRAMES /* frames per published batch (a period needs < 100) */
@@ -32,6 +33,7 @@ typedef struct {
     snake_rx_counts fd_rx; /* FD batches accepted and refused by reason */
     snake_canfd_frame_t fd_pending[LCM_BATCH_MAX];
     sw_fdframe q[LCM_QUEUE]; /* classic frames have flags 0 */
+    int64_t q_ns[LCM_QUEUE]; /* their batch's receive time (sb_recv_at) */
     size_t head, len;
     sb_bus *bus;
     struct { int64_t source; int32_t seq; } peer[LCM_PEERS]; /* last batch per sender */
@@ -71,14 +73,24 @@ static int batch_fresh(lcm_impl *l, int64_t source, int32_t seq)
     return 1;
 }
 
-/* The next free queue slot, NULL (counted) when the queue is full. */
-static sw_fdframe *queue_slot(lcm_impl *l)
+/* The receive time of the batch being handled on sub: its recv_utime on the monotonic
+ * clock (sb_recv_at); a batch without one (fed, not received) is taken now. */
+static int64_t batch_time(const snake_rx_sub *sub)
+{
+    const int64_t us = snake_rx_recv_utime(sub);
+    return us > 0 ? sb_real_to_mono_ns(us * 1000) : sb_now_ns();
+}
+
+/* The next free queue slot, stamped t_ns; NULL (counted) when the queue is full. */
+static sw_fdframe *queue_slot(lcm_impl *l, int64_t t_ns)
 {
     if (l->len == LCM_QUEUE) {
         l->bus->stats.rx_dropped++;
         return NULL;
     }
-    sw_fdframe *f = &l->q[(l->head + l->len) % LCM_QUEUE];
+    const size_t k = (l->head + l->len) % LCM_QUEUE;
+    sw_fdframe *f = &l->q[k];
+    l->q_ns[k] = t_ns;
     l->len++;
     memset(f, 0, sizeof *f);
     return f;
@@ -89,8 +101,9 @@ static void on_batch(const snake_can_batch_t *msg, void *user)
 {
     lcm_impl *l = user;
     if (!batch_fresh(l, msg->source, msg->seq)) return;
+    const int64_t t = batch_time(l->sub);
     for (int i = 0; i < msg->n; i++) {
-        sw_fdframe *f = queue_slot(l);
+        sw_fdframe *f = queue_slot(l, t);
         if (!f) continue;
         const snake_can_frame_t *c = &msg->frames[i];
         f->id = (uint16_t)c->id;
@@ -104,8 +117,9 @@ static void on_fd_batch(const snake_canfd_batch_t *msg, void *user)
 {
     lcm_impl *l = user;
     if (!batch_fresh(l, msg->source, msg->seq)) return;
+    const int64_t t = batch_time(l->fd_sub);
     for (int i = 0; i < msg->n; i++) {
-        sw_fdframe *f = queue_slot(l);
+        sw_fdframe *f = queue_slot(l, t);
         if (!f) continue;
         const snake_canfd_frame_t *c = &msg->frames[i];
         f->id = (uint16_t)(c->id & 0x7FF);
@@ -134,10 +148,7 @@ static int lcm_send_frame(sb_bus *b, const sw_frame *f)
     lcm_impl *l = b->impl;
     if (l->fd) { /* on the FD channel: a classic frame among the FD ones */
         sw_fdframe g;
-        memset(&g, 0, sizeof g);
-        g.id = f->id;
-        g.len = f->dlc > 8 ? 8 : f->dlc;
-        memcpy(g.data, f->data, g.len);
+        sb_classic_to_fd(f, &g);
         return lcm_send_fd(b, &g);
     }
     if (l->n_pending == LCM_BATCH_MAX && b->ops->flush(b)) return -1;
@@ -172,7 +183,7 @@ static int lcm_flush(sb_bus *b)
     return 0;
 }
 
-static int lcm_recv_fd(sb_bus *b, sw_fdframe *f, int64_t timeout_us)
+static int lcm_recv_fd(sb_bus *b, sw_fdframe *f, int64_t *rx_ns, int64_t timeout_us)
 {
     lcm_impl *l = b->impl;
     int64_t deadline = timeout_us < 0 ? -1 : mono_us() + timeout_us;
@@ -199,21 +210,9 @@ static int lcm_recv_fd(sb_bus *b, sw_fdframe *f, int64_t timeout_us)
         /* (our own batches loop back and are dropped: keep reading while data is there) */
     }
     *f = l->q[l->head];
+    *rx_ns = l->q_ns[l->head];
     l->head = (l->head + 1) % LCM_QUEUE;
     l->len--;
-    return 1;
-}
-
-static int lcm_recv(sb_bus *b, sw_frame *f, int64_t timeout_us)
-{
-    sw_fdframe g;
-    int r = lcm_recv_fd(b, &g, timeout_us);
-    if (r != 1) return r;
-    memset(f, 0, sizeof *f);
-    /* longer than a classic frame: an identifier no table has (as the SocketCAN backend) */
-    f->id = g.len > 8 ? 0x7FF : g.id;
-    f->dlc = g.len > 8 ? 8 : g.len;
-    memcpy(f->data, g.data, f->dlc);
     return 1;
 }
 
@@ -246,7 +245,8 @@ static void lcm_close_bus(sb_bus *b)
     free(l);
 }
 
-static const sb_ops lcm_ops = { lcm_send_frame, lcm_flush, lcm_recv, lcm_close_bus,
+/* (classic frames: sb_recv through lcm_recv_fd and sb_fd_to_classic) */
+static const sb_ops lcm_ops = { lcm_send_frame, lcm_flush, NULL, lcm_close_bus,
                                 lcm_enable_fd, lcm_send_fd, lcm_recv_fd };
 
 struct _lcm_t *sb_lcm(sb_bus *b)

@@ -12,6 +12,8 @@
 #define _DEFAULT_SOURCE /* cfmakeraw */
 #include "sb_internal.h"
 
+#include "snakebus/sb_rt.h"
+
 #include <errno.h>
 #include <fcntl.h>
 #include <poll.h>
@@ -38,6 +40,7 @@ typedef struct {
     size_t line_len;
     int overflow;
     uint64_t bell;      /* BEL replies (the adapter refused a command or frame) */
+    int64_t rx_ns;      /* the last read (sb_now_ns): the receive time of a line it ended */
 } slcan_impl;
 
 static int64_t now_us(void)
@@ -137,6 +140,9 @@ static int fill(sb_bus *b, int64_t timeout_us)
         return -1;
     }
     s->rx_len += (size_t)n;
+    /* a serial line has no kernel frame timestamp: a line's receive time is the read
+     * that brought its last byte (the lines in the buffer are taken before the next read) */
+    s->rx_ns = sb_now_ns();
     return 1;
 }
 
@@ -195,13 +201,16 @@ static int slcan_send(sb_bus *b, const sw_frame *f)
     return 0;
 }
 
-static int slcan_recv(sb_bus *b, sw_frame *f, int64_t timeout_us)
+static int slcan_recv(sb_bus *b, sw_frame *f, int64_t *rx_ns, int64_t timeout_us)
 {
     slcan_impl *s = b->impl;
     int64_t end = timeout_us < 0 ? -1 : now_us() + timeout_us;
     for (;;) {
         int got = take_line(s, f);
-        if (got == 1) return 1;
+        if (got == 1) {
+            *rx_ns = s->rx_ns;
+            return 1;
+        }
         if (got == 2) {
             s->bell++;
             continue;

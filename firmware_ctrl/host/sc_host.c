@@ -20,10 +20,11 @@ void sc_host_init(sc_host *c, int n_links, double tc)
     c->tc = tc;
 }
 
-int sc_host_rx(sc_host *c, const sw_frame *f, sw_result *res)
+static int host_rx(sc_host *c, const sw_frame *f, bool stamped, uint32_t t_rx_us,
+                   sw_result *res)
 {
     bool ended = c->port.ended;
-    sw_result r = sc_port_rx(&c->port, f);
+    sw_result r = stamped ? sc_port_rx_at(&c->port, f, t_rx_us) : sc_port_rx(&c->port, f);
     if (res) *res = r;
     if (r != SW_OK || f->id != SW_ID_SYNC || c->port.ended != ended) return 0;
     const uint8_t ctr = (uint8_t)(f->data[1] & 0x0Fu);
@@ -41,6 +42,16 @@ int sc_host_rx(sc_host *c, const sw_frame *f, sw_result *res)
     c->have_step = true;
     c->syncs++;
     return 1;
+}
+
+int sc_host_rx(sc_host *c, const sw_frame *f, sw_result *res)
+{
+    return host_rx(c, f, false, 0u, res);
+}
+
+int sc_host_rx_at(sc_host *c, const sw_frame *f, uint32_t t_rx_us, sw_result *res)
+{
+    return host_rx(c, f, true, t_rx_us, res);
 }
 
 void sc_host_input(sc_host *c, sc_input *in)

@@ -246,7 +246,10 @@ struct snake_rx_sub {
     void *user;
     snake_rx_counts *counts;
     const char *who;
+    int64_t recv_utime; /* of the message being handled (0: none, snake_rx_feed) */
 };
+
+int64_t snake_rx_recv_utime(const snake_rx_sub *s) { return s ? s->recv_utime : 0; }
 
 snake_rx_reason snake_rx_feed(snake_rx_sub *s, const void *buf, size_t len)
 {
@@ -319,7 +322,9 @@ static void stub(const lcm_recv_buf_t *rb, const char *channel, void *user)
 {
     (void)channel;
     snake_rx_sub *s = user;
+    s->recv_utime = rb->recv_utime;
     snake_rx_feed(s, rb->data, rb->data_size);
+    s->recv_utime = 0;
 }
 
 static snake_rx_sub *subscribe(lcm_t *lcm, const char *channel, snake_rx_type type, void *user,

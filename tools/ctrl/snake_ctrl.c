@@ -117,6 +117,13 @@ typedef struct {
     sw_frame last_tx[SC_PORT_MAX_TX]; /* the last period's frames, for a repeat        */
     int n_last_tx;
     long resent;          /* lockstep: answers sent again on the plant's repeated SYNC */
+    /* real time: frames carry their receive time (sb_recv_at) to the supervisor */
+    int64_t t0;           /* the controller clock's zero, ns (sb_now_ns)              */
+    sw_frame held;        /* a frame that arrived after the input in hand was closed  */
+    int64_t held_ns;
+    bool have_held;
+    int64_t late_ns;      /* the sensor timeout, ns                                  */
+    long rx_late;         /* frames taken more than late_ns after they arrived        */
 } ctrl_proc;
 
 /* A command that passed snakelcm/lcm_rx.h's checks (heading and speed finite and in
@@ -297,6 +304,40 @@ static int run_lockstep(ctrl_proc *p, long n_periods, double timeout)
     }
 }
 
+/* A monotonic time (ns) on the real-time controller clock: microseconds since t0,
+ * wrapping as the controller's uint32 clock does. */
+static uint32_t ctrl_us(int64_t t_ns, int64_t t0)
+{
+    int64_t d = t_ns - t0;
+    int64_t us = d >= 0 ? d / 1000 : -((-d + 999) / 1000); /* floor */
+    return (uint32_t)((uint64_t)us & 0xffffffffu);
+}
+
+/* Real time: takes the next frame that arrived by `by` (ns), waiting up to timeout_us,
+ * with its receive time to the port (sc_host_rx_at); a frame that arrived later is held
+ * for the next period's input.  1 taken, 0 none (or only a later one), -1 error. */
+static int rt_take(ctrl_proc *p, int64_t by, int64_t timeout_us)
+{
+    if (!p->have_held) {
+        int r = sb_recv_at(p->bus, &p->held, &p->held_ns, timeout_us);
+        if (r != 1) return r;
+        p->have_held = true;
+    }
+    if (p->held_ns > by) return 0;
+    p->have_held = false;
+    if (sb_now_ns() - p->held_ns > p->late_ns) p->rx_late++;
+    sc_host_rx_at(&p->cs, &p->held, ctrl_us(p->held_ns, p->t0), NULL);
+    return 1;
+}
+
+/* Real time.  The input of the period due at deadline D is what arrived by D (by the
+ * frames' receive times), and the controller's clock for it is the time it is computed:
+ * the supervisor judges each sample's age from its receive time to then.  On time that
+ * is about half a period; a controller stopped past its sensor timeout computes, on
+ * waking, the period it was in (or, stopped while computing one, the first one it
+ * missed) on what had arrived by that deadline, now older than the timeout: it
+ * safe-stops, whatever the transport queued meanwhile.  The frames that arrived while it
+ * was stopped go to the periods after (counted in rx_late). */
 static int run_realtime(ctrl_proc *p, long n_periods, double timeout)
 {
     bool synced = false;
@@ -306,7 +347,9 @@ static int run_realtime(ctrl_proc *p, long n_periods, double timeout)
     /* Our periods start half a period after the plant's: its frames of step k are in by
      * then and our torques are there before its next step, whatever the jitter. */
     const int64_t t0 = sb_now_ns() + tc_ns / 2;
+    p->t0 = t0;
     int64_t deadline = t0;
+    int64_t input_end = t0; /* the deadline whose input is being gathered */
     long syncs_before = p->cs.syncs - 1;
     int64_t last_sync = sb_now_ns();
     /* (the plant's end-of-run SYNC does not stop a real-time controller: it runs its own
@@ -319,18 +362,21 @@ static int run_realtime(ctrl_proc *p, long n_periods, double timeout)
         for (;;) {
             int64_t left = deadline - sb_now_ns() - 1000000;
             if (left <= 0) break;
-            sw_frame f;
-            r = sb_recv(p->bus, &f, left / 1000);
+            r = rt_take(p, input_end, left / 1000);
             if (r < 0) {
                 fprintf(stderr, "snake-ctrl: %s\n", sb_error(p->bus));
                 return -1;
             }
-            if (r == 1) sc_host_rx(&p->cs, &f, NULL);
             if (stop_requested) return 0;
+            if (r == 0 && p->have_held) break; /* the rest is for a later period */
         }
         sb_sleep_until_ns(deadline);
-        sw_frame f;
-        while (sb_recv(p->bus, &f, 0) == 1) sc_host_rx(&p->cs, &f, NULL);
+        while ((r = rt_take(p, input_end, 0)) == 1) {
+        }
+        if (r < 0) {
+            fprintf(stderr, "snake-ctrl: %s\n", sb_error(p->bus));
+            return -1;
+        }
         if (p->cs.syncs == syncs_before) {
             p->stale++;
             const int64_t now = sb_now_ns();
@@ -345,8 +391,9 @@ static int run_realtime(ctrl_proc *p, long n_periods, double timeout)
         syncs_before = p->cs.syncs;
         sc_input in;
         sc_host_input(&p->cs, &in);
-        /* real time: the controller's clock is the monotonic clock since the start */
-        in.t_us = (uint32_t)((uint64_t)((deadline - t0) / 1000) & 0xffffffffu);
+        /* real time: the controller's clock is the monotonic clock since the start, read
+         * when the period is computed (the samples' ages count from their receive times) */
+        in.t_us = ctrl_us(sb_now_ns(), t0);
         if (period(p, &in)) {
             fprintf(stderr, "snake-ctrl: %s\n", sb_error(p->bus));
             return -1;
@@ -354,9 +401,11 @@ static int run_realtime(ctrl_proc *p, long n_periods, double timeout)
         int64_t done = sb_now_ns();
         sb_lat_add(&p->lat, done - deadline);
         deadline += tc_ns;
+        input_end = deadline;
         if (done > deadline) {
             /* overran into the next period: count it, and skip periods already past
-             * (those within the duration: a late last period ends the run on time) */
+             * (those within the duration: a late last period ends the run on time); the
+             * period computed next takes the input of the first one missed (input_end) */
             p->misses++;
             while (deadline + tc_ns < done && p->periods < n_periods) {
                 deadline += tc_ns;
@@ -473,6 +522,7 @@ int main(int argc, char **argv)
     memset(&p, 0, sizeof p);
     p.ctrl = &L->ctrl;
     p.telemetry = telem < 0 ? lockstep : telem == 1;
+    p.late_ns = llround(s.supervision.sensor_timeout * 1e9);
     sc_host_init(&p.cs, s.robot.links, s.timing.control_period);
     sw_tx_init(&p.nav_tx);
     if (sb_lat_init(&p.lat, (size_t)L->n_periods + 16)) {
@@ -550,6 +600,9 @@ int main(int argc, char **argv)
                           "replayed", (json_int_t)fc->replayed, "stalled", (json_int_t)fc->stalled,
                           "killed", (json_int_t)fc->killed));
         json_object_set_new(root, "stale_batches", json_integer((json_int_t)st->rx_stale_batches));
+        /* real time: frames taken more than the sensor timeout after they arrived (a
+         * stalled controller's queue) */
+        json_object_set_new(root, "rx_late", json_integer((json_int_t)p.rx_late));
         json_object_set_new(root, "completed", json_boolean(rc == 0 && !stop_requested));
         if (p.lcm) {
             /* the LCM messages refused where they entered (snakelcm/lcm_rx.h), by reason */

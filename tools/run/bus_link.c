@@ -142,16 +142,27 @@ int run_bus_set_faults(scn_scenario *s, const char *plant, const char *ctrl, cha
     return 0;
 }
 
+static int64_t sim_clock(void *ctx);
+
+/* A receive time of the in-memory bus (the simulated send time, sim_clock) on the
+ * controller's clock: the time of its period, sc_host_step_t_us, exactly as the period's
+ * own t_us, so that a frame sent and taken in one period arrives at that period's time. */
+static uint32_t sim_rx_us(const mem_link *m, int64_t t_ns)
+{
+    return sc_host_step_t_us(llround((double)t_ns / (m->cs.tc * 1e9)), m->cs.tc);
+}
+
 static int drain_to_ctrl(mem_link *m, long period, char *err, size_t errlen)
 {
     sw_frame f;
+    int64_t t_ns;
     int synced = 0;
     /* a stopped (stall=) or dead (kill=) controller reads nothing: what is sent to it
      * meanwhile is lost, as in a receive queue that overflows */
     const bool deaf = sb_fault_silent(m->ctrl_end);
-    while (sb_recv(m->ctrl_end, &f, 0) == 1) {
+    while (sb_recv_at(m->ctrl_end, &f, &t_ns, 0) == 1) {
         if (deaf) m->ctrl_unread++;
-        else synced |= sc_host_rx(&m->cs, &f, NULL) == 1;
+        else synced |= sc_host_rx_at(&m->cs, &f, sim_rx_us(m, t_ns), NULL) == 1;
     }
     if (m->lossy) return 0; /* a lost SYNC is a period without news, as in real time */
     if (!synced || m->cs.step != period) {
@@ -310,6 +321,9 @@ int run_bus_open(run_link *link, const scn_scenario *s, char *err, size_t errlen
         snprintf(err, errlen, "in-memory bus: out of memory");
         return -1;
     }
+    /* frames stamped with the simulated time they are sent at (their receive time) */
+    sb_mem_set_clock(m->plant_end, sim_clock, m);
+    sb_mem_set_clock(m->ctrl_end, sim_clock, m);
     /* faults on the frames each end sends, on the simulation's clock (the same scenario
      * gives the same faults and the same bytes) */
     sb_bus **end[2] = { &m->plant_end, &m->ctrl_end };

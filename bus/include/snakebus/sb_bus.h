@@ -40,12 +40,24 @@ sb_bus *sb_open(const char *spec, char *err, size_t errlen);
 int sb_check_spec(const char *spec, char *err, size_t errlen);
 /* Two connected in-memory ends, queue capacity in frames each way. */
 int sb_mem_pair(sb_bus **a, sb_bus **b, size_t capacity);
+/* The clock an in-memory end stamps the frames it sends with (ns; default sb_now_ns), e.g.
+ * a simulation's time: the receive time sb_recv_at gives at the other end.  b: an end of
+ * sb_mem_pair itself (not a wrapper); others: nothing. */
+void sb_mem_set_clock(sb_bus *b, int64_t (*now_ns)(void *ctx), void *ctx);
 
 int sb_send(sb_bus *b, const sw_frame *f);  /* 0, or -1 (sb_error) */
 int sb_flush(sb_bus *b);                    /* 0, or -1            */
 /* One frame: 1 got one, 0 none within timeout_us (0: do not wait; < 0: wait for ever),
  * -1 error (sb_error). */
 int sb_recv(sb_bus *b, sw_frame *f, int64_t timeout_us);
+/* sb_recv, and the frame's receive time in *rx_ns (when rx_ns is not NULL): when the
+ * transport took the frame in, not when it is read, in ns on sb_now_ns's clock
+ * (CLOCK_MONOTONIC, sb_rt.h).  can: the kernel's receive timestamp (SO_TIMESTAMPNS);
+ * lcm: the batch's recv_utime (udpm: the kernel's SO_TIMESTAMP; memq: the publish);
+ * slcan: the read that brought the line's last byte; in-memory: the sending end's clock
+ * at the send (sb_mem_set_clock).  Kernel and LCM stamps are CLOCK_REALTIME, moved to
+ * the monotonic clock by the two clocks' offset at the read. */
+int sb_recv_at(sb_bus *b, sw_frame *f, int64_t *rx_ns, int64_t timeout_us);
 const char *sb_error(const sb_bus *b);
 
 /* CAN FD frames (sw_fd.h) on a backend that carries them (in-memory, LCM, can:IFACE with an
@@ -55,6 +67,7 @@ const char *sb_error(const sb_bus *b);
 int sb_enable_fd(sb_bus *b);
 int sb_send_fd(sb_bus *b, const sw_fdframe *f);
 int sb_recv_fd(sb_bus *b, sw_fdframe *f, int64_t timeout_us);
+int sb_recv_fd_at(sb_bus *b, sw_fdframe *f, int64_t *rx_ns, int64_t timeout_us); /* as sb_recv_at */
 
 /* The CAN FD layout (docs/wire.md, "CAN FD layout") over inner, which must carry FD
  * frames (it owns inner from then on; NULL, inner closed, with a message otherwise).

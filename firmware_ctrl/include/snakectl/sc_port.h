@@ -62,6 +62,10 @@ void sc_port_init(sc_port *p, uint8_t n_links, uint16_t rejects_every);
 /* One received frame: checked (sw_rx_accept) and applied.  Frames of other nodes'
  * outputs (torque, status, rejects, telemetry) are valid bus traffic and ignored. */
 sw_result sc_port_rx(sc_port *p, const sw_frame *f);
+/* The same for a frame received at t_rx_us (controller clock): the signal it sets
+ * carries that receive time to the supervisor (sc_input.t_rx_*), whose timeouts count
+ * from it; a frame of sc_port_rx arrives at the period's time. */
+sw_result sc_port_rx_at(sc_port *p, const sw_frame *f, uint32_t t_rx_us);
 
 /* The input for this period (latest values and fresh bits), then clears the bits. */
 void sc_port_input(sc_port *p, sc_input *in);

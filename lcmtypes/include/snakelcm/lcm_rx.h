@@ -117,6 +117,10 @@ snake_rx_sub *snake_rx_subscribe_pose(lcm_t *lcm, const char *channel,
 snake_rx_sub *snake_rx_subscribe_range_scan(lcm_t *lcm, const char *channel,
                                             void (*h)(const snake_range_scan_t *, void *),
                                             void *user, snake_rx_counts *counts, const char *who);
+/* While a subscription's handler runs: the message's lcm_recv_buf_t.recv_utime (us,
+ * CLOCK_REALTIME: udpm stamps it from the kernel's SO_TIMESTAMP, memq at the publish);
+ * 0 outside a handler and for a message given to snake_rx_feed. */
+int64_t snake_rx_recv_utime(const snake_rx_sub *s);
 /* LCM's receive queue of the subscription, in messages. */
 void snake_rx_set_queue_capacity(snake_rx_sub *s, int n);
 void snake_rx_unsubscribe(lcm_t *lcm, snake_rx_sub *s);

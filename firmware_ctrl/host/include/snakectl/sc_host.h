@@ -29,6 +29,8 @@ void sc_host_init(sc_host *c, int n_links, double tc);
  * for the answer again: send the last frames again, sc_host_resend), else 0; *res is
  * the receiver's verdict. */
 int sc_host_rx(sc_host *c, const sw_frame *f, sw_result *res);
+/* The same for a frame received at t_rx_us on the controller clock (sc_port_rx_at). */
+int sc_host_rx_at(sc_host *c, const sw_frame *f, uint32_t t_rx_us, sw_result *res);
 /* The controller input of the current step (t_us from the step). */
 void sc_host_input(sc_host *c, sc_input *in);
 /* The controller's frames for the current step (step echo = c->step). */
