@@ -1,7 +1,8 @@
 /* test_wire_bus.c: the bus interface (bus/): the in-memory pair, the --bus
  * spec rules (only the ttl=0 LCM group), the SocketCAN errors that say what to do, LCM
  * batches between two nodes (own batches dropped, gaps counted), the controller side's
- * step unwrapping and clock. */
+ * step unwrapping and clock; the receive times every backend gives with a frame
+ * (sb_recv_at) and the controller's timeouts counting from them. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -9,6 +10,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 #include <cmocka.h>
 
@@ -16,6 +18,8 @@
 
 #include "lcmtypes/snake_can_batch_t.h"
 #include "snakebus/sb_bus.h"
+#include "snakebus/sb_rt.h"
+#include "snakectl/controller.h"
 #include "snakectl/sc_host.h"
 
 static void test_mem_pair(void **state)
@@ -360,6 +364,210 @@ static void test_fault_layer(void **state)
     assert_true(fs.burst_s == 0.05 && fs.stall_len_s == 1.0 && fs.kill_s == 9.0 && fs.seed == 5);
 }
 
+
+/* ---- receive times ------------------------------------------------------------------ */
+
+static void sleep_ns(int64_t ns)
+{
+    struct timespec ts = { (time_t)(ns / 1000000000LL), (long)(ns % 1000000000LL) };
+    while (nanosleep(&ts, &ts) != 0) {
+    }
+}
+
+static int64_t fake_ns;
+static int64_t fake_clock(void *ctx)
+{
+    (void)ctx;
+    return fake_ns;
+}
+
+/* In-memory: a frame's receive time is the sending end's clock at the send (here a
+ * clock of the test's own), whenever it is read; through the fault layer too; without a
+ * clock of its own, the monotonic clock at the send.  An FD frame too long for a classic
+ * one reads as identifier 0x7FF with its first 8 bytes (sb_fd_to_classic). */
+static void test_rx_times_mem(void **state)
+{
+    (void)state;
+    sb_bus *a, *b;
+    assert_int_equal(sb_mem_pair(&a, &b, 16), 0);
+    sb_mem_set_clock(a, fake_clock, NULL);
+    char err[256];
+    b = sb_fault(b, "drop=0", err, sizeof err); /* the reader's end wrapped: times pass through */
+    assert_non_null(b);
+    sw_tx tx;
+    sw_tx_init(&tx);
+    sw_frame f, g;
+    const int64_t at[3] = { 1000, 2000000, 7000000123LL };
+    for (int i = 0; i < 3; i++) {
+        fake_ns = at[i];
+        sw_pack_sync(&tx, &f, (uint16_t)i);
+        assert_int_equal(sb_send(a, &f), 0);
+    }
+    fake_ns = 9000000000LL; /* read later: the times stay those of the sends */
+    for (int i = 0; i < 3; i++) {
+        int64_t t = -1;
+        assert_int_equal(sb_recv_at(b, &g, &t, 0), 1);
+        assert_int_equal(g.data[2], i);
+        assert_true(t == at[i]);
+    }
+    /* the other way, the default clock: the monotonic time of the send */
+    const int64_t t0 = sb_now_ns();
+    assert_int_equal(sb_send(b, &f), 0);
+    const int64_t t1 = sb_now_ns();
+    sleep_ns(20000000LL);
+    int64_t t = -1;
+    assert_int_equal(sb_recv_at(a, &g, &t, 0), 1);
+    assert_true(t >= t0 && t <= t1);
+    /* FD frames: a long one as a classic frame of identifier 0x7FF, its first 8 bytes */
+    assert_int_equal(sb_enable_fd(a), 0);
+    sw_fdframe h;
+    memset(&h, 0, sizeof h);
+    h.id = 0x123;
+    h.len = 12;
+    h.flags = SW_FD_FDF;
+    for (int i = 0; i < 12; i++) h.data[i] = (uint8_t)(i + 1);
+    fake_ns = 42;
+    assert_int_equal(sb_send_fd(a, &h), 0);
+    h.len = 3;
+    assert_int_equal(sb_send_fd(a, &h), 0);
+    assert_int_equal(sb_recv_at(b, &g, &t, 0), 1);
+    assert_int_equal(g.id, 0x7FF);
+    assert_int_equal(g.dlc, 8);
+    assert_int_equal(g.data[7], 8);
+    assert_true(t == 42);
+    assert_int_equal(sb_recv(b, &g, 0), 1);
+    assert_int_equal(g.id, 0x123);
+    assert_int_equal(g.dlc, 3);
+    assert_int_equal(g.data[2], 3);
+    assert_int_equal(g.data[3], 0);
+    sb_close(a);
+    sb_close(b);
+}
+
+/* LCM (udpm, ttl=0): a batch read QUEUED_NS after it was published carries the time it
+ * arrived (lcm_recv_buf_t.recv_utime, the kernel's SO_TIMESTAMP), not the read: within
+ * SLACK_NS after the publish, at least QUEUED_NS - SLACK_NS before the read. */
+#define QUEUED_NS 100000000LL /* the batch waits 100 ms in the socket before it is read */
+#define SLACK_NS 20000000LL   /* loopback delivery plus scheduling on a loaded host, and
+                                 the realtime-to-monotonic conversion (microseconds) */
+static void test_rx_times_lcm(void **state)
+{
+    (void)state;
+    char err[512], url[96];
+    snprintf(url, sizeof url, "lcm:udpm://239.255.76.67:%d?ttl=0", 40000 + (int)((getpid() + 7) % 20000));
+    sb_bus *a = sb_open(url, err, sizeof err), *b = sb_open(url, err, sizeof err);
+    assert_non_null(a);
+    assert_non_null(b);
+    sw_tx tx;
+    sw_tx_init(&tx);
+    sw_frame f, g;
+    sw_pack_sync(&tx, &f, 7);
+    assert_int_equal(sb_send(a, &f), 0);
+    sw_pack_sync(&tx, &f, 8);
+    assert_int_equal(sb_send(a, &f), 0);
+    const int64_t t_pub = sb_now_ns();
+    assert_int_equal(sb_flush(a), 0);
+    sleep_ns(QUEUED_NS);
+    for (int i = 0; i < 2; i++) {
+        int64_t t = 0;
+        assert_int_equal(sb_recv_at(b, &g, &t, 1000000), 1);
+        const int64_t t_read = sb_now_ns();
+        assert_int_equal(g.data[2], 7 + i);
+        assert_true(t >= t_pub - SLACK_NS && t <= t_pub + SLACK_NS);
+        assert_true(t_read - t >= QUEUED_NS - SLACK_NS);
+    }
+    sb_close(a);
+    sb_close(b);
+}
+
+/* The controller's timeouts count from the receive times: a period whose sensor frames
+ * all arrived 30 ms before it is computed (the sensor timeout 20 ms, sc_config_default)
+ * reports the sensor timeout and safe-stops, while the same frames without their times
+ * (arriving at the period's time, as before) do not; frames stamped 10 ms back are fresh;
+ * a time after the period's counts as the period's; sc_port_input clears the stamps. */
+#define NL 6 /* links: 5 joints */
+static void feed_period(sc_host *c, sw_tx *tx, bool stamped, uint32_t t_rx, bool start)
+{
+    sw_frame f[NL + 3];
+    int n = 0;
+    for (int j = 0; j < NL - 1; j++) sw_pack_joint(tx, &f[n++], (uint8_t)j, 0.0f, 0.0f);
+    sw_pack_imu(tx, &f[n++], 0.0f, 0.0f);
+    sw_pack_body_vel(tx, &f[n++], 0.0f, 0.0f);
+    sw_pack_nav_cmd(tx, &f[n++], 0.0f, 0.1f, start ? SW_NAV_FLAG_START : 0);
+    for (int i = 0; i < n; i++) {
+        sw_result r;
+        if (stamped) sc_host_rx_at(c, &f[i], t_rx, &r);
+        else sc_host_rx(c, &f[i], &r);
+        assert_int_equal(r, SW_OK);
+    }
+}
+
+static void run_stamped(bool stamped, uint32_t age_us, sc_output *o, sc_input *last)
+{
+    sc_config cfg;
+    sc_config_default(&cfg, NL);
+    sc_ctrl ctrl;
+    assert_int_equal(sc_init(&ctrl, &cfg), SC_OK);
+    sc_host c;
+    sc_host_init(&c, NL, 0.002);
+    sw_tx tx;
+    sw_tx_init(&tx);
+    sc_input in;
+    uint32_t t = 1000000u;
+    for (int k = 0; k < 20; k++, t += 2000u) { /* running, frames 1 ms before each period */
+        feed_period(&c, &tx, true, t - 1000u, k == 0);
+        sc_host_input(&c, &in);
+        in.t_us = t;
+        sc_step(&ctrl, &in, o);
+    }
+    assert_int_equal(o->mode, SC_MODE_RUNNING);
+    /* the next period computed 40 ms on, on frames that arrived age_us before it */
+    t += 40000u;
+    feed_period(&c, &tx, stamped, t - age_us, false);
+    sc_host_input(&c, &in);
+    in.t_us = t;
+    sc_step(&ctrl, &in, o);
+    *last = in;
+}
+
+static void test_rx_times_supervisor(void **state)
+{
+    (void)state;
+    sc_output o;
+    sc_input in;
+    run_stamped(true, 30000u, &o, &in); /* queued 30 ms: stale */
+    assert_true((o.faults & SC_FAULT_SENSOR_TIMEOUT) != 0u);
+    assert_int_equal(o.mode, SC_MODE_SAFE_STOP);
+    assert_true(in.joints_stamped == 0x1Fu && in.stamped == (SC_IN_IMU | SC_IN_VEL | SC_IN_CMD));
+    assert_true(in.t_rx_joint[4] == in.t_us - 30000u && in.t_rx_in[1] == in.t_us - 30000u);
+    run_stamped(false, 30000u, &o, &in); /* the same frames, judged when read: fresh */
+    assert_true((o.faults & SC_FAULT_SENSOR_TIMEOUT) == 0u);
+    assert_int_equal(o.mode, SC_MODE_RUNNING);
+    assert_true(in.joints_stamped == 0u && in.stamped == 0u);
+    run_stamped(true, 10000u, &o, &in); /* 10 ms: within the timeout */
+    assert_true((o.faults & SC_FAULT_SENSOR_TIMEOUT) == 0u);
+    assert_int_equal(o.mode, SC_MODE_RUNNING);
+    run_stamped(true, (uint32_t)-5000, &o, &in); /* stamped 5 ms after the period: at it */
+    assert_true((o.faults & SC_FAULT_SENSOR_TIMEOUT) == 0u);
+    assert_int_equal(o.mode, SC_MODE_RUNNING);
+    /* a later unstamped frame of a signal takes its stamp back; the input clears them */
+    sc_host c;
+    sc_host_init(&c, NL, 0.002);
+    sw_tx tx;
+    sw_tx_init(&tx);
+    sw_frame f;
+    sw_pack_joint(&tx, &f, 2, 0.0f, 0.0f);
+    sc_host_rx_at(&c, &f, 123u, NULL);
+    sw_pack_imu(&tx, &f, 0.0f, 0.0f);
+    sc_host_rx_at(&c, &f, 456u, NULL);
+    sw_pack_joint(&tx, &f, 2, 0.0f, 0.0f);
+    sc_host_rx(&c, &f, NULL);
+    sc_host_input(&c, &in);
+    assert_true(in.joints_stamped == 0u && in.stamped == SC_IN_IMU && in.t_rx_in[0] == 456u);
+    sc_host_input(&c, &in);
+    assert_true(in.joints_stamped == 0u && in.stamped == 0u && in.fresh == 0u);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -372,6 +580,9 @@ int main(void)
         cmocka_unit_test(test_ctrlside_restarted_peers),
         cmocka_unit_test(test_lcm_replayed_batches_dropped),
         cmocka_unit_test(test_fault_layer),
+        cmocka_unit_test(test_rx_times_mem),
+        cmocka_unit_test(test_rx_times_lcm),
+        cmocka_unit_test(test_rx_times_supervisor),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

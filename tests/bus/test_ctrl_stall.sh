@@ -1,6 +1,15 @@
 #!/usr/bin/env bash
-# A controller that stalls for STALL seconds (1; kill -STOP, then -CONT) in a real-time run
-# over LCM: it safe-stops on the sensor timeout and the robot is left safe.  What must hold:
+# A controller that stalls (kill -STOP, then -CONT) in a real-time run over LCM: it
+# safe-stops on the sensor timeout and the robot is left safe.  Two stalls, each longer
+# than the sensor timeout (20 ms): STALL (1 s) and SHORT_STALL (0.1 s, whose frames all
+# wait in the sockets' queues: none is lost).  What must hold:
+#  - the stall put the controller in safe stop, from the period it computed on waking:
+#    the frames queued meanwhile are judged by their receive time (LCM's recv_utime), not
+#    by the time they are read, so they are stale (the controller counts them, rx_late:
+#    for the short stall at least a quarter of the plant's frames of it; LCM's socket
+#    keeps only a fraction of a 1 s stall's batches, so the long one's is reported) and it
+#    safe-stops even when no frame was lost (the short stall: no counter rejection, no
+#    lost frame or batch);
 #  - every period the controller spent in safe stop commanded |tau| <= tau_max / 4
 #    (SC_STOP_TAU_FRACTION, controller.h) plus one wire count (1e-4 N m, the torque
 #    frame's resolution), and the drives are off (tau = 0) once the 1 s ramp is over
@@ -11,42 +20,71 @@
 SCN=${SCN:-scenarios/tuned_heading_45.json}
 DURATION=${DURATION:-8}
 STALL=${STALL:-1}
+SHORT_STALL=${SHORT_STALL:-0.1}
 need "$SCN" $BIN/snake-sim $BIN/snake-ctrl
-$BIN/snake-ctrl --bus "$BUS" --realtime "$SCN" --duration "$DURATION" --summary "$WORK/ctrl.json" --quiet &
-cp=$!; PIDS+=($cp)
-$BIN/snake-sim --bus "$BUS" --realtime "$SCN" --duration "$DURATION" --out "$WORK/sim" --quiet &
-sp=$!; PIDS+=($sp)
-sleep 2.5
-kill -STOP $cp
-sleep "$STALL"
-kill -CONT $cp
-wait $sp; rc=$?
-[ $rc -eq 0 ] || fail "snake-sim exited $rc after a ${STALL} s controller stall: $(cat "$WORK/sim/summary.json" 2>/dev/null | head -c 300)"
-wait $cp || fail "snake-ctrl exited $?"
-PIDS=()
-/usr/bin/python3 - "$WORK/sim/log.csv" "$DURATION" <<'PY' || fail "safe stop after a controller stall"
-import csv, sys
-rows = list(csv.DictReader(open(sys.argv[1])))
-dur = float(sys.argv[2])
+
+# stall NAME SECONDS: a run with the controller stopped for SECONDS at 2.5 s
+stall() {
+  $BIN/snake-ctrl --bus "$BUS" --realtime "$SCN" --duration "$DURATION" --summary "$WORK/$1.ctrl.json" --quiet &
+  cp=$!; PIDS+=($cp)
+  $BIN/snake-sim --bus "$BUS" --realtime "$SCN" --duration "$DURATION" --out "$WORK/$1" --quiet &
+  sp=$!; PIDS+=($sp)
+  sleep 2.5
+  kill -STOP $cp
+  sleep "$2"
+  kill -CONT $cp
+  wait $sp; rc=$?
+  [ $rc -eq 0 ] || fail "$1: snake-sim exited $rc after a $2 s controller stall: $(head -c 300 "$WORK/$1/summary.json" 2>/dev/null)"
+  wait $cp || fail "$1: snake-ctrl exited $?"
+  PIDS=()
+}
+stall long "$STALL"
+stall short "$SHORT_STALL"
+
+/usr/bin/python3 - "$WORK" "$DURATION" "$STALL" "$SHORT_STALL" <<'PY' || fail "safe stop after a controller stall"
+import csv, json, os, sys
+work, dur = sys.argv[1], float(sys.argv[2])
 TAU_MAX = 2.0                    # the scenario's tau_max (sc_config_default)
 BOUND = 0.25 * TAU_MAX + 1e-4    # SC_STOP_TAU_FRACTION tau_max, plus one wire count
+PLANT_FRAMES = 8                 # the plant's frames a period: 5 joints, IMU, velocity, SYNC
 taus = lambda r: [abs(float(r[k])) for k in r if k.startswith("tau")]
-ss = [i for i, r in enumerate(rows) if r["mode"] == "2"]
 bad = 0
 def check(ok, what):
     global bad
     print(("ok: " if ok else "BAD: ") + what)
     bad += not ok
-check(len(rows) >= round(dur / 0.002) - 1, f"log.csv has {len(rows)} periods of {dur:g} s")
-check(len(ss) > 0, f"the stall put the controller in safe stop ({len(ss)} periods)")
-mx = max((max(taus(rows[i])) for i in ss), default=0.0)
-run_mx = max(max(taus(r)) for r in rows if r["mode"] == "1")
-check(mx <= BOUND, f"max |tau| in safe stop {mx:.4f} N m <= {BOUND:.4f} (running: {run_mx:.4f})")
-# drives off after the ramp: the ramp (stop_ramp, 500 controller periods) advances per
-# period the controller runs, so it also waits out the stall and any periods a loaded host
-# skips; the last second of the run (4 s or more after the stall) must be all drives off
-late = [r for r in rows if r["mode"] == "2" and float(r["t"]) > dur - 1.0]
-check(len(late) > 0 and all(max(taus(r)) == 0.0 for r in late), f"drives off after the ramp ({len(late)} periods in safe stop in the last second)")
+for name, stall in (("long", float(sys.argv[3])), ("short", float(sys.argv[4]))):
+    rows = list(csv.DictReader(open(os.path.join(work, name, "log.csv"))))
+    c = json.load(open(os.path.join(work, name + ".ctrl.json")))
+    ss = [i for i, r in enumerate(rows) if r["mode"] == "2"]
+    print(f"{name} ({stall:g} s stall): controller rx {c['rx']}, frames_lost {c['frames_lost']}, "
+          f"stale_batches {c['stale_batches']}, rx_late {c['rx_late']}, deadline_misses {c['deadline_misses']}")
+    check(len(rows) >= round(dur / 0.002) - 1, f"{name}: log.csv has {len(rows)} periods of {dur:g} s")
+    check(len(ss) > 0 and rows[ss[0] - 1]["mode"] == "1",
+          f"{name}: the stall put the running controller in safe stop ({len(ss)} periods, from t = "
+          f"{float(rows[ss[0]]['t']) if ss else float('nan'):.3f} s)")
+    # the frames that waited in the queue: judged by their receive time, so stale when read
+    if name == "short":
+        # the plant's frames of the stall, but the last sensor timeout's (320 of 400), are
+        # older than the timeout when taken; a loaded host delays the plant's periods too:
+        # at least a quarter of the stall's frames
+        want = PLANT_FRAMES * stall / 0.002 / 4
+        check(c["rx_late"] >= want, f"{name}: {c['rx_late']} frames taken older than the sensor "
+              f"timeout (>= {want:.0f}, a quarter of the plant's frames of the stall)")
+        # nothing lost: the safe stop comes from the receive times alone
+        check(c["frames_lost"] == 0 and c["rx"]["counter"] == 0 and c["stale_batches"] == 0,
+              f"{name}: no frame lost or rejected meanwhile (frames_lost {c['frames_lost']}, "
+              f"counter rejects {c['rx']['counter']})")
+    mx = max((max(taus(rows[i])) for i in ss), default=0.0)
+    run_mx = max(max(taus(r)) for r in rows if r["mode"] == "1")
+    check(mx <= BOUND, f"{name}: max |tau| in safe stop {mx:.4f} N m <= {BOUND:.4f} (running: {run_mx:.4f})")
+    # drives off after the ramp: the ramp (stop_ramp, 500 controller periods) advances per
+    # period the controller runs, so it also waits out the stall and any periods a loaded
+    # host skips; the last second of the run (4 s or more after the stall) must be all
+    # drives off
+    late = [r for r in rows if r["mode"] == "2" and float(r["t"]) > dur - 1.0]
+    check(len(late) > 0 and all(max(taus(r)) == 0.0 for r in late),
+          f"{name}: drives off after the ramp ({len(late)} periods in safe stop in the last second)")
 sys.exit(1 if bad else 0)
 PY
-echo "ok: a ${STALL} s controller stall: safe stop bounded, plant safe, log written"
+echo "ok: ${STALL} s and ${SHORT_STALL} s controller stalls: safe stop on the receive times, bounded, plant safe, log written"
