@@ -5,6 +5,8 @@
 #                files inner wrote (python-can and other host-only checks)
 #   VM_FILES     repo-relative files inner needs (programs get their shared libraries)
 #   VM_PYTHON    (optional) python modules inner imports in the VM (run-in-vm.sh --python)
+#   VM_ENV       (optional) names of environment variables passed on to inner in the VM
+#                (those set on the host; direct mode has them anyway)
 # and ends with `vcan_test_main "$@"`.  Where inner runs:
 #   VCAN_MODE=direct  on this host: $CAN_IF if it names an existing CAN interface, else a
 #                     fresh vcan interface (needs root and the vcan module), removed afterwards
@@ -165,7 +167,11 @@ run_vm() {
   set -- --file tests/vm/lib.sh --file "$vt_self"
   for f in $VM_FILES; do set -- "$@" --file "$f"; done
   [ -n "${VM_PYTHON:-}" ] && set -- "$@" --python "$VM_PYTHON"
-  scripts/vm/run-in-vm.sh --timeout "${VM_TIMEOUT:-300}" --out "$OUT" "$@" -- sh "$vt_self" --inner
+  set -- "$@" -- env
+  for v in ${VM_ENV:-}; do
+    eval "[ -n \"\${$v+x}\" ]" && eval "set -- \"\$@\" \"$v=\$$v\""
+  done
+  scripts/vm/run-in-vm.sh --timeout "${VM_TIMEOUT:-300}" --out "$OUT" "$@" sh "$vt_self" --inner
 }
 
 vcan_test_main() {

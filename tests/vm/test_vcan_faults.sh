@@ -20,16 +20,19 @@
 #  4. real time, the controller stopped for 1 s (SIGSTOP, SIGCONT) while it runs the robot:
 #     the joints drive no torque meanwhile (the plant's watchdog: a run of at least
 #     STALL_MIN_PERIODS (25) zero-torque periods after running; the emulated plant does
-#     50-250 periods in that second), every safe-stop period's |tau| <= tau_max / 4 (+ one
-#     count); the plant runs every period and exits 0.  Whether the controller safe-stops
-#     on waking depends on the frames queued in its socket meanwhile: read on waking,
-#     they count as fresh (docs/faults.md, "Limits"); it is reported.
+#     50-250 periods in that second); on waking the controller safe-stops (the frames
+#     queued in its socket meanwhile carry the kernel's receive time, SO_TIMESTAMPNS: it
+#     counts those it takes older than its sensor timeout, rx_late > 0, and the period it
+#     computes on waking has only input older than that), and stays stopped; every
+#     safe-stop period's |tau| <= tau_max / 4 (+ one count); the plant runs every period
+#     and exits 0.  VCAN_FAULT_STALL_RUNS (1) runs this case that many times in the boot.
 # The real-time runs use supervision.sensor_timeout 0.25 s (as tests/bus/test_faults.sh:
 # the emulator stalls the plant for up to 48 ms, docs/vcan-vm.md) and cmd_timeout 5 s (the
 # emulated plant runs at 0.1-0.5 x real time: its 10 Hz commands come 0.2-1 s apart on the
 # controller's clock); the controller runs longer than the plant and is stopped with
 # SIGTERM when the plant has ended.  Durations (simulated s): VCAN_FAULT_LS (0.5, each
-# lockstep run), VCAN_FAULT_RT (1), VCAN_FAULT_STALL_RT (2).
+# lockstep run), VCAN_FAULT_RT (1), VCAN_FAULT_STALL_RT (2); the VCAN_FAULT_* variables
+# set on the host reach the VM (VM_ENV).
 . "$(dirname "$0")/lib.sh"
 SCN=scenarios/paper_heading_45.json
 BIN=build/bin
@@ -40,6 +43,8 @@ LS=${VCAN_FAULT_LS:-0.5}
 REPEAT=${VCAN_FAULT_REPEAT:-0.03}
 RT=${VCAN_FAULT_RT:-1}
 ST=${VCAN_FAULT_STALL_RT:-2}
+STALL_RUNS=${VCAN_FAULT_STALL_RUNS:-1}
+VM_ENV="VCAN_FAULT_LS VCAN_FAULT_REPEAT VCAN_FAULT_RT VCAN_FAULT_STALL_RT VCAN_FAULT_STALL_RUNS"
 PLANT_FAULTS=drop=0.01,corrupt=0.01,dup=0.02,replay=0.02:20,seed=5
 CTRL_FAULTS=drop=0.01,corrupt=0.01,dup=0.02,replay=0.02:5,seed=6
 
@@ -83,11 +88,17 @@ inner() {
   sed '1s/^{/{ "supervision": { "sensor_timeout": 0.25, "cmd_timeout": 5 },/' "$SCN" > "$OUT/rt.json"
   realtime rt_loss "$RT" drop=0.05,seed=7 drop=0.05,seed=8
   t3=$(now_ms)
-  realtime rt_stall "$ST" "" "" stall
+  i=1
+  while [ $i -le "$STALL_RUNS" ]; do
+    realtime rt_stall$i "$ST" "" "" stall
+    i=$((i + 1))
+  done
   t4=$(now_ms)
-  say "real time over $CAN_IF: 5 % loss $RT s in $((t3 - t2)) ms, 1 s controller stall $ST s in $((t4 - t3)) ms wall"
+  say "real time over $CAN_IF: 5 % loss $RT s in $((t3 - t2)) ms, 1 s controller stall $ST s ($STALL_RUNS runs) in $((t4 - t3)) ms wall"
   # only what the host reads goes back over the console
-  for d in rt_loss rt_stall; do
+  i=1; stalls=
+  while [ $i -le "$STALL_RUNS" ]; do stalls="$stalls rt_stall$i"; i=$((i + 1)); done
+  for d in rt_loss $stalls; do
     awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "t" || $i == "mode" || $i ~ /^tau/) k[i] = 1 }
              { s = ""; for (i = 1; i <= NF; i++) if (k[i]) s = s (s == "" ? "" : ",") $i; print s }' \
       "$OUT/$d/log.csv" > "$OUT/$d/tau.csv" && rm -f "$OUT/$d/log.csv"
@@ -164,7 +175,10 @@ check(0 < n_bad <= inj["corrupted"] and n_bad == rej,
 
 # 3, 4. real time: bounded
 TAU_MAX, STOP = 2.0, 0.25 * 2.0 + 1e-4   # tau_max; SC_STOP_TAU_FRACTION tau_max + one wire count
-for d, dur, stall in (("rt_loss", float(os.environ["RT"]), False), ("rt_stall", float(os.environ["ST"]), True)):
+runs = int(os.environ["STALL_RUNS"])
+stopped = 0
+for d, dur, stall in [("rt_loss", float(os.environ["RT"]), False)] + \
+        [(f"rt_stall{i}", float(os.environ["ST"]), True) for i in range(1, runs + 1)]:
     rows = list(csv.DictReader(open(os.path.join(out, d, "tau.csv"))))
     s = J(f"{d}/summary.json"); c = J(f"{d}.ctrl.json")
     tau = lambda r: max(abs(float(r[k])) for k in r if k.startswith("tau"))
@@ -185,14 +199,23 @@ for d, dur, stall in (("rt_loss", float(os.environ["RT"]), False), ("rt_stall", 
         check(start < len(rows) and best >= int(os.environ.get("STALL_MIN_PERIODS", "25")),
               f"{d}: the controller ran the robot, then the joints drove no torque for {best} periods (the stall)")
         first = next((k for k, r in enumerate(rows) if r["mode"] == "2"), None)
-        print(f"{d}: on waking the controller " + (f"safe-stopped ({len(ss)} periods from t = {float(rows[first]['t']):.3f} s simulated)"
-              if first is not None else "ran on (no frame lost while it was stopped)"))
+        # the stall's zero-torque run: the first period after start from which the joints
+        # drove nothing for STALL_MIN_PERIODS in a row
+        z = next((k for k in range(start, len(rows)) if all(tau(r) == 0.0 for r in rows[k:k + 25])), None)
+        ok = first is not None and z is not None and first > z and all(r["mode"] == "2" for r in rows[first:])
+        stopped += ok
+        check(ok, f"{d}: on waking the controller safe-stopped and stayed stopped " +
+              (f"({len(ss)} periods from t = {float(rows[first]['t']):.3f} s simulated; the joints limp "
+               f"from t = {float(rows[z]['t']):.3f} s)" if first is not None and z is not None else "(it did not)"))
+        check(c.get("rx_late", 0) > 0, f"{d}: the controller took {c.get('rx_late', 0)} frames older than its "
+              f"sensor timeout (the kernel's receive times of the frames queued while it was stopped)")
     print(f"{d}: final mode {rows[-1]['mode']}, plant dropped {inj.get('dropped', 0)} of {inj.get('frames', 0)}, "
           f"controller rx {c['rx']}, watchdog {s['bus']['torque_watchdog']['trips']} trips, "
           f"{s['bus']['deadline_misses']} plant deadline misses")
+print(f"1 s controller stall: the controller safe-stopped on waking in {stopped} of {runs} runs")
 sys.exit(1 if bad else 0)
 PY
 }
 
-export RT ST
+export RT ST STALL_RUNS
 vcan_test_main "$@"
