@@ -75,6 +75,17 @@ for name, stall in (("long", float(sys.argv[3])), ("short", float(sys.argv[4])))
         check(c["frames_lost"] == 0 and c["rx"]["counter"] == 0 and c["stale_batches"] == 0,
               f"{name}: no frame lost or rejected meanwhile (frames_lost {c['frames_lost']}, "
               f"counter rejects {c['rx']['counter']})")
+    # the stall as the plant saw it: the joints' zero-torque run (the watchdog), and the
+    # first status that reports safe stop: the one the controller sent with its first
+    # torques after waking (one period later when it was stopped while computing one)
+    start = next((k for k, r in enumerate(rows) if r["mode"] == "1" and max(taus(r)) > 0), len(rows))
+    z0 = next((k for k in range(start, len(rows)) if all(max(taus(r)) == 0.0 for r in rows[k:k + 10])), None)
+    z1 = next((k for k in range(z0, len(rows)) if max(taus(rows[k])) > 0.0), None) if z0 is not None else None
+    RESUME = 5  # plant periods from the first torques after the stall to the safe-stop status
+    check(z0 is not None and z1 is not None and ss and z0 < ss[0] <= z1 + RESUME,
+          f"{name}: the joints drove no torque in plant periods {z0}..{z1} (the stall, "
+          f"{(z1 - z0) if z1 is not None and z0 is not None else 0} periods); the plant saw safe stop from "
+          f"period {ss[0] if ss else None} (after {z0}, at most {RESUME} after {z1})")
     mx = max((max(taus(rows[i])) for i in ss), default=0.0)
     run_mx = max(max(taus(r)) for r in rows if r["mode"] == "1")
     check(mx <= BOUND, f"{name}: max |tau| in safe stop {mx:.4f} N m <= {BOUND:.4f} (running: {run_mx:.4f})")

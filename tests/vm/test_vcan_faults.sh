@@ -20,7 +20,9 @@
 #  4. real time, the controller stopped for 1 s (SIGSTOP, SIGCONT) while it runs the robot:
 #     the joints drive no torque meanwhile (the plant's watchdog: a run of at least
 #     STALL_MIN_PERIODS (25) zero-torque periods after running; the emulated plant does
-#     50-250 periods in that second); on waking the controller safe-stops (the frames
+#     50-250 periods in that second; a new start request, SIGUSR1 to snake-sim, 0.5 s
+#     before the stall restarts a controller that an emulator stall of the plant at its
+#     start safe-stopped); on waking the controller safe-stops (the frames
 #     queued in its socket meanwhile carry the kernel's receive time, SO_TIMESTAMPNS: it
 #     counts those it takes older than its sensor timeout, rx_late > 0, and the period it
 #     computes on waking has only input older than that), and stays stopped; every
@@ -31,7 +33,8 @@
 # emulated plant runs at 0.1-0.5 x real time: its 10 Hz commands come 0.2-1 s apart on the
 # controller's clock); the controller runs longer than the plant and is stopped with
 # SIGTERM when the plant has ended.  Durations (simulated s): VCAN_FAULT_LS (0.5, each
-# lockstep run), VCAN_FAULT_RT (1), VCAN_FAULT_STALL_RT (2); the VCAN_FAULT_* variables
+# lockstep run), VCAN_FAULT_RT (1), VCAN_FAULT_STALL_RT (3: the emulated plant, at 0.1-0.5
+# x real time, outlives the stall at 2.5-3.5 s wall); the VCAN_FAULT_* variables
 # set on the host reach the VM (VM_ENV).
 . "$(dirname "$0")/lib.sh"
 SCN=scenarios/paper_heading_45.json
@@ -42,7 +45,7 @@ LS=${VCAN_FAULT_LS:-0.5}
 # under TCG, docs/vcan-vm.md; 5 ms, as on LCM, made the plant repeat nearly every period)
 REPEAT=${VCAN_FAULT_REPEAT:-0.03}
 RT=${VCAN_FAULT_RT:-1}
-ST=${VCAN_FAULT_STALL_RT:-2}
+ST=${VCAN_FAULT_STALL_RT:-3}
 STALL_RUNS=${VCAN_FAULT_STALL_RUNS:-1}
 VM_ENV="VCAN_FAULT_LS VCAN_FAULT_REPEAT VCAN_FAULT_RT VCAN_FAULT_STALL_RT VCAN_FAULT_STALL_RUNS"
 PLANT_FAULTS=drop=0.01,corrupt=0.01,dup=0.02,replay=0.02:20,seed=5
@@ -68,7 +71,11 @@ realtime() {
     --out "$OUT/$1" --quiet &
   s_pid=$!; vt_pids="$vt_pids $s_pid"
   if [ "${5:-}" = stall ]; then
-    sleep 1.5; kill -STOP "$c_pid"; sleep 1; kill -CONT "$c_pid"
+    # a new start request first: a controller that an emulator stall of the plant at its
+    # start (TCG translating the code it runs first) safe-stopped runs again by the time
+    # it is stopped (its 1 s ramp has ended by then; a running one ignores it)
+    sleep 2; kill -USR1 "$s_pid"; sleep 0.5
+    kill -STOP "$c_pid"; sleep 1; kill -CONT "$c_pid"
   fi
   wait "$s_pid" || { kill "$c_pid" 2>/dev/null; fail "$1: snake-sim exited $?"; }
   kill -TERM "$c_pid"; wait "$c_pid"; rc=$?
@@ -190,23 +197,24 @@ for d, dur, stall in [("rt_loss", float(os.environ["RT"]), False)] + \
     check(mx <= TAU_MAX + 1e-4, f"{d}: max |tau| {mx:.4f} N m <= tau_max {TAU_MAX}")
     check(not ss or max(ss) <= STOP, f"{d}: safe stop |tau| max {max(ss) if ss else 0:.4f} <= {STOP:.4f} ({len(ss)} periods)")
     if stall:
-        # the longest run of zero-torque periods after the robot ran
-        start = next((k for k, r in enumerate(rows) if r["mode"] == "1" and tau(r) > 0), len(rows))
-        best = cur = 0
-        for r in rows[start:]:
-            cur = cur + 1 if tau(r) == 0.0 else 0
-            best = max(best, cur)
-        check(start < len(rows) and best >= int(os.environ.get("STALL_MIN_PERIODS", "25")),
-              f"{d}: the controller ran the robot, then the joints drove no torque for {best} periods (the stall)")
-        first = next((k for k, r in enumerate(rows) if r["mode"] == "2"), None)
-        # the stall's zero-torque run: the first period after start from which the joints
-        # drove nothing for STALL_MIN_PERIODS in a row
-        z = next((k for k in range(start, len(rows)) if all(tau(r) == 0.0 for r in rows[k:k + 25])), None)
-        ok = first is not None and z is not None and first > z and all(r["mode"] == "2" for r in rows[first:])
+        # the stall: the joints' watchdog cut the torque of a running controller (its last
+        # status: running) for at least STALL_MIN_PERIODS periods
+        mn = int(os.environ.get("STALL_MIN_PERIODS", "25"))
+        z = next((k for k in range(len(rows)) if k > 0 and tau(rows[k - 1]) > 0 and
+                  all(tau(r) == 0.0 and r["mode"] == "1" for r in rows[k:k + mn])), None)
+        z1 = next((k for k in range(z, len(rows)) if tau(rows[k]) > 0 or rows[k]["mode"] != "1"), len(rows)) if z is not None else None
+        check(z is not None, f"{d}: the controller ran the robot, then the joints drove no torque for "
+              f"{(z1 - z) if z is not None else 0} periods (the stall)")
+        # on waking: safe stop, reported with its first frames (one running period more
+        # when it was stopped while computing one), and kept to the end
+        RESUME = 5
+        first = next((k for k in range(z1, len(rows)) if rows[k]["mode"] == "2"), None) if z is not None else None
+        ok = first is not None and first <= z1 + RESUME and all(r["mode"] == "2" for r in rows[first:])
         stopped += ok
         check(ok, f"{d}: on waking the controller safe-stopped and stayed stopped " +
-              (f"({len(ss)} periods from t = {float(rows[first]['t']):.3f} s simulated; the joints limp "
-               f"from t = {float(rows[z]['t']):.3f} s)" if first is not None and z is not None else "(it did not)"))
+              (f"({len(rows) - first} periods from t = {float(rows[first]['t']):.3f} s simulated, "
+               f"{first - z1} after the joints' {z1 - z} limp periods from t = {float(rows[z]['t']):.3f} s)"
+               if first is not None else "(it did not)"))
         check(c.get("rx_late", 0) > 0, f"{d}: the controller took {c.get('rx_late', 0)} frames older than its "
               f"sensor timeout (the kernel's receive times of the frames queued while it was stopped)")
     print(f"{d}: final mode {rows[-1]['mode']}, plant dropped {inj.get('dropped', 0)} of {inj.get('frames', 0)}, "
