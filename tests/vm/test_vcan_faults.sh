@@ -20,9 +20,9 @@
 #  4. real time, the controller stopped for 1 s (SIGSTOP, SIGCONT) while it runs the robot:
 #     the joints drive no torque meanwhile (the plant's watchdog: a run of at least
 #     STALL_MIN_PERIODS (25) zero-torque periods after running; the emulated plant does
-#     50-250 periods in that second; a new start request, SIGUSR1 to snake-sim, 0.5 s
-#     before the stall restarts a controller that an emulator stall of the plant at its
-#     start safe-stopped); on waking the controller safe-stops (the frames
+#     50-250 periods in that second; two new start requests, SIGUSR1 to snake-sim, 1 s and
+#     0.5 s before the stall, restart a controller that an emulator stall at its start
+#     safe-stopped, its stop ramp 0.1 s); on waking the controller safe-stops (the frames
 #     queued in its socket meanwhile carry the kernel's receive time, SO_TIMESTAMPNS: it
 #     counts those it takes older than its sensor timeout, rx_late > 0, and the period it
 #     computes on waking has only input older than that), and stays stopped; every
@@ -64,17 +64,18 @@ lockstep() {
 # realtime NAME DURATION SIM_FAULTS CTRL_FAULTS [stall]: the controller runs until it gets
 # SIGTERM once the plant has ended (the emulated plant runs slower than real time)
 realtime() {
-  $BIN/snake-ctrl --bus "can:$CAN_IF" --realtime "$OUT/rt.json" --duration 600 \
+  scn=$OUT/rt.json; [ "${5:-}" = stall ] && scn=$OUT/rt_stall.json
+  $BIN/snake-ctrl --bus "can:$CAN_IF" --realtime "$scn" --duration 600 \
     ${4:+--faults "$4"} --summary "$OUT/$1.ctrl.json" --quiet &
   c_pid=$!; vt_pids="$vt_pids $c_pid"
-  $BIN/snake-sim --bus "can:$CAN_IF" --realtime "$OUT/rt.json" --duration "$2" ${3:+--faults "$3"} \
+  $BIN/snake-sim --bus "can:$CAN_IF" --realtime "$scn" --duration "$2" ${3:+--faults "$3"} \
     --out "$OUT/$1" --quiet &
   s_pid=$!; vt_pids="$vt_pids $s_pid"
   if [ "${5:-}" = stall ]; then
-    # a new start request first: a controller that an emulator stall of the plant at its
-    # start (TCG translating the code it runs first) safe-stopped runs again by the time
-    # it is stopped (its 1 s ramp has ended by then; a running one ignores it)
-    sleep 2; kill -USR1 "$s_pid"; sleep 0.5
+    # new start requests first: a controller that safe-stopped on an emulator stall at
+    # its start (TCG translating the code run first) runs again when it is stopped (its
+    # ramp, 0.1 s here, has ended; a running one ignores them)
+    sleep 1.5; kill -USR1 "$s_pid"; sleep 0.5; kill -USR1 "$s_pid"; sleep 0.5
     kill -STOP "$c_pid"; sleep 1; kill -CONT "$c_pid"
   fi
   wait "$s_pid" || { kill "$c_pid" 2>/dev/null; fail "$1: snake-sim exited $?"; }
@@ -94,6 +95,8 @@ inner() {
   say "lockstep over $CAN_IF, $LS s each: plant faults $((t1 - t0)) ms, controller faults $((t2 - t1)) ms wall; $(wc -l < "$OUT/bus.log") frames recorded"
   sed '1s/^{/{ "supervision": { "sensor_timeout": 0.25, "cmd_timeout": 5 },/' "$SCN" > "$OUT/rt.json"
   realtime rt_loss "$RT" drop=0.05,seed=7 drop=0.05,seed=8
+  sed 's/"gait": {/"gait": { "stop_ramp": 0.1,/' "$OUT/rt.json" > "$OUT/rt_stall.json"
+  grep -q '"stop_ramp": 0.1' "$OUT/rt_stall.json" || fail "no gait section in $SCN to set the stall case's stop ramp"
   t3=$(now_ms)
   i=1
   while [ $i -le "$STALL_RUNS" ]; do
@@ -110,7 +113,7 @@ inner() {
              { s = ""; for (i = 1; i <= NF; i++) if (k[i]) s = s (s == "" ? "" : ",") $i; print s }' \
       "$OUT/$d/log.csv" > "$OUT/$d/tau.csv" && rm -f "$OUT/$d/log.csv"
   done
-  rm -f "$OUT/rt.json"
+  rm -f "$OUT/rt.json" "$OUT/rt_stall.json"
   return 0
 }
 
