@@ -445,11 +445,13 @@ static void test_rx_times_mem(void **state)
 }
 
 /* LCM (udpm, ttl=0): a batch read QUEUED_NS after it was published carries the time it
- * arrived (lcm_recv_buf_t.recv_utime, the kernel's SO_TIMESTAMP), not the read: within
- * SLACK_NS after the publish, at least QUEUED_NS - SLACK_NS before the read. */
+ * arrived (lcm_recv_buf_t.recv_utime, the kernel's SO_TIMESTAMP), not the read: not
+ * before the publish began (less CONV_NS), within SLACK_NS after it ended, at least
+ * QUEUED_NS - SLACK_NS before the read. */
 #define QUEUED_NS 100000000LL /* the batch waits 100 ms in the socket before it is read */
-#define SLACK_NS 20000000LL   /* loopback delivery plus scheduling on a loaded host, and
-                                 the realtime-to-monotonic conversion (microseconds) */
+#define SLACK_NS 20000000LL   /* loopback delivery on a loaded host                     */
+#define CONV_NS 1000000LL     /* the realtime-to-monotonic conversion and SO_TIMESTAMP's
+                                 microseconds (both well below this)                   */
 static void test_rx_times_lcm(void **state)
 {
     (void)state;
@@ -467,13 +469,14 @@ static void test_rx_times_lcm(void **state)
     assert_int_equal(sb_send(a, &f), 0);
     const int64_t t_pub = sb_now_ns();
     assert_int_equal(sb_flush(a), 0);
+    const int64_t t_sent = sb_now_ns();
     sleep_ns(QUEUED_NS);
     for (int i = 0; i < 2; i++) {
         int64_t t = 0;
         assert_int_equal(sb_recv_at(b, &g, &t, 1000000), 1);
         const int64_t t_read = sb_now_ns();
         assert_int_equal(g.data[2], 7 + i);
-        assert_true(t >= t_pub - SLACK_NS && t <= t_pub + SLACK_NS);
+        assert_true(t >= t_pub - CONV_NS && t <= t_sent + SLACK_NS);
         assert_true(t_read - t >= QUEUED_NS - SLACK_NS);
     }
     sb_close(a);
