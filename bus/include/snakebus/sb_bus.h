@@ -53,7 +53,8 @@ int sb_recv(sb_bus *b, sw_frame *f, int64_t timeout_us);
 /* sb_recv, and the frame's receive time in *rx_ns (when rx_ns is not NULL): when the
  * transport took the frame in, not when it is read, in ns on sb_now_ns's clock
  * (CLOCK_MONOTONIC, sb_rt.h).  can: the kernel's receive timestamp (SO_TIMESTAMPNS);
- * lcm: the batch's recv_utime (udpm: the kernel's SO_TIMESTAMP; memq: the publish);
+ * lcm: the batch's recv_utime (udpm: the kernel's SO_TIMESTAMP, in LCM 1.3.1 only on a
+ * receive buffer's first use, then its receive thread's read; memq: the publish);
  * slcan: the read that brought the line's last byte; in-memory: the sending end's clock
  * at the send (sb_mem_set_clock).  Kernel and LCM stamps are CLOCK_REALTIME, moved to
  * the monotonic clock by the two clocks' offset at the read. */
