@@ -33,10 +33,10 @@ static void test_never_seen_is_stale(void **state)
     assert_true(f & SC_FAULT_JOINT_TIMEOUT);
     assert_true(f & SC_FAULT_CMD_TIMEOUT);
     /* all but one joint: still a joint fault */
-    sc_super_arrive(&s, 1000u, ALLJ & ~0x4u, ALLIN);
+    sc_super_arrive(&s, 1000u, ALLJ & ~0x4u, ALLIN, NULL, NULL);
     assert_true(sc_super_check(&s, 1000u) & SC_FAULT_JOINT_TIMEOUT);
     assert_false(sc_super_joints_ok(&s));
-    sc_super_arrive(&s, 1000u, 0x4u, 0u);
+    sc_super_arrive(&s, 1000u, 0x4u, 0u, NULL, NULL);
     assert_true(sc_super_check(&s, 1000u) == 0u);
     assert_true(sc_super_joints_ok(&s));
 }
@@ -45,7 +45,7 @@ static void check_timeouts_from(uint32_t t0)
 {
     sc_super s;
     init(&s, 0.0f, 0.0f);
-    sc_super_arrive(&s, t0, ALLJ, ALLIN);
+    sc_super_arrive(&s, t0, ALLJ, ALLIN, NULL, NULL);
     assert_true(sc_super_check(&s, t0) == 0u);
     /* exactly at the timeout: still valid; one microsecond later: stale */
     assert_true(sc_super_check(&s, t0 + 20000u) == 0u);
@@ -59,7 +59,7 @@ static void check_timeouts_from(uint32_t t0)
      * (now - then) is small again: 2^32 us later the age would read 10 us */
     assert_true(sc_super_check(&s, t0 + 10u) & SC_FAULT_SENSOR_TIMEOUT);
     /* a new sample makes it valid again */
-    sc_super_arrive(&s, t0 + 600000u, ALLJ, ALLIN);
+    sc_super_arrive(&s, t0 + 600000u, ALLJ, ALLIN, NULL, NULL);
     assert_true(sc_super_check(&s, t0 + 600000u) == 0u);
 }
 
@@ -76,7 +76,7 @@ static void test_timeouts_across_clock_wrap(void **state)
     check_timeouts_from(0xffffff00u);
     sc_super s;
     init(&s, 0.0f, 0.0f);
-    sc_super_arrive(&s, 0xfffff000u, ALLJ, ALLIN);
+    sc_super_arrive(&s, 0xfffff000u, ALLJ, ALLIN, NULL, NULL);
     /* 0x1000 + 0x100 = 4352 us later, on the other side of zero: fresh */
     assert_true(sc_super_check(&s, 0x00000100u) == 0u);
     /* a naive signed or unsigned comparison (now > then + timeout) would call this
@@ -90,10 +90,10 @@ static void test_one_joint_goes_stale(void **state)
     sc_super s;
     init(&s, 0.0f, 0.0f);
     uint32_t t = 0u;
-    sc_super_arrive(&s, t, ALLJ, ALLIN);
+    sc_super_arrive(&s, t, ALLJ, ALLIN, NULL, NULL);
     for (int k = 0; k < 20; k++) { /* joint 3 silent, the rest every 2 ms */
         t += 2000u;
-        sc_super_arrive(&s, t, ALLJ & ~0x8u, SC_IN_IMU | SC_IN_VEL);
+        sc_super_arrive(&s, t, ALLJ & ~0x8u, SC_IN_IMU | SC_IN_VEL, NULL, NULL);
         const uint32_t f = sc_super_check(&s, t);
         if (t <= 20000u) assert_true(f == 0u);
         else assert_true(f == (SC_FAULT_SENSOR_TIMEOUT | SC_FAULT_JOINT_TIMEOUT));
@@ -110,7 +110,7 @@ static void test_modes(void **state)
     /* start without valid inputs: stays idle */
     assert_true(sc_super_update(&s, true, false, f) == SC_MODE_IDLE);
     assert_true(s.scale == 0.0f);
-    sc_super_arrive(&s, 0u, ALLJ, ALLIN);
+    sc_super_arrive(&s, 0u, ALLJ, ALLIN, NULL, NULL);
     f = sc_super_check(&s, 0u);
     /* stop wins over start */
     assert_true(sc_super_update(&s, true, true, f) == SC_MODE_IDLE);
@@ -147,7 +147,7 @@ static void test_start_ramp(void **state)
     (void)state;
     sc_super s;
     init(&s, 0.1f, 0.0f); /* 50 periods up, stop at once */
-    sc_super_arrive(&s, 0u, ALLJ, ALLIN);
+    sc_super_arrive(&s, 0u, ALLJ, ALLIN, NULL, NULL);
     const uint32_t f = sc_super_check(&s, 0u);
     float last = 0.0f;
     int k;

@@ -487,7 +487,8 @@ static void test_rx_times_lcm(void **state)
  * all arrived 30 ms before it is computed (the sensor timeout 20 ms, sc_config_default)
  * reports the sensor timeout and safe-stops, while the same frames without their times
  * (arriving at the period's time, as before) do not; frames stamped 10 ms back are fresh;
- * a time after the period's counts as the period's; sc_port_input clears the stamps. */
+ * a time after the period's is stale at once; the input is stamped as the port's last
+ * frame was. */
 #define NL 6 /* links: 5 joints */
 static void feed_period(sc_host *c, sw_tx *tx, bool stamped, uint32_t t_rx, bool start)
 {
@@ -541,34 +542,32 @@ static void test_rx_times_supervisor(void **state)
     run_stamped(true, 30000u, &o, &in); /* queued 30 ms: stale */
     assert_true((o.faults & SC_FAULT_SENSOR_TIMEOUT) != 0u);
     assert_int_equal(o.mode, SC_MODE_SAFE_STOP);
-    assert_true(in.joints_stamped == 0x1Fu && in.stamped == (SC_IN_IMU | SC_IN_VEL | SC_IN_CMD));
+    assert_true(in.rx_stamped);
     assert_true(in.t_rx_joint[4] == in.t_us - 30000u && in.t_rx_in[1] == in.t_us - 30000u);
     run_stamped(false, 30000u, &o, &in); /* the same frames, judged when read: fresh */
     assert_true((o.faults & SC_FAULT_SENSOR_TIMEOUT) == 0u);
     assert_int_equal(o.mode, SC_MODE_RUNNING);
-    assert_true(in.joints_stamped == 0u && in.stamped == 0u);
+    assert_true(!in.rx_stamped);
     run_stamped(true, 10000u, &o, &in); /* 10 ms: within the timeout */
     assert_true((o.faults & SC_FAULT_SENSOR_TIMEOUT) == 0u);
     assert_int_equal(o.mode, SC_MODE_RUNNING);
-    run_stamped(true, (uint32_t)-5000, &o, &in); /* stamped 5 ms after the period: at it */
-    assert_true((o.faults & SC_FAULT_SENSOR_TIMEOUT) == 0u);
-    assert_int_equal(o.mode, SC_MODE_RUNNING);
-    /* a later unstamped frame of a signal takes its stamp back; the input clears them */
+    run_stamped(true, (uint32_t)-5000, &o, &in); /* stamped 5 ms after the period: stale */
+    assert_true((o.faults & SC_FAULT_SENSOR_TIMEOUT) != 0u);
+    assert_int_equal(o.mode, SC_MODE_SAFE_STOP);
+    /* the input is stamped as the port's last frame was */
     sc_host c;
     sc_host_init(&c, NL, 0.002);
     sw_tx tx;
     sw_tx_init(&tx);
     sw_frame f;
-    sw_pack_joint(&tx, &f, 2, 0.0f, 0.0f);
-    sc_host_rx_at(&c, &f, 123u, NULL);
     sw_pack_imu(&tx, &f, 0.0f, 0.0f);
     sc_host_rx_at(&c, &f, 456u, NULL);
-    sw_pack_joint(&tx, &f, 2, 0.0f, 0.0f);
+    sc_host_input(&c, &in);
+    assert_true(in.rx_stamped && in.t_rx_in[0] == 456u && in.fresh == SC_IN_IMU);
+    sw_pack_imu(&tx, &f, 0.0f, 0.0f);
     sc_host_rx(&c, &f, NULL);
     sc_host_input(&c, &in);
-    assert_true(in.joints_stamped == 0u && in.stamped == SC_IN_IMU && in.t_rx_in[0] == 456u);
-    sc_host_input(&c, &in);
-    assert_true(in.joints_stamped == 0u && in.stamped == 0u && in.fresh == 0u);
+    assert_true(!in.rx_stamped && in.fresh == SC_IN_IMU);
 }
 
 int main(void)

@@ -24,7 +24,10 @@ static int host_rx(sc_host *c, const sw_frame *f, bool stamped, uint32_t t_rx_us
                    sw_result *res)
 {
     bool ended = c->port.ended;
-    sw_result r = stamped ? sc_port_rx_at(&c->port, f, t_rx_us) : sc_port_rx(&c->port, f);
+    c->port.rx_stamp = stamped; /* (sc_port.h: the frame's receive time) */
+    c->port.rx_t = t_rx_us;
+    sw_result r = sc_port_rx(&c->port, f);
+    c->port.rx_stamp = false;
     if (res) *res = r;
     if (r != SW_OK || f->id != SW_ID_SYNC || c->port.ended != ended) return 0;
     const uint8_t ctr = (uint8_t)(f->data[1] & 0x0Fu);

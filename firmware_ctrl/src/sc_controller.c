@@ -179,8 +179,8 @@ void sc_step(sc_ctrl *c, const sc_input *in, sc_output *out)
     uint64_t joints;
     uint32_t fresh;
     uint32_t faults = accept_inputs(c, in, &joints, &fresh);
-    sc_super_arrive_at(&c->sup, in->t_us, joints, fresh, in->t_rx_joint, in->joints_stamped,
-                       in->t_rx_in, in->stamped);
+    sc_super_arrive(&c->sup, in->t_us, joints, fresh, in->rx_stamped ? in->t_rx_joint : NULL,
+                    in->rx_stamped ? in->t_rx_in : NULL);
     const uint32_t timeouts = sc_super_check(&c->sup, in->t_us);
     faults |= timeouts;
 

@@ -45,31 +45,9 @@ static bool sync_in_sequence(sc_port *p, uint16_t step, bool end)
     return take;
 }
 
-/* Where a frame of a stamped transport sets a signal: its receive time, and the stamp
- * bit (an unstamped frame clears it: that sample arrives at the period's time). */
-static void stamp_joint(sc_input *in, uint8_t j, bool stamped, uint32_t t)
+sw_result sc_port_rx(sc_port *p, const sw_frame *f)
 {
-    const uint64_t bit = (uint64_t)1 << j;
-    if (stamped) {
-        in->t_rx_joint[j] = t;
-        in->joints_stamped |= bit;
-    } else {
-        in->joints_stamped &= ~bit;
-    }
-}
-
-static void stamp_in(sc_input *in, uint32_t bit, uint32_t k, bool stamped, uint32_t t)
-{
-    if (stamped) {
-        in->t_rx_in[k] = t;
-        in->stamped |= bit;
-    } else {
-        in->stamped &= ~bit;
-    }
-}
-
-static sw_result port_rx(sc_port *p, const sw_frame *f, bool stamped, uint32_t t_rx_us)
-{
+    const uint32_t t_rx_us = p->rx_t;
     sw_msg m;
     /* A SYNC the step window refuses must leave the receiver as it was: keep its
      * counter slot to put back (sw_rx_accept has moved it by then). */
@@ -80,12 +58,13 @@ static sw_result port_rx(sc_port *p, const sw_frame *f, bool stamped, uint32_t t
     if (r != SW_OK)
         return r;
     sc_input *in = &p->in;
+    in->rx_stamped = p->rx_stamp; /* (a port stamps every frame or none: sc_port.h) */
     switch (m.type) {
     case SW_T_JOINT:
         in->phi[m.index] = m.u.joint.angle;
         in->phi_rate[m.index] = m.u.joint.rate;
         in->joints_fresh |= (uint64_t)1 << m.index;
-        stamp_joint(in, m.index, stamped, t_rx_us);
+        in->t_rx_joint[m.index] = t_rx_us;
         break;
     case SW_T_IMU: {
         /* Unwrap the binary angle in integer counts: exact, so every run that sees
@@ -100,20 +79,20 @@ static sw_result port_rx(sc_port *p, const sw_frame *f, bool stamped, uint32_t t
         in->imu_yaw = (float)p->yaw_count * SW_RES_YAW;
         in->imu_rate = m.u.imu.rate;
         in->fresh |= SC_IN_IMU;
-        stamp_in(in, SC_IN_IMU, 0u, stamped, t_rx_us);
+        in->t_rx_in[0] = t_rx_us;
         break;
     }
     case SW_T_BODY_VEL:
         in->vel[0] = m.u.vel.vx;
         in->vel[1] = m.u.vel.vy;
         in->fresh |= SC_IN_VEL;
-        stamp_in(in, SC_IN_VEL, 1u, stamped, t_rx_us);
+        in->t_rx_in[1] = t_rx_us;
         break;
     case SW_T_NAV_CMD:
         in->heading_cmd = m.u.nav.heading;
         in->speed_cmd = m.u.nav.speed;
         in->fresh |= SC_IN_CMD;
-        stamp_in(in, SC_IN_CMD, 2u, stamped, t_rx_us);
+        in->t_rx_in[2] = t_rx_us;
         if (m.u.nav.flags & SW_NAV_FLAG_START)
             in->start = true;
         if (m.u.nav.flags & SW_NAV_FLAG_STOP)
@@ -153,23 +132,12 @@ static sw_result port_rx(sc_port *p, const sw_frame *f, bool stamped, uint32_t t
     return SW_OK;
 }
 
-sw_result sc_port_rx(sc_port *p, const sw_frame *f)
-{
-    return port_rx(p, f, false, 0u);
-}
-
-sw_result sc_port_rx_at(sc_port *p, const sw_frame *f, uint32_t t_rx_us)
-{
-    return port_rx(p, f, true, t_rx_us);
-}
 
 void sc_port_input(sc_port *p, sc_input *in)
 {
     *in = p->in;
     p->in.fresh = 0;
     p->in.joints_fresh = 0;
-    p->in.stamped = 0;
-    p->in.joints_stamped = 0;
     p->in.start = false;
     p->in.stop = false;
     p->sync_seen = false;

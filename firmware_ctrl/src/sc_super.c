@@ -43,42 +43,27 @@ static uint64_t all_joints(const sc_super *s)
     return s->n_joints >= 64 ? ~(uint64_t)0 : (((uint64_t)1 << s->n_joints) - 1u);
 }
 
-/* The arrival time of a stamped sample: its receive time t; one after now (modular: t
- * in the half of the clock's range ahead of now) counts as now. */
-static uint32_t arrival(uint32_t now, uint32_t t)
+void sc_super_arrive(sc_super *s, uint32_t now, uint64_t joints, uint32_t fresh,
+                     const uint32_t *t_joint, const uint32_t *t_in)
 {
-    return ((uint32_t)(now - t) < 0x80000000u) ? t : now;
-}
-
-void sc_super_arrive_at(sc_super *s, uint32_t now, uint64_t joints, uint32_t fresh,
-                        const uint32_t *t_joint, uint64_t joints_stamped,
-                        const uint32_t *t_in, uint32_t stamped)
-{
-    const uint64_t js = (t_joint != NULL) ? joints_stamped : 0u;
-    const uint32_t is = (t_in != NULL) ? stamped : 0u;
     joints &= all_joints(s);
     for (int j = 0; j < s->n_joints; j++) {
-        const uint64_t bit = (uint64_t)1 << j;
-        if ((joints & bit) != 0u) {
-            s->t_joint[j] = ((js & bit) != 0u) ? arrival(now, t_joint[j]) : now;
+        if ((joints & ((uint64_t)1 << j)) != 0u) {
+            s->t_joint[j] = (t_joint != NULL) ? t_joint[j] : now;
         }
     }
     s->joints_valid |= joints;
+    const bool st = t_in != NULL;
     if ((fresh & SC_IN_IMU) != 0u) {
-        s->t_imu = ((is & SC_IN_IMU) != 0u) ? arrival(now, t_in[0]) : now;
+        s->t_imu = st ? t_in[0] : now;
     }
     if ((fresh & SC_IN_VEL) != 0u) {
-        s->t_vel = ((is & SC_IN_VEL) != 0u) ? arrival(now, t_in[1]) : now;
+        s->t_vel = st ? t_in[1] : now;
     }
     if ((fresh & SC_IN_CMD) != 0u) {
-        s->t_cmd = ((is & SC_IN_CMD) != 0u) ? arrival(now, t_in[2]) : now;
+        s->t_cmd = st ? t_in[2] : now;
     }
     s->valid |= fresh & (SC_IN_IMU | SC_IN_VEL | SC_IN_CMD);
-}
-
-void sc_super_arrive(sc_super *s, uint32_t now, uint64_t joints, uint32_t fresh)
-{
-    sc_super_arrive_at(s, now, joints, fresh, NULL, 0u, NULL, 0u);
 }
 
 /* Age of a sample: modular difference, right across the 2^32 us wrap. */

@@ -126,6 +126,15 @@ typedef struct {
     long rx_late;         /* frames taken more than late_ns after they arrived        */
 } ctrl_proc;
 
+/* A monotonic time (ns) on the real-time controller clock: microseconds since t0,
+ * wrapping as the controller's uint32 clock does. */
+static uint32_t ctrl_us(int64_t t_ns, int64_t t0)
+{
+    int64_t d = t_ns - t0;
+    int64_t us = d >= 0 ? d / 1000 : -((-d + 999) / 1000); /* floor */
+    return (uint32_t)((uint64_t)us & 0xffffffffu);
+}
+
 /* A command that passed snakelcm/lcm_rx.h's checks (heading and speed finite and in
  * NAV_CMD's valid ranges, flags start/stop only), relayed as the NAV_CMD frame it is. */
 static void on_nav(const snake_nav_cmd_t *msg, void *user)
@@ -133,7 +142,9 @@ static void on_nav(const snake_nav_cmd_t *msg, void *user)
     ctrl_proc *p = user;
     sw_frame f;
     sw_pack_nav_cmd(&p->nav_tx, &f, msg->heading, msg->speed, (uint8_t)msg->flags);
-    sc_host_rx(&p->cs, &f, NULL);
+    /* real time (t0 set): stamped as the bus's frames are, at the time it is handled */
+    if (p->t0 != 0) sc_host_rx_at(&p->cs, &f, ctrl_us(sb_now_ns(), p->t0), NULL);
+    else sc_host_rx(&p->cs, &f, NULL);
 }
 
 static int send_all(ctrl_proc *p, const sw_frame *f, int n)
@@ -302,15 +313,6 @@ static int run_lockstep(ctrl_proc *p, long n_periods, double timeout)
         }
         if (p->lcm) lcm_handle_timeout(p->lcm, 0);
     }
-}
-
-/* A monotonic time (ns) on the real-time controller clock: microseconds since t0,
- * wrapping as the controller's uint32 clock does. */
-static uint32_t ctrl_us(int64_t t_ns, int64_t t0)
-{
-    int64_t d = t_ns - t0;
-    int64_t us = d >= 0 ? d / 1000 : -((-d + 999) / 1000); /* floor */
-    return (uint32_t)((uint64_t)us & 0xffffffffu);
 }
 
 /* Real time: takes the next frame that arrived by `by` (ns), waiting up to timeout_us,

@@ -62,15 +62,13 @@ typedef struct {
     float heading_cmd;              /* desired heading theta_d, rad               */
     float speed_cmd;                /* desired forward speed v_d, m/s             */
     uint32_t fresh;                 /* SC_IN_* bits                               */
-    /* Receive times of the fresh samples (controller clock, us) where the transport
-     * stamped them: joint j's when bit j of joints_stamped is set, the IMU's, velocity's
-     * and command's (t_rx_in[0..2]) when their SC_IN_* bit of stamped is; a fresh sample
-     * not stamped arrived at t_us, one stamped after t_us counts as t_us.  The sensor
-     * and command timeouts count from these times (sc_super.h). */
+    /* When rx_stamped: the receive times of the fresh samples (controller clock, us),
+     * joint j's in t_rx_joint[j], the IMU's, velocity's and command's in t_rx_in[0..2],
+     * none after t_us (such a sample is stale).  The sensor and command timeouts count from them
+     * (sc_super.h); without rx_stamped every fresh sample arrived at t_us. */
     uint32_t t_rx_joint[SC_MAX_JOINTS];
-    uint32_t t_rx_in[3];            /* by bit: SC_IN_IMU, SC_IN_VEL, SC_IN_CMD     */
-    uint64_t joints_stamped;
-    uint32_t stamped;
+    uint32_t t_rx_in[3];            /* SC_IN_IMU, SC_IN_VEL, SC_IN_CMD             */
+    bool rx_stamped;
     bool start;                     /* request IDLE -> RUNNING (may be held); from
                                        SAFE_STOP only a new request (false -> true)
                                        once the ramp-down has ended (sc_super.h)  */

@@ -36,6 +36,8 @@ typedef struct {
     uint32_t faults_last; /* o->faults of the last sc_port_output                    */
     bool nav_seen;        /* at least one NAV_CMD ever                              */
     uint16_t period_count;/* periods sent, for the rejects frame decimation          */
+    bool rx_stamp;        /* the frame given to sc_port_rx was received at rx_t (below) */
+    uint32_t rx_t;
     uint16_t rejects_every;
 } sc_port;
 
@@ -62,10 +64,11 @@ void sc_port_init(sc_port *p, uint8_t n_links, uint16_t rejects_every);
 /* One received frame: checked (sw_rx_accept) and applied.  Frames of other nodes'
  * outputs (torque, status, rejects, telemetry) are valid bus traffic and ignored. */
 sw_result sc_port_rx(sc_port *p, const sw_frame *f);
-/* The same for a frame received at t_rx_us (controller clock): the signal it sets
- * carries that receive time to the supervisor (sc_input.t_rx_*), whose timeouts count
- * from it; a frame of sc_port_rx arrives at the period's time. */
-sw_result sc_port_rx_at(sc_port *p, const sw_frame *f, uint32_t t_rx_us);
+/* A port whose transport stamps its frames sets rx_stamp and rx_t (the frame's receive
+ * time, controller clock) around sc_port_rx (the host's sc_host_rx_at does): the signal
+ * the frame sets carries that time to the supervisor (sc_input.t_rx_*, rx_stamped),
+ * whose timeouts count from it.  A port stamps every frame or none (the input is stamped
+ * as its last frame was); unstamped, a sample arrives at the period's time. */
 
 /* The input for this period (latest values and fresh bits), then clears the bits. */
 void sc_port_input(sc_port *p, sc_input *in);

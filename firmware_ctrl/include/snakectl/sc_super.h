@@ -43,14 +43,12 @@ typedef struct {
 void sc_super_init(sc_super *s, uint8_t n_joints, float period, float sensor_timeout,
                    float cmd_timeout, float start_ramp, float stop_ramp);
 void sc_super_reset(sc_super *s);
-/* Record accepted inputs arriving at time now (bits as in sc_input). */
-void sc_super_arrive(sc_super *s, uint32_t now, uint64_t joints, uint32_t fresh);
-/* The same, each input at its receive time where it was stamped (as sc_input's
- * t_rx_joint / joints_stamped and t_rx_in / stamped; NULL arrays only with no bit
- * stamped): a receive time after now counts as now. */
-void sc_super_arrive_at(sc_super *s, uint32_t now, uint64_t joints, uint32_t fresh,
-                        const uint32_t *t_joint, uint64_t joints_stamped,
-                        const uint32_t *t_in, uint32_t stamped);
+/* Record accepted inputs (bits as in sc_input) arriving at their receive times
+ * t_joint[j] and t_in[0..2] (IMU, velocity, command, as sc_input's t_rx_*), or at now
+ * where the array is NULL.  A receive time after now has an age beyond any timeout (the
+ * modular difference): it is stale at once. */
+void sc_super_arrive(sc_super *s, uint32_t now, uint64_t joints, uint32_t fresh,
+                     const uint32_t *t_joint, const uint32_t *t_in);
 /* Expire stale inputs at time now; returns SC_FAULT_*_TIMEOUT bits. */
 uint32_t sc_super_check(sc_super *s, uint32_t now);
 /* true when every joint of the robot is valid. */

@@ -29,7 +29,8 @@ void sc_host_init(sc_host *c, int n_links, double tc);
  * for the answer again: send the last frames again, sc_host_resend), else 0; *res is
  * the receiver's verdict. */
 int sc_host_rx(sc_host *c, const sw_frame *f, sw_result *res);
-/* The same for a frame received at t_rx_us on the controller clock (sc_port_rx_at). */
+/* The same for a frame received at t_rx_us on the controller clock (the port's rx_stamp
+ * and rx_t, sc_port.h: every frame of a port this way, or none). */
 int sc_host_rx_at(sc_host *c, const sw_frame *f, uint32_t t_rx_us, sw_result *res);
 /* The controller input of the current step (t_us from the step). */
 void sc_host_input(sc_host *c, sc_input *in);
