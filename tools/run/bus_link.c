@@ -176,7 +176,9 @@ static int to_ctrl(void *self, const run_sensors *s, double hc, double vc, long 
                    sc_input *in, char *err, size_t errlen)
 {
     mem_link *m = self;
-    if (m->lossy) m->now_ns = llround((double)period * m->cs.tc * 1e9); /* the faults' clock */
+    /* the period's simulated time: the in-memory bus stamps it on the frames sent (their
+     * receive times), and the faults run on it */
+    m->now_ns = llround((double)period * m->cs.tc * 1e9);
     sw_frame f[SP_NODES_MAX_TX];
     int n = sp_nodes_sense(&m->nodes, s->phi, s->phi_rate, s->imu_yaw, s->imu_rate, s->vel, f);
     n += sp_nodes_command(&m->nodes, period, hc, vc, &f[n]);
