@@ -64,7 +64,11 @@ echo "ok: real time: SIGINT to either process: exit 130, summaries written (snak
 
 # A signal during the set-up (before the first period): the same clean end, not the default
 # action's death by signal (exit 143), however early it comes.
-for delay in 0.001 0.01 0.05; do
+# A sanitized build (make SANITIZE=...) spends 20 to 50 ms in the sanitizer's own start before
+# main, when no program can catch a signal yet: there the delays start after it.
+DELAYS="0.001 0.01 0.05"
+grep -qa __asan_init "$BIN/snake-ctrl" && DELAYS="0.1 0.15 0.2"
+for delay in $DELAYS; do
   rm -f "$WORK/early.json"
   $BIN/snake-ctrl --bus "$BUS" --realtime "$SCN" --duration 600 --summary "$WORK/early.json" --quiet &
   ctrl=$!; PIDS=($ctrl)
@@ -84,4 +88,4 @@ for delay in 0.001 0.01 0.05; do
     fail "snake-sim interrupted ${delay} s after its start left temporary files: $(ls -A "$WORK/early_sim")"
 done
 PIDS=()
-echo "ok: SIGTERM 1, 10 and 50 ms after the start: both exit 130, snake-ctrl's summary marked incomplete"
+echo "ok: SIGTERM $DELAYS s after the start: both exit 130, snake-ctrl's summary marked incomplete"
