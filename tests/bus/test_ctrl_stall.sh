@@ -93,15 +93,30 @@ for name, stall in (("long", float(sys.argv[3])), ("short", float(sys.argv[4])))
               f"counter rejects {c['rx']['counter']})")
     # the stall as the plant saw it: the joints' zero-torque run (the watchdog), and the
     # first status that reports safe stop: the one the controller sent with its first
-    # torques after waking (one period later when it was stopped while computing one)
+    # torques after waking (one period later when it was stopped while computing one).
+    # A slow controller (a sanitized build on a loaded host) can also miss a few deadlines
+    # in a row before the stall, leaving shorter zero-torque runs of its own: the stall's
+    # run is the last one that starts before the safe stop, and it lasts at least half the
+    # stall (the plant runs on the wall clock; the watchdog takes 3 periods of it).
     start = next((k for k, r in enumerate(rows) if r["mode"] == "1" and max(taus(r)) > 0), len(rows))
-    z0 = next((k for k in range(start, len(rows)) if all(max(taus(r)) == 0.0 and r["mode"] == "1" for r in rows[k:k + 10])), None)
-    z1 = next((k for k in range(z0, len(rows)) if max(taus(rows[k])) > 0.0), None) if z0 is not None else None
+    zero = [max(taus(r)) == 0.0 and r["mode"] == "1" for r in rows]
+    runs, k = [], start
+    while k < len(rows):
+        if zero[k]:
+            e = k
+            while e < len(rows) and zero[e]:
+                e += 1
+            if e - k >= 10:
+                runs.append((k, e))
+            k = e
+        else:
+            k += 1
+    z0, z1 = max(((a, b) for a, b in runs if ss and a < ss[0]), default=(None, None))
     RESUME = 5  # plant periods from the first torques after the stall to the safe-stop status
-    check(z0 is not None and z1 is not None and ss and z0 < ss[0] <= z1 + RESUME,
+    check(z0 is not None and z1 - z0 >= 0.5 * stall / 0.002 and z0 < ss[0] <= z1 + RESUME,
           f"{name}: the joints drove no torque in plant periods {z0}..{z1} (the stall, "
-          f"{(z1 - z0) if z1 is not None and z0 is not None else 0} periods); the plant saw safe stop from "
-          f"period {ss[0] if ss else None} (after {z0}, at most {RESUME} after {z1})")
+          f"{(z1 - z0) if z1 is not None and z0 is not None else 0} periods, of {len(runs)} such runs); "
+          f"the plant saw safe stop from period {ss[0] if ss else None} (after {z0}, at most {RESUME} after {z1})")
     mx = max((max(taus(rows[i])) for i in ss), default=0.0)
     run_mx = max(max(taus(r)) for r in rows if r["mode"] == "1")
     check(mx <= BOUND, f"{name}: max |tau| in safe stop {mx:.4f} N m <= {BOUND:.4f} (running: {run_mx:.4f})")

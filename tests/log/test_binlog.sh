@@ -193,6 +193,14 @@ m = bytearray(b); struct.pack_into("<I", m, 8, 2); put("version", m)
 m = bytearray(b); m[32:32 + nlen] = b"\xff" * nlen; put("block", m)
 m = bytearray(b); struct.pack_into("<d", m, 32 + nlen + 8 * (4 * ncols + 1), math.nan); put("nan", m)
 PY
+# The readers run with their memory bounded to 512 MiB.  A sanitized build cannot run under
+# ulimit -v (AddressSanitizer maps terabytes of shadow memory): it gets the same bound from the
+# sanitizer's allocator instead (an allocation beyond it returns NULL, as under the ulimit).
+if grep -qa __asan_init "$BIN/snake-log"; then
+  bounded() { ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}allocator_may_return_null=1:max_allocation_size_mb=512:hard_rss_limit_mb=512" "$@"; }
+else
+  bounded() { (ulimit -v 524288; exec "$@"); }
+fi
 check_bad() { # name, the message's part after "PATH", [the programs]
   local f="$WORK/bad_$1.bin" want=$2 prog
   for prog in ${3:-snake-log snake-plot snake-render}; do
@@ -200,7 +208,7 @@ check_bad() { # name, the message's part after "PATH", [the programs]
       snake-log) args=(csv "$f") ;;
       *) args=("$f" --out "$WORK/out_$1_$prog" -q) ;;
     esac
-    (ulimit -v 524288; exec $BIN/$prog "${args[@]}") > "$WORK/o" 2> "$WORK/e"; rc=$?
+    bounded $BIN/$prog "${args[@]}" > "$WORK/o" 2> "$WORK/e"; rc=$?
     [ $rc -eq 2 ] || fail "$prog $1: exit $rc: $(head -2 "$WORK/e")"
     [ "$(wc -l < "$WORK/e")" -eq 1 ] || fail "$prog $1: $(wc -l < "$WORK/e") lines on stderr: $(head -3 "$WORK/e")"
     grep -qF "$prog: $f$want" "$WORK/e" || fail "$prog $1: '$(cat "$WORK/e")', want '$prog: $f$want'"
