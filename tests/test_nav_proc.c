@@ -148,18 +148,43 @@ static void run_both(int scan_first)
 static void test_scan_after_pose(void **st) { (void)st; run_both(0); }
 static void test_scan_before_pose(void **st) { (void)st; run_both(1); }
 
+/* One navigation process on an in-memory LCM with a subscriber of its commands (got). */
+typedef struct {
+    sn_config cfg;
+    sn_nav *nav;
+    lcm_t *lcm;
+    nt_proc_state p;
+    snake_nav_cmd_t_subscription_t *sub;
+} proc_fixture;
+
+static void fixture_open(proc_fixture *f)
+{
+    char err[128];
+    config(&f->cfg);
+    f->nav = sn_nav_new(&f->cfg, err, sizeof err);
+    assert_non_null(f->nav);
+    f->lcm = lcm_create("memq://");
+    assert_non_null(f->lcm);
+    assert_int_equal(nt_proc_open(&f->p, f->lcm, f->nav, EVERY, EVERY, NULL), 0);
+    f->sub = snake_nav_cmd_t_subscribe(f->lcm, NVP_CH_CMD, on_cmd, NULL);
+    memset(&got, 0, sizeof got);
+}
+
+static void fixture_close(proc_fixture *f)
+{
+    snake_nav_cmd_t_unsubscribe(f->lcm, f->sub);
+    nt_proc_close(&f->p);
+    lcm_destroy(f->lcm);
+    sn_nav_free(f->nav);
+}
+
 static void test_missing_scan_does_not_block(void **st)
 {
     (void)st;
-    sn_config cfg;
-    config(&cfg);
-    char err[128];
-    sn_nav *nav = sn_nav_new(&cfg, err, sizeof err);
-    lcm_t *lcm = lcm_create("memq://");
-    nt_proc_state p;
-    nt_proc_open(&p, lcm, nav, EVERY, EVERY, NULL);
-    snake_nav_cmd_t_subscription_t *sub = snake_nav_cmd_t_subscribe(lcm, NVP_CH_CMD, on_cmd, NULL);
-    memset(&got, 0, sizeof got);
+    proc_fixture f;
+    fixture_open(&f);
+    lcm_t *lcm = f.lcm;
+    nt_proc_state *p = &f.p;
     snake_pose_t pm = {.step = 0, .t = 0, .com = {0, 0}, .heading = 0};
     snake_pose_t_publish(lcm, NVP_CH_POSE, &pm);
     drain(lcm);
@@ -178,17 +203,14 @@ static void test_missing_scan_does_not_block(void **st)
     assert_int_equal(got.n, 3);
     assert_int_equal(got.step[2], 1);
     assert_true(got.heading[2] == got.heading[1] && got.speed[2] == got.speed[1]);
-    assert_int_equal(p.repeats, 1);
-    assert_int_equal(p.cmds, 2);
+    assert_int_equal(p->repeats, 1);
+    assert_int_equal(p->cmds, 2);
     /* a scan for an answered period is dropped and counted */
     snake_range_scan_t sm = {.step = 0, .t = 0, .range_max = 1.5f, .n = 0, .ranges = franges};
     snake_range_scan_t_publish(lcm, NVP_CH_SCAN, &sm);
     drain(lcm);
-    assert_int_equal(p.late_scans, 1);
-    snake_nav_cmd_t_unsubscribe(lcm, sub);
-    nt_proc_close(&p);
-    lcm_destroy(lcm);
-    sn_nav_free(nav);
+    assert_int_equal(p->late_scans, 1);
+    fixture_close(&f);
 }
 
 /* What snake-nav's resume does, as far as the answers show: the waypoint offset. */
@@ -204,18 +226,13 @@ static int test_resume(void *ctx, int k)
 static void test_restart_between_state_and_pose(void **st)
 {
     (void)st;
-    sn_config cfg;
-    config(&cfg);
-    char err[128];
-    sn_nav *nav = sn_nav_new(&cfg, err, sizeof err);
-    lcm_t *lcm = lcm_create("memq://");
-    nt_proc_state p;
-    assert_int_equal(nt_proc_open(&p, lcm, nav, EVERY, EVERY, NULL), 0);
-    p.resume = test_resume;
-    p.resume_ctx = &p;
+    proc_fixture f;
+    fixture_open(&f);
+    lcm_t *lcm = f.lcm;
+    nt_proc_state *p = &f.p;
+    p->resume = test_resume;
+    p->resume_ctx = p;
     resumed_at = -1;
-    snake_nav_cmd_t_subscription_t *sub = snake_nav_cmd_t_subscribe(lcm, NVP_CH_CMD, on_cmd, NULL);
-    memset(&got, 0, sizeof got);
     /* the plant, at step 101 (no scan due), tracking waypoint 1, repeats its pose: the
      * state went out before this process subscribed, the pose after */
     const long k = 101;
@@ -225,7 +242,7 @@ static void test_restart_between_state_and_pose(void **st)
     snake_pose_t_publish(lcm, NVP_CH_POSE, &pm);
     drain(lcm);
     assert_int_equal(got.n, 0); /* no answer from its own start (waypoint 0) */
-    assert_int_equal(p.last_scan_step, -1);
+    assert_int_equal(p->last_scan_step, -1);
     /* the next repeat: the state first, then the pose */
     snake_nav_cmd_t state = {.step = k - 1, .t = (k - 1) * TC, .heading = 0.1f, .speed = 0.1f,
                              .flags = 0, .target = {2.5, 0.2}, .state = 0, .waypoint = 1};
@@ -238,12 +255,14 @@ static void test_restart_between_state_and_pose(void **st)
     assert_int_equal(got.waypoint[0], 1);
     /* a fresh process at the mission's start (step 0, no state: the plant has taken
      * nothing) answers at once */
-    nt_proc_close(&p);
-    sn_nav_free(nav);
-    nav = sn_nav_new(&cfg, err, sizeof err);
-    assert_int_equal(nt_proc_open(&p, lcm, nav, EVERY, EVERY, NULL), 0);
-    p.resume = test_resume;
-    p.resume_ctx = &p;
+    char err[128];
+    nt_proc_close(p);
+    sn_nav_free(f.nav);
+    f.nav = sn_nav_new(&f.cfg, err, sizeof err);
+    assert_non_null(f.nav);
+    assert_int_equal(nt_proc_open(p, lcm, f.nav, EVERY, EVERY, NULL), 0);
+    p->resume = test_resume;
+    p->resume_ctx = p;
     memset(&got, 0, sizeof got);
     snake_pose_t pm0 = {.step = 0, .t = 0, .com = {0, 0}, .heading = 0};
     snake_pose_t_publish(lcm, NVP_CH_POSE, &pm0);
@@ -253,10 +272,7 @@ static void test_restart_between_state_and_pose(void **st)
     assert_int_equal(got.n, 1);
     assert_int_equal(got.step[0], 0);
     assert_int_equal(got.waypoint[0], 0);
-    snake_nav_cmd_t_unsubscribe(lcm, sub);
-    nt_proc_close(&p);
-    lcm_destroy(lcm);
-    sn_nav_free(nav);
+    fixture_close(&f);
 }
 
 int main(void)

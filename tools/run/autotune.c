@@ -70,20 +70,28 @@ typedef struct {
     int steady;         /* the speed became steady before the run's cap    */
 } cal_point;
 
+/* A trial's scenario: base with the one command *cmd (held from t = 0), no external
+ * forces, no derived settings and preset "auto-calibration"; cmd must outlive it. */
+static scn_scenario trial_scenario(const scn_scenario *base, scn_cmd *cmd)
+{
+    scn_scenario c = *base;
+    c.cmds = cmd;
+    c.n_cmds = 1;
+    c.n_ext = 0;
+    c.derived = NULL;
+    c.infeasible[0] = '\0';
+    snprintf(c.preset, sizeof c.preset, "auto-calibration");
+    return c;
+}
+
 /* One run of CAL_PERIODS gait periods at omega (speed law off: k_omega 0), straight
  * (k_gamma 0) or with the bias held at -GAMMA_CAL (turn: k_gamma large, gamma_max
  * GAMMA_CAL, the command 90 deg to the left). */
 static int cal_run(const scn_scenario *base, double omega, int turn, cal_point *p,
                    char *err, size_t errlen)
 {
-    scn_scenario c = *base;
     scn_cmd cmd = {0.0, turn ? 0.5 * AT_PI : 0.0, 0.0};
-    c.cmds = &cmd;
-    c.n_cmds = 1;
-    c.n_ext = 0;
-    c.derived = NULL;
-    c.infeasible[0] = '\0';
-    snprintf(c.preset, sizeof c.preset, "auto-calibration");
+    scn_scenario c = trial_scenario(base, &cmd);
     c.gait.omega0 = omega;
     if (isnan(c.gait.omega_max)) c.gait.omega_max = OMEGA_MAX_DEFAULT;
     c.gait.start_ramp = 0.0;
@@ -171,14 +179,8 @@ static int turn_trial(const scn_scenario *base, double v_ref, double k_gamma, do
                       double body_length, double tau_v, double *settle, double *over,
                       double *sat, char *err, size_t errlen)
 {
-    scn_scenario c = *base;
     scn_cmd cmd = {0.0, 0.5 * AT_PI, v_ref};
-    c.cmds = &cmd;
-    c.n_cmds = 1;
-    c.n_ext = 0;
-    c.derived = NULL;
-    c.infeasible[0] = '\0';
-    snprintf(c.preset, sizeof c.preset, "auto-calibration");
+    scn_scenario c = trial_scenario(base, &cmd);
     c.gains.k_gamma = k_gamma;
     c.estimation.heading_filter_tc = tc_f;
     double T = 2.0 * AT_PI / c.gait.omega0;
