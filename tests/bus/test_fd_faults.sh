@@ -44,22 +44,14 @@ need $BIN/snake-run $BIN/snake-sim $BIN/snake-ctrl "$SCN"
 # check NAME MUST: the bounds, nothing lost, and MUST (run | bounded | same | corrupt | stall)
 check() {
   /usr/bin/python3 - "$WORK/$1" "$2" "$WORK/ref" "$DISP" <<'PY'
-import csv, json, os, sys
+import json, os, sys
+sys.path.insert(0, "tests/bus")
+from fault_checks import bounds, load, stall, tau
 d, must, ref, disp = sys.argv[1], sys.argv[2], sys.argv[3], float(sys.argv[4])
-s = json.load(open(os.path.join(d, "summary.json")))
-rows = list(csv.DictReader(open(os.path.join(d, "log.csv"))))
+s, rows = load(d)
 TC = s["settings"]["timing"]["control_period"]
-TAU_MAX = s["settings"]["gains"]["tau_max"]
-STOP = 0.25 * TAU_MAX + 1e-4   # SC_STOP_TAU_FRACTION tau_max, plus one wire count
-tau = lambda r: max(abs(float(r[k])) for k in r if k.startswith("tau"))
 bad = []
-t_end = float(rows[-1]["t"])
-if not s["completed"]: bad.append("summary not completed")
-if len(rows) != round(t_end / TC) + 1: bad.append(f"{len(rows)} rows for {t_end:g} s")
-mx = max(tau(r) for r in rows)
-if mx > TAU_MAX + 1e-4: bad.append(f"|tau| {mx:.4f} above tau_max {TAU_MAX:g}")
-ss = [tau(r) for r in rows if r["mode"] == "2"]
-if ss and max(ss) > STOP: bad.append(f"safe stop |tau| {max(ss):.4f} > {STOP:.4f}")
+mx, ss, t_end = bounds(s, rows, TC, bad)
 bus = s["bus"]
 if bus.get("layout") != "fd": bad.append("not the CAN FD layout")
 inj = bus.get("faults_injected", {})
@@ -90,12 +82,7 @@ if must == "corrupt":
         msg += (f"; {side} corrupted {inj[side]['corrupted']}, rejected {n} (packed: crc {bus[f]['crc']}, length {bus[f]['length']},"
                 f" id {bus[f]['unknown_id']}; classic: crc {bus[c]['crc']}, length {bus[c]['length']}, id {bus[c]['unknown_id']})")
 if must == "stall":
-    first = next((k for k, r in enumerate(rows) if r["mode"] == "2"), None)
-    limp = [r for r in rows if 3.0 + 4 * TC <= float(r["t"]) < 4.0]
-    if first is None or float(rows[first]["t"]) < 3.0: bad.append("no safe stop after the stall")
-    if not limp or any(tau(r) != 0.0 for r in limp): bad.append("torque driven during the stall")
-    if any(tau(r) != 0.0 or r["mode"] != "2" for r in rows if float(r["t"]) > t_end - 1.0): bad.append("drives not off after the ramp")
-    msg += f"; limp {len(limp)} periods in the stall, safe stop from {float(rows[first]['t']) if first is not None else -1:.3f} s"
+    msg += "; " + stall(rows, 3.0, 4.0, TC, bad)
 print(("BAD: " + "; ".join(bad) + " -- " if bad else "") + msg)
 sys.exit(1 if bad else 0)
 PY

@@ -36,21 +36,13 @@ need $BIN/snake-run $BIN/snake-sim $BIN/snake-ctrl scenarios/paper_nav.json scen
 # check NAME MUST [REF]: the bounds, nothing lost, and MUST (complete | bounded | same | stall)
 check() {
   /usr/bin/python3 - "$WORK/$1" "$2" "${3:-}" "$LATE" <<'PY'
-import csv, json, os, sys
+import json, os, sys
+sys.path.insert(0, "tests/bus")
+from fault_checks import bounds, load, stall
 d, must, ref, late = sys.argv[1], sys.argv[2], sys.argv[3], float(sys.argv[4])
-s = json.load(open(os.path.join(d, "summary.json")))
-rows = list(csv.DictReader(open(os.path.join(d, "log.csv"))))
-TAU_MAX = s["settings"]["gains"]["tau_max"]
-STOP = 0.25 * TAU_MAX + 1e-4   # SC_STOP_TAU_FRACTION tau_max, plus one wire count
-tau = lambda r: max(abs(float(r[k])) for k in r if k.startswith("tau"))
+s, rows = load(d)
 bad = []
-t_end = float(rows[-1]["t"])
-if not s["completed"]: bad.append("summary not completed")
-if len(rows) != round(t_end / 0.002) + 1: bad.append(f"{len(rows)} rows for {t_end:g} s")
-mx = max(tau(r) for r in rows)
-if mx > TAU_MAX + 1e-4: bad.append(f"|tau| {mx:.4f} above tau_max {TAU_MAX:g}")
-ss = [tau(r) for r in rows if r["mode"] == "2"]
-if ss and max(ss) > STOP: bad.append(f"safe stop |tau| {max(ss):.4f} > {STOP:.4f}")
+mx, ss, t_end = bounds(s, rows, 0.002, bad)
 nav = s.get("nav", {})
 bus = s["bus"]
 inj = bus.get("faults_injected", {})
@@ -78,13 +70,7 @@ if must == "corrupt":
         if bus[rx]["range"]: bad.append(f"{rx}: {bus[rx]['range']} corrupted frames reached the range check")
     msg += f"; corrupted {inj['plant']['corrupted']} / {inj['controller']['corrupted']}"
 if must == "stall":
-    first = next((k for k, r in enumerate(rows) if r["mode"] == "2"), None)
-    limp = [r for r in rows if 10.0 + 0.008 <= float(r["t"]) < 11.0]
-    if first is None or float(rows[first]["t"]) < 10.0: bad.append("no safe stop after the stall")
-    if not limp or any(tau(r) != 0.0 for r in limp): bad.append("torque driven during the stall")
-    lastsec = [r for r in rows if float(r["t"]) > t_end - 1.0]
-    if any(tau(r) != 0.0 or r["mode"] != "2" for r in lastsec): bad.append("drives not off after the ramp")
-    msg += f"; limp {len(limp)} periods in the stall, safe stop from {float(rows[first]['t']) if first is not None else -1:.3f} s, unread {bus.get('ctrl_unread')}"
+    msg += "; " + stall(rows, 10.0, 11.0, 0.002, bad) + f", unread {bus.get('ctrl_unread')}"
 print(("BAD: " + "; ".join(bad) + " -- " if bad else "") + msg)
 sys.exit(1 if bad else 0)
 PY
