@@ -90,15 +90,19 @@ PY
   # controller's heartbeats before the first SYNC are CTRL_STATUS frames outside the schedule,
   # and so is the plant's end-of-run SYNC).
   periods=$(host_python -c 'import json,sys; print(json.load(open(sys.argv[1]))["bus"]["periods"])' "$OUT/run/summary.json")
+  # A period the plant sent again (its answer later than --repeat, 0.5 s: a slow host or a
+  # sanitized build under TCG) puts every schedule frame on the bus once more, the
+  # controller answering the repeat as the first time.
+  repeats=$(host_python -c 'import json,sys; print(json.load(open(sys.argv[1]))["bus"]["repeats"])' "$OUT/run/summary.json")
   hb=$(host_python -c 'import json,sys; print(json.load(open(sys.argv[1]))["heartbeats"])' "$OUT/ctrl.json")
   # (exit status 1 says the load is above the 70 % design limit: with the lockstep-only
   # telemetry it is; the report is complete either way)
   $BIN/snake-busload --json --telemetry > "$OUT/busload.json"
   [ $? -le 1 ] || fail "snake-busload failed"
-  host_python tests/vm/canlog.py "$OUT/bus.log" --busload "$OUT/busload.json" --cycles "$periods" \
+  host_python tests/vm/canlog.py "$OUT/bus.log" --busload "$OUT/busload.json" --cycles "$((periods + repeats))" \
     --multiplexed CTRL_TELEM --less "180=$hb" --less "080=1" > "$OUT/busload-check.txt" ||
     { cat "$OUT/busload-check.txt"; fail "the frames on the bus are not the bus-load report's"; }
-  say "frame counts per type = snake-busload's for $periods periods"
+  say "frame counts per type = snake-busload's for $periods periods and $repeats repeats"
   wall=$(awk '$1 == "lockstep_wall_ms" { print $2 }' "$OUT/times.txt")
   [ -n "$wall" ] && [ "$wall" -gt 0 ] &&
     say "lockstep speed: $periods periods in $wall ms = $((periods * 1000 / wall)) periods/s ($([ "$vt_mode" = vm ] && echo 'in the VM, under TCG emulation' || echo 'on this host'))"
