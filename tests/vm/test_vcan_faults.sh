@@ -57,8 +57,22 @@ lockstep() {
     --summary "$OUT/$1.ctrl.json" --quiet &
   c_pid=$!; vt_pids="$vt_pids $c_pid"
   $BIN/snake-sim --bus "can:$CAN_IF" --lockstep "$SCN" --duration "$LS" ${2:+--faults "$2"} \
-    --repeat "$REPEAT" --out "$OUT/$1" --quiet || { kill "$c_pid" 2>/dev/null; fail "$1: snake-sim exited $?"; }
+    --repeat "$REPEAT" --out "$OUT/$1" --quiet; rc=$?
+  [ $rc -eq 0 ] || { kill "$c_pid" 2>/dev/null; fail "$1: snake-sim exited $rc"; }
   wait "$c_pid" || fail "$1: snake-ctrl exited $?"
+}
+
+# catches PID SIGNO: waits (up to 60 s) until process PID has a handler for signal SIGNO
+# (its SigCgt mask in /proc); fails when the process is gone
+catches() {
+  local n=0 m
+  while [ $n -lt 600 ]; do
+    m=$(sed -n 's/^SigCgt:[[:space:]]*//p' "/proc/$1/status" 2>/dev/null) || return 1
+    [ -n "$m" ] || return 1
+    [ $(( 0x$m >> ($2 - 1) & 1 )) -eq 1 ] && return 0
+    sleep 0.1; n=$((n + 1))
+  done
+  return 1
 }
 
 # realtime NAME DURATION SIM_FAULTS CTRL_FAULTS [stall]: the controller runs until it gets
@@ -75,10 +89,14 @@ realtime() {
     # new start requests first: a controller that safe-stopped on an emulator stall at
     # its start (TCG translating the code run first) runs again when it is stopped (its
     # ramp, 0.1 s here, has ended; a running one ignores them)
+    # (after snake-sim catches SIGUSR1: a sanitized build under TCG spends seconds in the
+    # sanitizer's start before main, where the signal's default action would end it)
+    catches "$s_pid" 10 || fail "$1: snake-sim did not catch SIGUSR1 within 60 s of its start"
     sleep 1.5; kill -USR1 "$s_pid"; sleep 0.5; kill -USR1 "$s_pid"; sleep 0.5
     kill -STOP "$c_pid"; sleep 1; kill -CONT "$c_pid"
   fi
-  wait "$s_pid" || { kill "$c_pid" 2>/dev/null; fail "$1: snake-sim exited $?"; }
+  wait "$s_pid"; rc=$?
+  [ $rc -eq 0 ] || { kill "$c_pid" 2>/dev/null; fail "$1: snake-sim exited $rc"; }
   kill -TERM "$c_pid"; wait "$c_pid"; rc=$?
   [ $rc -eq 130 ] || fail "$1: snake-ctrl exited $rc on SIGTERM, want 130"
 }
