@@ -64,15 +64,20 @@ echo "ok: real time: SIGINT to either process: exit 130, summaries written (snak
 
 # A signal during the set-up (before the first period): the same clean end, not the default
 # action's death by signal (exit 143), however early it comes.
-# A sanitized build (make SANITIZE=...) spends 20 to 50 ms in the sanitizer's own start before
-# main, when no program can catch a signal yet: there the delays start after it.
+# A sanitized build (make SANITIZE=...) spends 20 ms to seconds (a loaded host) in the
+# sanitizer's own start before main, when no program can catch a signal yet: there the
+# delays count from the moment the program catches SIGTERM (the first thing main does).
 DELAYS="0.001 0.01 0.05"
-grep -qa __asan_init "$BIN/snake-ctrl" && DELAYS="0.1 0.15 0.2"
+SANITIZED=; grep -qa __asan_init "$BIN/snake-ctrl" && SANITIZED=1
+early_wait() { # PID DELAY
+  if [ -n "$SANITIZED" ]; then catches "$1" 15 || fail "process $1 never caught SIGTERM"; fi
+  sleep "$2"
+}
 for delay in $DELAYS; do
   rm -f "$WORK/early.json"
   $BIN/snake-ctrl --bus "$BUS" --realtime "$SCN" --duration 600 --summary "$WORK/early.json" --quiet &
   ctrl=$!; PIDS=($ctrl)
-  sleep $delay
+  early_wait "$ctrl" $delay
   kill -TERM "$ctrl"
   waitfor "$ctrl" $QUICK_S; rc=$?
   [ $rc -eq 130 ] || fail "snake-ctrl after SIGTERM ${delay} s after its start: exit $rc, want 130"
@@ -80,7 +85,7 @@ for delay in $DELAYS; do
     fail "snake-ctrl interrupted ${delay} s after its start: no summary marked incomplete"
   $BIN/snake-sim --bus "$BUS" --realtime "$SCN" --duration 600 --out "$WORK/early_sim" --quiet &
   sim=$!; PIDS=($sim)
-  sleep $delay
+  early_wait "$sim" $delay
   kill -TERM "$sim"
   waitfor "$sim" $QUICK_S; rc=$?
   [ $rc -eq 130 ] || fail "snake-sim after SIGTERM ${delay} s after its start: exit $rc, want 130"
@@ -88,4 +93,4 @@ for delay in $DELAYS; do
     fail "snake-sim interrupted ${delay} s after its start left temporary files: $(ls -A "$WORK/early_sim")"
 done
 PIDS=()
-echo "ok: SIGTERM $DELAYS s after the start: both exit 130, snake-ctrl's summary marked incomplete"
+echo "ok: SIGTERM $DELAYS s after the start${SANITIZED:+ (from the handler, after the sanitizer start)}: both exit 130, snake-ctrl's summary marked incomplete"
