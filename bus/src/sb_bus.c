@@ -36,6 +36,25 @@ int sb_send(sb_bus *b, const sw_frame *f)
     return r;
 }
 
+int sb_send_many(sb_bus *b, const sw_frame *f, int n)
+{
+    if (n <= 0) return 0;
+    if (b->ops->send_many) {
+        const int r = b->ops->send_many(b, f, n);
+        if (r < 0) return -1;
+        if (r == 0) {
+            if (!b->own_stats) {
+                b->stats.tx_frames += (uint64_t)n;
+                for (int i = 0; i < n; i++) b->stats.tx_by_id[f[i].id & 0x7FF]++;
+            }
+            return 0;
+        }
+    }
+    for (int i = 0; i < n; i++)
+        if (sb_send(b, &f[i])) return -1;
+    return 0;
+}
+
 int sb_flush(sb_bus *b) { return b->ops->flush ? b->ops->flush(b) : 0; }
 
 static int64_t ns_of(const struct timespec *t)
@@ -83,6 +102,27 @@ int sb_recv_at(sb_bus *b, sw_frame *f, int64_t *rx_ns, int64_t timeout_us)
 }
 
 int sb_recv(sb_bus *b, sw_frame *f, int64_t timeout_us) { return sb_recv_at(b, f, NULL, timeout_us); }
+
+int sb_recv_many(sb_bus *b, sw_frame *f, int64_t *rx_ns, int max)
+{
+    if (max <= 0) return 0;
+    if (b->ops->recv_many) {
+        const int k = b->ops->recv_many(b, f, rx_ns, max);
+        if (k > 0) b->stats.rx_frames += (uint64_t)k;
+        return k;
+    }
+    int k = 0;
+    while (k < max) {
+        const int r = sb_recv_at(b, &f[k], rx_ns ? &rx_ns[k] : NULL, 0);
+        if (r == 1) {
+            k++;
+            continue;
+        }
+        if (r < 0 && k == 0) return -1;
+        break; /* none left (or an error, reported by the next call) */
+    }
+    return k;
+}
 
 int sb_enable_fd(sb_bus *b)
 {
@@ -228,23 +268,83 @@ static int mem_recv_fd(sb_bus *b, sw_fdframe *f, int64_t *rx_ns, int64_t timeout
     return 1;
 }
 
-/* A classic frame read in place (sb_fd_to_classic's result without the copy of the slot). */
+/* Frames sent in one call, in place as mem_send's, under one reading of the clock;
+ * declined (1) when they do not all fit or the ring carries FD frames. */
+static int mem_send_many(sb_bus *b, const sw_frame *f, int n)
+{
+    mem_end *e = b->impl;
+    mem_ring *r = e->out;
+    if (r->fd || r->cap - r->len < (size_t)n) return 1;
+    const int64_t t = e->clock ? e->clock(e->clock_ctx) : sb_now_ns();
+    const size_t cap = r->cap;
+    mem_slot *q = r->q;
+    size_t tail = r->head + r->len;
+    if (tail >= cap)
+        tail -= cap;
+    for (int i = 0; i < n; i++) {
+        mem_slot *sl = &q[tail];
+        const uint8_t len = f[i].dlc > 8 ? 8 : f[i].dlc;
+        sl->f.id = f[i].id;
+        sl->f.len = len;
+        sl->f.flags = 0;
+        copy8(sl->f.data, f[i].data, len);
+        sl->t_ns = t;
+        if (++tail == cap)
+            tail = 0;
+    }
+    r->len += (size_t)n;
+    return 0;
+}
+
+/* The head slot as a classic frame, read in place (sb_fd_to_classic's result without the
+ * copy of the slot); the ring must not be empty. */
+static void mem_take(mem_ring *r, sw_frame *f, int64_t *rx_ns)
+{
+    const mem_slot *sl = &r->q[r->head];
+    const sw_fdframe *g = &sl->f;
+    const int big = g->len > 8;
+    f->id = big ? 0x7FF : g->id;
+    f->dlc = big ? 8 : g->len;
+    copy8(f->data, g->data, f->dlc);
+    if (rx_ns) *rx_ns = sl->t_ns;
+    if (++r->head == r->cap)
+        r->head = 0;
+    r->len--;
+}
+
 static int mem_recv(sb_bus *b, sw_frame *f, int64_t *rx_ns, int64_t timeout_us)
 {
     (void)timeout_us;
     mem_ring *r = ((mem_end *)b->impl)->in;
     if (r->len == 0) return 0;
-    const mem_slot *sl = &r->q[r->head];
-    const sw_fdframe *g = &sl->f;
-    memset(f, 0, sizeof *f);
-    f->id = g->len > 8 ? 0x7FF : g->id;
-    f->dlc = g->len > 8 ? 8 : g->len;
-    copy8(f->data, g->data, f->dlc);
-    *rx_ns = sl->t_ns;
-    if (++r->head == r->cap)
-        r->head = 0;
-    r->len--;
+    mem_take(r, f, rx_ns);
     return 1;
+}
+
+static int mem_recv_many(sb_bus *b, sw_frame *f, int64_t *rx_ns, int max)
+{
+    mem_ring *r = ((mem_end *)b->impl)->in;
+    const int k = r->len < (size_t)max ? (int)r->len : max;
+    if (r->fd) {
+        for (int i = 0; i < k; i++) mem_take(r, &f[i], rx_ns ? &rx_ns[i] : NULL);
+        return k;
+    }
+    /* classic frames only: every slot's bytes past its length are zero (mem_send) */
+    const size_t cap = r->cap;
+    const mem_slot *q = r->q;
+    size_t head = r->head;
+    for (int i = 0; i < k; i++) {
+        const mem_slot *sl = &q[head];
+        f[i].id = sl->f.id;
+        f[i].dlc = sl->f.len;
+        memcpy(f[i].data, sl->f.data, 8);
+        if (rx_ns) rx_ns[i] = sl->t_ns;
+        if (++head == cap)
+            head = 0;
+    }
+    r->head = head;
+    r->len -= (size_t)k;
+    return k;
 }
 
 static int mem_enable_fd(sb_bus *b)
@@ -269,8 +369,8 @@ static void mem_close(sb_bus *b)
     free(e);
 }
 
-static const sb_ops mem_ops = { mem_send, NULL, mem_recv, mem_close,
-                                mem_enable_fd, mem_send_fd, mem_recv_fd };
+static const sb_ops mem_ops = { mem_send, NULL, mem_recv, mem_close, mem_enable_fd,
+                                mem_send_fd, mem_recv_fd, mem_send_many, mem_recv_many };
 
 void sb_mem_set_clock(sb_bus *b, int64_t (*now_ns)(void *ctx), void *ctx)
 {

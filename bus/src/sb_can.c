@@ -192,7 +192,7 @@ static void can_close(sb_bus *b)
 /* (classic frames: sb_recv through can_recv_fd and sb_fd_to_classic; a classic socket
  * reads CAN_MTU bytes into the canfd_frame, whose first 16 bytes are a can_frame) */
 static const sb_ops can_ops = { can_send, NULL, NULL, can_close,
-                                can_enable_fd, can_send_fd, can_recv_fd };
+                                can_enable_fd, can_send_fd, can_recv_fd, NULL, NULL };
 
 sb_bus *sb_can_open(const char *iface, char *err, size_t errlen)
 {

@@ -368,7 +368,7 @@ static void fault_close(sb_bus *b)
 }
 
 static const sb_ops fault_ops = { fault_send, fault_flush, fault_recv, fault_close,
-                                  fault_enable_fd, fault_send_fd, fault_recv_fd };
+                                  fault_enable_fd, fault_send_fd, fault_recv_fd, NULL, NULL };
 
 sb_bus *sb_fault_inner(sb_bus *b)
 {

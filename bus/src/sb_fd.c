@@ -167,7 +167,7 @@ static void fd_close(sb_bus *b)
     free(d);
 }
 
-static const sb_ops fd_ops = { fd_send, fd_flush, fd_recv, fd_close, NULL, NULL, NULL };
+static const sb_ops fd_ops = { fd_send, fd_flush, fd_recv, fd_close, NULL, NULL, NULL, NULL, NULL };
 
 sb_bus *sb_fd_inner(sb_bus *b)
 {

@@ -20,6 +20,12 @@ typedef struct {
     int (*enable_fd)(sb_bus *b);
     int (*send_fd)(sb_bus *b, const sw_fdframe *f);
     int (*recv_fd)(sb_bus *b, sw_fdframe *f, int64_t *rx_ns, int64_t timeout_us);
+    /* Several classic frames at once (NULL: sb_send_many / sb_recv_many go frame by
+     * frame).  send_many: 0 all n sent, 1 declined (nothing sent: they go one by one
+     * through send), -1 error.  recv_many: the frames there now (no wait), at most max,
+     * each as recv gives it (rx_ns may be NULL here). */
+    int (*send_many)(sb_bus *b, const sw_frame *f, int n);
+    int (*recv_many)(sb_bus *b, sw_frame *f, int64_t *rx_ns, int max);
 } sb_ops;
 
 /* A received FD-capable frame as the classic frame sb_recv hands over: one longer than 8

@@ -247,7 +247,7 @@ static void lcm_close_bus(sb_bus *b)
 
 /* (classic frames: sb_recv through lcm_recv_fd and sb_fd_to_classic) */
 static const sb_ops lcm_ops = { lcm_send_frame, lcm_flush, NULL, lcm_close_bus,
-                                lcm_enable_fd, lcm_send_fd, lcm_recv_fd };
+                                lcm_enable_fd, lcm_send_fd, lcm_recv_fd, NULL, NULL };
 
 struct _lcm_t *sb_lcm(sb_bus *b)
 {

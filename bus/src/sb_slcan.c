@@ -238,7 +238,7 @@ static void slcan_close(sb_bus *b)
     free(s);
 }
 
-static const sb_ops slcan_ops = { slcan_send, NULL, slcan_recv, slcan_close, NULL, NULL, NULL };
+static const sb_ops slcan_ops = { slcan_send, NULL, slcan_recv, slcan_close, NULL, NULL, NULL, NULL, NULL };
 
 /* A command and its reply (CR or BEL) within wait_us; frames arriving meanwhile stay
  * queued.  0 CR, 1 BEL, -1 no reply or error. */

@@ -24,7 +24,11 @@ typedef struct {
     bool lossy;  /* faults injected: real-time semantics (below)     */
     int64_t now_ns; /* simulated time of the period, the faults' clock */
     long ctrl_unread; /* frames sent to a stopped or dead controller   */
+    int64_t rx_ns;    /* the last receive time converted (sim_rx_us) ... */
+    uint32_t rx_us;   /* ... and its value (rx_ns < 0: none yet)         */
 } mem_link;
+
+#define RX_BATCH 64 /* frames taken from the bus per sb_recv_many */
 
 /* ---- the scenario's "bus" section: {"faults": SPEC | {"plant": SPEC, "controller": SPEC}} */
 
@@ -147,22 +151,31 @@ static int64_t sim_clock(void *ctx);
 /* A receive time of the in-memory bus (the simulated send time, sim_clock) on the
  * controller's clock: the time of its period, sc_host_step_t_us, exactly as the period's
  * own t_us, so that a frame sent and taken in one period arrives at that period's time. */
-static uint32_t sim_rx_us(const mem_link *m, int64_t t_ns)
+static uint32_t sim_rx_us(mem_link *m, int64_t t_ns)
 {
-    return sc_host_step_t_us(llround((double)t_ns / (m->cs.tc * 1e9)), m->cs.tc);
+    /* the frames of a period share their time: convert it once */
+    if (t_ns != m->rx_ns || m->rx_ns < 0) {
+        m->rx_us = sc_host_step_t_us(llround((double)t_ns / (m->cs.tc * 1e9)), m->cs.tc);
+        m->rx_ns = t_ns;
+    }
+    return m->rx_us;
 }
 
 static int drain_to_ctrl(mem_link *m, long period, char *err, size_t errlen)
 {
-    sw_frame f;
-    int64_t t_ns;
-    int synced = 0;
+    sw_frame f[RX_BATCH];
+    int64_t t_ns[RX_BATCH];
+    int synced = 0, k;
     /* a stopped (stall=) or dead (kill=) controller reads nothing: what is sent to it
      * meanwhile is lost, as in a receive queue that overflows */
     const bool deaf = sb_fault_silent(m->ctrl_end);
-    while (sb_recv_at(m->ctrl_end, &f, &t_ns, 0) == 1) {
-        if (deaf) m->ctrl_unread++;
-        else synced |= sc_host_rx_at(&m->cs, &f, sim_rx_us(m, t_ns), NULL) == 1;
+    while ((k = sb_recv_many(m->ctrl_end, f, t_ns, RX_BATCH)) > 0) {
+        if (deaf) {
+            m->ctrl_unread += k;
+            continue;
+        }
+        for (int i = 0; i < k; i++)
+            synced |= sc_host_rx_at(&m->cs, &f[i], sim_rx_us(m, t_ns[i]), NULL) == 1;
     }
     if (m->lossy) return 0; /* a lost SYNC is a period without news, as in real time */
     if (!synced || m->cs.step != period) {
@@ -183,12 +196,7 @@ static int to_ctrl(void *self, const run_sensors *s, double hc, double vc, long 
     int n = sp_nodes_sense(&m->nodes, s->phi, s->phi_rate, s->imu_yaw, s->imu_rate, s->vel, f);
     n += sp_nodes_command(&m->nodes, period, hc, vc, &f[n]);
     sp_nodes_sync(&m->nodes, period, &f[n++]);
-    for (int i = 0; i < n; i++)
-        if (sb_send(m->plant_end, &f[i])) {
-            snprintf(err, errlen, "%s", sb_error(m->plant_end));
-            return -1;
-        }
-    if (sb_flush(m->plant_end)) {
+    if (sb_send_many(m->plant_end, f, n) || sb_flush(m->plant_end)) {
         snprintf(err, errlen, "%s", sb_error(m->plant_end));
         return -1;
     }
@@ -207,17 +215,14 @@ static int to_plant(void *self, const sc_output *out, int nj, long period, doubl
     mem_link *m = self;
     sw_frame f[SC_PORT_MAX_TX];
     int n = sc_host_output(&m->cs, out, &m->in, false, f);
-    for (int i = 0; i < n; i++)
-        if (sb_send(m->ctrl_end, &f[i])) {
-            snprintf(err, errlen, "%s", sb_error(m->ctrl_end));
-            return -1;
-        }
-    if (sb_flush(m->ctrl_end)) {
+    if (sb_send_many(m->ctrl_end, f, n) || sb_flush(m->ctrl_end)) {
         snprintf(err, errlen, "%s", sb_error(m->ctrl_end));
         return -1;
     }
-    sw_frame g;
-    while (sb_recv(m->plant_end, &g, 0) == 1) sp_nodes_rx(&m->nodes, &g);
+    sw_frame g[RX_BATCH];
+    int k;
+    while ((k = sb_recv_many(m->plant_end, g, NULL, RX_BATCH)) > 0)
+        for (int i = 0; i < k; i++) sp_nodes_rx(&m->nodes, &g[i]);
     /* with faults, the joints apply what came (held, the watchdog), as in real time */
     if (!m->lossy && !sp_nodes_complete(&m->nodes, period, false)) {
         snprintf(err, errlen, "in-memory bus: period %ld: torque or status frames missing", period);
@@ -340,6 +345,7 @@ int run_bus_open(run_link *link, const scn_scenario *s, char *err, size_t errlen
         sb_fault_set_clock(*end[e], sim_clock, m);
     }
     m->lossy = lossy;
+    m->rx_ns = -1;
     if (run_bus_settings(s).fd) {
         /* the CAN FD layout on both ends (each owns its end from here) */
         m->plant_end = run_bus_apply_layout(s, m->plant_end, err, errlen);

@@ -64,19 +64,37 @@ uint8_t sw_crc8(const uint8_t *p, size_t n)
 
 /* E2E profile 1 style, data ID mode "both bytes": the 16-bit data ID (here the CAN
  * identifier) enters first, low byte then high byte, then the frame's bytes after
- * the CRC byte.  The host build runs the table in one loop over the frame (no calls). */
+ * the CRC byte.  The host build runs the table unrolled over the frame's length (one
+ * lookup per byte, no loop counter); frame_crc is what the packers and the receiver
+ * inline, sw_frame_crc its public name. */
 #if defined(SW_CRC_TABLE) && SW_CRC_TABLE
-uint8_t sw_frame_crc(const sw_frame *f)
+#define CRC_STEP(c, b) ((c) = sw_crc8_table[(uint8_t)((c) ^ (b))])
+static inline uint8_t frame_crc(const sw_frame *f)
 {
     uint8_t crc = sw_crc8_table[(uint8_t)(0xFFu ^ (f->id & 0xFFu))];
-    crc = sw_crc8_table[(uint8_t)(crc ^ (uint8_t)(f->id >> 8))];
-    for (uint8_t i = 1u; i < f->dlc; i++) {
-        crc = sw_crc8_table[(uint8_t)(crc ^ f->data[i])];
+    CRC_STEP(crc, (uint8_t)(f->id >> 8));
+    const uint8_t *d = f->data;
+    switch (f->dlc) {
+    case 8: CRC_STEP(crc, d[1]); CRC_STEP(crc, d[2]); CRC_STEP(crc, d[3]); CRC_STEP(crc, d[4]);
+            CRC_STEP(crc, d[5]); CRC_STEP(crc, d[6]); CRC_STEP(crc, d[7]); break;
+    case 7: CRC_STEP(crc, d[1]); CRC_STEP(crc, d[2]); CRC_STEP(crc, d[3]); CRC_STEP(crc, d[4]);
+            CRC_STEP(crc, d[5]); CRC_STEP(crc, d[6]); break;
+    case 6: CRC_STEP(crc, d[1]); CRC_STEP(crc, d[2]); CRC_STEP(crc, d[3]); CRC_STEP(crc, d[4]);
+            CRC_STEP(crc, d[5]); break;
+    case 5: CRC_STEP(crc, d[1]); CRC_STEP(crc, d[2]); CRC_STEP(crc, d[3]); CRC_STEP(crc, d[4]); break;
+    case 4: CRC_STEP(crc, d[1]); CRC_STEP(crc, d[2]); CRC_STEP(crc, d[3]); break;
+    case 3: CRC_STEP(crc, d[1]); CRC_STEP(crc, d[2]); break;
+    case 2: CRC_STEP(crc, d[1]); break;
+    case 1: case 0: break;
+    default: /* no classic frame: the bytes the general loop takes */
+        for (uint8_t i = 1u; i < f->dlc; i++) CRC_STEP(crc, d[i]);
+        break;
     }
     return (uint8_t)(crc ^ 0xFFu);
 }
+#undef CRC_STEP
 #else
-uint8_t sw_frame_crc(const sw_frame *f)
+static inline uint8_t frame_crc(const sw_frame *f)
 {
     uint8_t id[2] = { (uint8_t)(f->id & 0xFFu), (uint8_t)(f->id >> 8) };
     uint8_t crc = sw_crc8_update(0xFFu, id, 2);
@@ -85,6 +103,11 @@ uint8_t sw_frame_crc(const sw_frame *f)
     return (uint8_t)(crc ^ 0xFFu);
 }
 #endif
+
+uint8_t sw_frame_crc(const sw_frame *f)
+{
+    return frame_crc(f);
+}
 
 /* ---- frame table --------------------------------------------------------- */
 
@@ -99,7 +122,7 @@ uint8_t sw_frame_crc(const sw_frame *f)
 #define SLOT_JOINT (SLOT_TORQUE + SW_MAX_TORQUE_GROUPS)
 #define SLOT_TELEM (SLOT_JOINT + SW_MAX_JOINTS)
 
-int sw_slot(uint16_t id)
+static inline int slot_of(uint16_t id)
 {
     /* the joints first: most of the bus's frames */
     if (id >= SW_ID_JOINT_BASE && id < SW_ID_JOINT_BASE + SW_MAX_JOINTS)
@@ -117,6 +140,11 @@ int sw_slot(uint16_t id)
     if (id >= SW_ID_TORQUE_BASE && id < SW_ID_TORQUE_BASE + SW_MAX_TORQUE_GROUPS)
         return SLOT_TORQUE + (int)(id - SW_ID_TORQUE_BASE);
     return -1;
+}
+
+int sw_slot(uint16_t id)
+{
+    return slot_of(id);
 }
 
 /* The DLC of the frame in counter slot s (-1: no slot), 0 when this robot has none. */
@@ -147,7 +175,7 @@ static uint8_t slot_dlc(int s, uint8_t n_joints)
 
 uint8_t sw_dlc(uint16_t id, uint8_t n_joints)
 {
-    return slot_dlc(sw_slot(id), n_joints);
+    return slot_dlc(slot_of(id), n_joints);
 }
 
 /* ---- scaled integers ----------------------------------------------------- */
@@ -177,18 +205,19 @@ static int32_t round_f(float x)
 }
 
 /* raw = round(x / res), saturated to +-max (physical); NaN maps to 0 so that a
- * non-finite value never becomes an arbitrary count. */
+ * non-finite value never becomes an arbitrary count.  Within [-max, max] the count is
+ * already within +-round(max / res) (x / res and round_f are monotonic), so only the
+ * value is compared. */
 static int32_t scale(float x, float res, float max)
 {
     if (!(x == x))
         return 0;
-    int32_t lim = round_f(max / res);
+    const int32_t lim = round_f(max / res);
     if (x > max)
         return lim;
     if (x < -max)
         return -lim;
-    int32_t r = round_f(x / res);
-    return r > lim ? lim : (r < -lim ? -lim : r);
+    return round_f(x / res);
 }
 
 static bool in_range(int16_t raw, float res, float max)
@@ -213,17 +242,20 @@ static void protect_slot(sw_tx *tx, sw_frame *f, int s)
         tx->next[s] = (uint8_t)((ctr + 1u) & 0x0Fu);
     }
     f->data[1] = (uint8_t)((f->data[1] & 0xF0u) | ctr);
-    f->data[0] = sw_frame_crc(f);
+    f->data[0] = frame_crc(f);
 }
 
 void sw_protect(sw_tx *tx, sw_frame *f)
 {
-    protect_slot(tx, f, sw_slot(f->id));
+    protect_slot(tx, f, slot_of(f->id));
 }
 
+/* f = identifier, length, flags nibble, every other byte zero (stores the compiler
+ * merges, not a memset call: the library is built freestanding). */
 static void start(sw_frame *f, uint16_t id, uint8_t dlc, uint8_t flags)
 {
-    memset(f, 0, sizeof *f);
+    static const sw_frame zero = { 0u, 0u, { 0u } };
+    *f = zero;
     f->id = id;
     f->dlc = dlc;
     f->data[1] = (uint8_t)((flags & 0x0Fu) << 4);
@@ -257,7 +289,7 @@ void sw_pack_torque(sw_tx *tx, sw_frame *f, uint8_t group, const float *tau, uin
     start(f, (uint16_t)(SW_ID_TORQUE_BASE + group), (uint8_t)(2u + 2u * k), 0);
     for (uint8_t i = 0; i < k; i++)
         put16(&f->data[2 + 2 * i], scale(tau[i], SW_RES_TORQUE, SW_MAX_TORQUE));
-    sw_protect(tx, f);
+    protect_slot(tx, f, group < SW_MAX_TORQUE_GROUPS ? SLOT_TORQUE + group : slot_of(f->id));
 }
 
 void sw_pack_status(sw_tx *tx, sw_frame *f, uint8_t mode, uint8_t faults, uint16_t step)
@@ -316,7 +348,7 @@ void sw_pack_joint(sw_tx *tx, sw_frame *f, uint8_t joint, float angle, float rat
     start(f, (uint16_t)(SW_ID_JOINT_BASE + joint), SW_DLC_JOINT, 0);
     put16(&f->data[2], scale(angle, SW_RES_ANGLE, SW_MAX_ANGLE));
     put16(&f->data[4], scale(rate, SW_RES_RATE, SW_MAX_RATE));
-    sw_protect(tx, f);
+    protect_slot(tx, f, joint < SW_MAX_JOINTS ? SLOT_JOINT + joint : slot_of(f->id));
 }
 
 void sw_pack_telem(sw_tx *tx, sw_frame *f, uint8_t index, float value)
@@ -339,19 +371,32 @@ void sw_pack_telem(sw_tx *tx, sw_frame *f, uint8_t index, float value)
  * slot in *slot. */
 static sw_result decode(const sw_frame *f, uint8_t n_joints, bool crc, sw_msg *m, int *slot)
 {
-    const int s = sw_slot(f->id);
+    static const sw_msg zero; /* m is zeroed by stores the compiler inlines (no memset) */
+    const int s = slot_of(f->id);
     const uint8_t want = slot_dlc(s, n_joints); /* 0: not a frame of this robot */
     *slot = s;
     if (want == 0u)
         return SW_REJ_UNKNOWN_ID;
     if (f->dlc != want)
         return SW_REJ_LENGTH;
-    if (crc && (f->data[0] != sw_frame_crc(f)))
+    if (crc && (f->data[0] != frame_crc(f)))
         return SW_REJ_CRC;
     const uint8_t *d = f->data;
     uint8_t flags = (uint8_t)(d[1] >> 4);
-    memset(m, 0, sizeof *m);
+    *m = zero;
     m->counter = (uint8_t)(d[1] & 0x0Fu);
+    if (s >= SLOT_JOINT && s < SLOT_TELEM) {
+        /* joint state: most of the bus's frames, checked first */
+        int16_t a = get16(&d[2]), r = get16(&d[4]);
+        if (flags != 0 || !in_range(a, SW_RES_ANGLE, SW_MAX_ANGLE) ||
+            !in_range(r, SW_RES_RATE, SW_MAX_RATE))
+            return SW_REJ_RANGE;
+        m->type = SW_T_JOINT;
+        m->index = (uint8_t)(f->id - SW_ID_JOINT_BASE);
+        m->u.joint.angle = (float)a * SW_RES_ANGLE;
+        m->u.joint.rate = (float)r * SW_RES_RATE;
+        return SW_OK;
+    }
     if (s == SLOT_NAV) {
         int16_t h = get16(&d[2]), sp = get16(&d[4]);
         if ((flags & ~(SW_NAV_FLAG_START | SW_NAV_FLAG_STOP)) != 0 ||
@@ -425,7 +470,7 @@ static sw_result decode(const sw_frame *f, uint8_t n_joints, bool crc, sw_msg *m
     default:
         break;
     }
-    if (s < SLOT_JOINT) {
+    if (s >= SLOT_TORQUE && s < SLOT_JOINT) {
         uint8_t k = (uint8_t)((f->dlc - 2u) / 2u);
         m->type = SW_T_TORQUE;
         m->index = (uint8_t)(f->id - SW_ID_TORQUE_BASE);
@@ -438,17 +483,7 @@ static sw_result decode(const sw_frame *f, uint8_t n_joints, bool crc, sw_msg *m
         }
         return SW_OK;
     }
-    /* joint state */
-    {
-        int16_t a = get16(&d[2]), r = get16(&d[4]);
-        if (!in_range(a, SW_RES_ANGLE, SW_MAX_ANGLE) || !in_range(r, SW_RES_RATE, SW_MAX_RATE))
-            return SW_REJ_RANGE;
-        m->type = SW_T_JOINT;
-        m->index = (uint8_t)(f->id - SW_ID_JOINT_BASE);
-        m->u.joint.angle = (float)a * SW_RES_ANGLE;
-        m->u.joint.rate = (float)r * SW_RES_RATE;
-        return SW_OK;
-    }
+    return SW_REJ_UNKNOWN_ID; /* not reached: every slot is handled above */
 }
 
 sw_result sw_unpack(const sw_frame *f, uint8_t n_joints, sw_msg *m)

@@ -47,6 +47,14 @@ void sb_mem_set_clock(sb_bus *b, int64_t (*now_ns)(void *ctx), void *ctx);
 
 int sb_send(sb_bus *b, const sw_frame *f);  /* 0, or -1 (sb_error) */
 int sb_flush(sb_bus *b);                    /* 0, or -1            */
+/* The n frames f[0..n-1] in order, as n calls of sb_send (0, or -1 at the first failure,
+ * sb_error); the in-memory bus takes them in one pass and stamps them with one reading of
+ * its clock. */
+int sb_send_many(sb_bus *b, const sw_frame *f, int n);
+/* The frames that are there now (no wait), at most max, into f[0..] and, when rx_ns is not
+ * NULL, their receive times into rx_ns[0..], as sb_recv_at would give them one by one:
+ * the count (0: none), or -1 on an error before the first (sb_error). */
+int sb_recv_many(sb_bus *b, sw_frame *f, int64_t *rx_ns, int max);
 /* One frame: 1 got one, 0 none within timeout_us (0: do not wait; < 0: wait for ever),
  * -1 error (sb_error). */
 int sb_recv(sb_bus *b, sw_frame *f, int64_t timeout_us);
