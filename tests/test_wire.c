@@ -223,6 +223,75 @@ static void test_saturation_and_nan(void **state)
     assert_float_equal(m.u.nav.speed, 0.0f, 0.0f); /* negative speed saturates to 0 */
 }
 
+/* The scaled counts at and near the valid limits, from the raw bytes: every value within
+ * +-max gives the nearest count (within QUANT_TOL of x / res in double: two float32
+ * roundings, the quotient's and the half's addition, each below 2^-9 counts for counts
+ * below 2^15), never beyond the limit count (docs/wire.md: round(max / res)); beyond
+ * +-max the limit count, NaN 0.  Swept over the 20000 floats next to each limit and
+ * 20000 random values in [-1.25 max, 1.25 max], for the joint angle, the rates, the
+ * torque and the body velocity. */
+#define QUANT_TOL (0.5 + 0.005)
+static int16_t raw16(const sw_frame *f, int at)
+{
+    return (int16_t)(uint16_t)(f->data[at] | (f->data[at + 1] << 8));
+}
+
+static void check_count(float x, double res, float max, int32_t lim, int16_t raw)
+{
+    if (x != x) {
+        if (raw != 0) fail_msg("NaN: count %d, want 0", raw);
+        return;
+    }
+    if (raw > lim || raw < -lim) fail_msg("%.9g: count %d beyond the limit %d", (double)x, raw, lim);
+    if (x > max && raw != lim) fail_msg("%.9g > max: count %d, want %d", (double)x, raw, lim);
+    if (x < -max && raw != -lim) fail_msg("%.9g < -max: count %d, want %d", (double)x, raw, -lim);
+    if (x >= -max && x <= max && fabs((double)raw - (double)x / res) > QUANT_TOL)
+        fail_msg("%.9g: count %d, x / res = %.6f", (double)x, raw, (double)x / res);
+}
+
+static void test_counts_near_limits(void **state)
+{
+    (void)state;
+    /* resolution and limit count per signal (docs/wire.md) */
+    const struct { double res; float max; int32_t lim; } sig[4] = {
+        { 1e-4, SW_MAX_ANGLE, 31416 }, { 1e-3, SW_MAX_RATE, 30000 },
+        { 1e-4, SW_MAX_TORQUE, 30000 }, { 1e-4, SW_MAX_VEL, 30000 } };
+    sw_tx tx;
+    sw_tx_init(&tx);
+    sw_frame f;
+    uint32_t seed = 0x9e3779b9u;
+    float x[4], near[4][4]; /* near[side][signal]: walks away from +max, -max */
+    for (int side = 0; side < 4; side++)
+        for (int s = 0; s < 4; s++) near[side][s] = (side & 1) ? -sig[s].max : sig[s].max;
+    for (int k = 0; k < 4 * 20000 + 20000 + 3; k++) {
+        for (int s = 0; s < 4; s++) {
+            const float mx = sig[s].max;
+            if (k < 4 * 20000) {
+                /* sides 0, 1: from +max, -max towards 0; 2, 3: outwards */
+                const int side = k / 20000;
+                const float towards = (side < 2) ? 0.0f : ((side & 1) ? -INFINITY : INFINITY);
+                x[s] = near[side][s];
+                near[side][s] = nextafterf(near[side][s], towards);
+            } else if (k < 5 * 20000) {
+                x[s] = mx * 1.25f * (2.0f * (float)(xs32(&seed) >> 8) / 16777216.0f - 1.0f);
+            } else {
+                const float special[3] = { INFINITY, -INFINITY, NAN };
+                x[s] = special[k - 5 * 20000];
+            }
+        }
+        sw_pack_joint(&tx, &f, 0, x[0], x[1]);
+        check_count(x[0], sig[0].res, sig[0].max, sig[0].lim, raw16(&f, 2));
+        check_count(x[1], sig[1].res, sig[1].max, sig[1].lim, raw16(&f, 4));
+        sw_pack_imu(&tx, &f, 0.0f, x[1]);
+        check_count(x[1], sig[1].res, sig[1].max, sig[1].lim, raw16(&f, 4));
+        sw_pack_torque(&tx, &f, 0, &x[2], 1);
+        check_count(x[2], sig[2].res, sig[2].max, sig[2].lim, raw16(&f, 2));
+        sw_pack_body_vel(&tx, &f, x[3], -x[3]);
+        check_count(x[3], sig[3].res, sig[3].max, sig[3].lim, raw16(&f, 2));
+        check_count(-x[3], sig[3].res, sig[3].max, sig[3].lim, raw16(&f, 4));
+    }
+}
+
 static void test_counter_sequence(void **state)
 {
     (void)state;
@@ -686,6 +755,7 @@ int main(void)
         cmocka_unit_test(test_crc_matches_serial_reference),
         cmocka_unit_test(test_roundtrip_every_frame),
         cmocka_unit_test(test_saturation_and_nan),
+        cmocka_unit_test(test_counts_near_limits),
         cmocka_unit_test(test_counter_sequence),
         cmocka_unit_test(test_slots_one_per_identifier),
         cmocka_unit_test(test_every_rejection_counted),

@@ -47,6 +47,111 @@ static void test_mem_pair(void **state)
     sb_close(b);
 }
 
+/* sb_send_many / sb_recv_many: the same frames, order, receive times and counts as one
+ * frame at a time; one clock reading per sb_send_many on the in-memory bus; a batch
+ * that does not fit is an error at the first frame that does not (as sb_send's); a
+ * wrapped end (sb_fault) and a ring that has carried FD frames take the general path. */
+static int64_t many_ns;
+static int many_reads;
+static int64_t many_clock(void *ctx)
+{
+    (void)ctx;
+    many_reads++;
+    return many_ns;
+}
+
+static void pack_batch(sw_tx *tx, sw_frame *f, int n, int salt)
+{
+    for (int i = 0; i < n; i++) {
+        if (i % 3 == 0) sw_pack_sync(tx, &f[i], (uint16_t)(salt + i));
+        else if (i % 3 == 1) sw_pack_joint(tx, &f[i], (uint8_t)(i % 7), 0.001f * (float)(salt + i), -0.5f);
+        else {
+            const float tau[2] = { 0.25f, -(float)i * 0.01f };
+            sw_pack_torque(tx, &f[i], 1, tau, 2);
+        }
+    }
+    f[0].data[7] = 0xA5; /* a byte past the SYNC's length: not carried */
+}
+
+static void test_send_recv_many(void **state)
+{
+    (void)state;
+    enum { N = 23 };
+    sw_frame f[N], g[N + 4], h;
+    int64_t t[N + 4];
+    sw_tx tx;
+    sw_tx_init(&tx);
+    pack_batch(&tx, f, N, 100);
+    for (int wrapped = 0; wrapped < 2; wrapped++) {
+        sb_bus *a, *b, *c, *d;
+        assert_int_equal(sb_mem_pair(&a, &b, 40), 0); /* batches */
+        assert_int_equal(sb_mem_pair(&c, &d, 40), 0); /* one at a time */
+        sb_mem_set_clock(a, many_clock, NULL);
+        sb_mem_set_clock(c, many_clock, NULL);
+        char err[256];
+        if (wrapped) {
+            a = sb_fault(a, "drop=0", err, sizeof err);
+            b = sb_fault(b, "drop=0", err, sizeof err);
+            assert_non_null(a);
+            assert_non_null(b);
+        }
+        many_ns = 777;
+        many_reads = 0;
+        assert_int_equal(sb_send_many(a, f, N), 0);
+        if (!wrapped) assert_int_equal(many_reads, 1); /* one stamp for the batch */
+        for (int i = 0; i < N; i++) assert_int_equal(sb_send(c, &f[i]), 0);
+        assert_int_equal(sb_recv(a, &h, 0), 0); /* a sender does not hear itself */
+        many_ns = 999; /* read later: the times stay those of the sends */
+        assert_int_equal(sb_recv_many(b, g, t, 5), 5);
+        assert_int_equal(sb_recv_many(b, &g[5], NULL, N + 4 - 5), N - 5);
+        assert_int_equal(sb_recv_many(b, g, t, 4), 0);
+        for (int i = 0; i < N; i++) {
+            int64_t u = -1;
+            assert_int_equal(sb_recv_at(d, &h, &u, 0), 1);
+            assert_int_equal(g[i].id, h.id);
+            assert_int_equal(g[i].dlc, h.dlc);
+            assert_memory_equal(g[i].data, h.data, 8);
+            assert_int_equal(g[i].id, f[i].id);
+            assert_memory_equal(g[i].data, f[i].data, f[i].dlc);
+            if (i < 5) assert_true(t[i] == 777 && u == 777);
+        }
+        assert_int_equal(g[0].data[7], 0); /* bytes past the length arrive as zeros */
+        const sb_stats *sa = sb_get_stats(a), *sc = sb_get_stats(c);
+        assert_int_equal(sa->tx_frames, N);
+        assert_memory_equal(sa->tx_by_id, sc->tx_by_id, sizeof sa->tx_by_id);
+        assert_int_equal(sb_get_stats(b)->rx_frames, N);
+        /* full: the frames that fit go, the first that does not is an error */
+        assert_int_equal(sb_send_many(a, f, N), 0);
+        assert_int_equal(sb_send_many(a, f, N), -1);
+        assert_non_null(strstr(sb_error(a), "full"));
+        assert_int_equal(sb_recv_many(b, g, t, N + 4), N + 4);
+        assert_int_equal(sb_recv_many(b, g, t, N + 4), 40 - N - 4);
+        assert_int_equal(sb_recv_many(b, g, t, N + 4), 0);
+        /* after an FD frame the ring holds FD slots: the batch goes frame by frame */
+        if (!wrapped) {
+            assert_int_equal(sb_enable_fd(a), 0);
+            sw_fdframe x;
+            memset(&x, 0, sizeof x);
+            x.id = 0x321;
+            x.len = 12;
+            x.flags = SW_FD_FDF;
+            assert_int_equal(sb_send_fd(a, &x), 0);
+            assert_int_equal(sb_send_many(a, f, 3), 0);
+            assert_int_equal(sb_recv_many(b, g, t, 8), 4);
+            assert_int_equal(g[0].id, 0x7FF); /* longer than 8 bytes: no classic frame */
+            for (int i = 0; i < 3; i++) {
+                assert_int_equal(g[1 + i].id, f[i].id);
+                assert_int_equal(g[1 + i].dlc, f[i].dlc);
+            }
+            assert_int_equal(g[1].data[7], 0);
+        }
+        sb_close(a);
+        sb_close(b);
+        sb_close(c);
+        sb_close(d);
+    }
+}
+
 static void test_spec_rules(void **state)
 {
     (void)state;
@@ -574,6 +679,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_mem_pair),
+        cmocka_unit_test(test_send_recv_many),
         cmocka_unit_test(test_spec_rules),
         cmocka_unit_test(test_can_errors_say_what_to_do),
         cmocka_unit_test(test_lcm_two_nodes),

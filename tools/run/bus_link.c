@@ -176,6 +176,7 @@ static int drain_to_ctrl(mem_link *m, long period, char *err, size_t errlen)
         }
         for (int i = 0; i < k; i++)
             synced |= sc_host_rx_at(&m->cs, &f[i], sim_rx_us(m, t_ns[i]), NULL) == 1;
+        if (k < RX_BATCH) break; /* fewer than asked: none left (one thread sends) */
     }
     if (m->lossy) return 0; /* a lost SYNC is a period without news, as in real time */
     if (!synced || m->cs.step != period) {
@@ -221,8 +222,10 @@ static int to_plant(void *self, const sc_output *out, int nj, long period, doubl
     }
     sw_frame g[RX_BATCH];
     int k;
-    while ((k = sb_recv_many(m->plant_end, g, NULL, RX_BATCH)) > 0)
+    while ((k = sb_recv_many(m->plant_end, g, NULL, RX_BATCH)) > 0) {
         for (int i = 0; i < k; i++) sp_nodes_rx(&m->nodes, &g[i]);
+        if (k < RX_BATCH) break; /* none left */
+    }
     /* with faults, the joints apply what came (held, the watchdog), as in real time */
     if (!m->lossy && !sp_nodes_complete(&m->nodes, period, false)) {
         snprintf(err, errlen, "in-memory bus: period %ld: torque or status frames missing", period);

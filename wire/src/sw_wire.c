@@ -67,9 +67,17 @@ uint8_t sw_crc8(const uint8_t *p, size_t n)
  * the CRC byte.  The host build runs the table unrolled over the frame's length (one
  * lookup per byte, no loop counter); frame_crc is what the packers and the receiver
  * inline, sw_frame_crc its public name. */
+/* HOT: a function the host build inlines into its callers (the MCU build, which is
+ * compiled for size without SW_CRC_TABLE, keeps one copy). */
+#if defined(SW_CRC_TABLE) && SW_CRC_TABLE && defined(__GNUC__)
+#define HOT __attribute__((always_inline)) inline
+#else
+#define HOT
+#endif
+
 #if defined(SW_CRC_TABLE) && SW_CRC_TABLE
 #define CRC_STEP(c, b) ((c) = sw_crc8_table[(uint8_t)((c) ^ (b))])
-static inline uint8_t frame_crc(const sw_frame *f)
+static HOT uint8_t frame_crc(const sw_frame *f)
 {
     uint8_t crc = sw_crc8_table[(uint8_t)(0xFFu ^ (f->id & 0xFFu))];
     CRC_STEP(crc, (uint8_t)(f->id >> 8));
@@ -234,7 +242,7 @@ void sw_tx_init(sw_tx *tx)
 }
 
 /* Sets the alive counter of slot s (-1: none, counter 0) and writes the CRC. */
-static void protect_slot(sw_tx *tx, sw_frame *f, int s)
+static HOT void protect_slot(sw_tx *tx, sw_frame *f, int s)
 {
     uint8_t ctr = 0;
     if (s >= 0) {
