@@ -76,31 +76,35 @@ uint8_t sw_crc8(const uint8_t *p, size_t n)
 #endif
 
 #if defined(SW_CRC_TABLE) && SW_CRC_TABLE
-#define CRC_STEP(c, b) ((c) = sw_crc8_table[(uint8_t)((c) ^ (b))])
+/* One byte into the register: crc = T[crc ^ b]. */
+static HOT void crc_step(uint8_t *crc, uint8_t b)
+{
+    *crc = sw_crc8_table[(uint8_t)(*crc ^ b)];
+}
+
 static HOT uint8_t frame_crc(const sw_frame *f)
 {
     uint8_t crc = sw_crc8_table[(uint8_t)(0xFFu ^ (f->id & 0xFFu))];
-    CRC_STEP(crc, (uint8_t)(f->id >> 8));
+    crc_step(&crc, (uint8_t)(f->id >> 8));
     const uint8_t *d = f->data;
     switch (f->dlc) {
-    case 8: CRC_STEP(crc, d[1]); CRC_STEP(crc, d[2]); CRC_STEP(crc, d[3]); CRC_STEP(crc, d[4]);
-            CRC_STEP(crc, d[5]); CRC_STEP(crc, d[6]); CRC_STEP(crc, d[7]); break;
-    case 7: CRC_STEP(crc, d[1]); CRC_STEP(crc, d[2]); CRC_STEP(crc, d[3]); CRC_STEP(crc, d[4]);
-            CRC_STEP(crc, d[5]); CRC_STEP(crc, d[6]); break;
-    case 6: CRC_STEP(crc, d[1]); CRC_STEP(crc, d[2]); CRC_STEP(crc, d[3]); CRC_STEP(crc, d[4]);
-            CRC_STEP(crc, d[5]); break;
-    case 5: CRC_STEP(crc, d[1]); CRC_STEP(crc, d[2]); CRC_STEP(crc, d[3]); CRC_STEP(crc, d[4]); break;
-    case 4: CRC_STEP(crc, d[1]); CRC_STEP(crc, d[2]); CRC_STEP(crc, d[3]); break;
-    case 3: CRC_STEP(crc, d[1]); CRC_STEP(crc, d[2]); break;
-    case 2: CRC_STEP(crc, d[1]); break;
+    case 8: crc_step(&crc, d[1]); crc_step(&crc, d[2]); crc_step(&crc, d[3]); crc_step(&crc, d[4]);
+            crc_step(&crc, d[5]); crc_step(&crc, d[6]); crc_step(&crc, d[7]); break;
+    case 7: crc_step(&crc, d[1]); crc_step(&crc, d[2]); crc_step(&crc, d[3]); crc_step(&crc, d[4]);
+            crc_step(&crc, d[5]); crc_step(&crc, d[6]); break;
+    case 6: crc_step(&crc, d[1]); crc_step(&crc, d[2]); crc_step(&crc, d[3]); crc_step(&crc, d[4]);
+            crc_step(&crc, d[5]); break;
+    case 5: crc_step(&crc, d[1]); crc_step(&crc, d[2]); crc_step(&crc, d[3]); crc_step(&crc, d[4]); break;
+    case 4: crc_step(&crc, d[1]); crc_step(&crc, d[2]); crc_step(&crc, d[3]); break;
+    case 3: crc_step(&crc, d[1]); crc_step(&crc, d[2]); break;
+    case 2: crc_step(&crc, d[1]); break;
     case 1: case 0: break;
     default: /* no classic frame: the bytes the general loop takes */
-        for (uint8_t i = 1u; i < f->dlc; i++) CRC_STEP(crc, d[i]);
+        for (uint8_t i = 1u; i < f->dlc; i++) crc_step(&crc, d[i]);
         break;
     }
     return (uint8_t)(crc ^ 0xFFu);
 }
-#undef CRC_STEP
 #else
 static inline uint8_t frame_crc(const sw_frame *f)
 {
@@ -262,7 +266,7 @@ void sw_protect(sw_tx *tx, sw_frame *f)
  * merges, not a memset call: the library is built freestanding). */
 static void start(sw_frame *f, uint16_t id, uint8_t dlc, uint8_t flags)
 {
-    static const sw_frame zero = { 0u, 0u, { 0u } };
+    static const sw_frame zero = { 0u, 0u, { 0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u } };
     *f = zero;
     f->id = id;
     f->dlc = dlc;
