@@ -456,18 +456,27 @@ static void row_flush(log_row *w)
     w->len = 0;
 }
 
-/* ",%.9g" (without the comma when comma is 0).  RUN_LOG_PRINTF: with snprintf instead
- * of run_fmt_g9, the same bytes (the baseline of tools/run/bench_run.py). */
+/* v[0 .. n-1] as ",%.9g" each (the first without its comma when comma is 0).
+ * RUN_LOG_PRINTF: with snprintf instead of run_fmt_g9, the same bytes (the baseline of
+ * tools/run/bench_run.py). */
 /* (not inlined, so that callgrind shows the formatting apart: tools/run/bench_run.py) */
-__attribute__((noinline)) static void row_num(log_row *w, double x, int comma)
+__attribute__((noinline)) static void row_num(log_row *w, const double *v, int n, int comma)
 {
-    if (w->len + RUN_FMT_G9_MAX + 1 > sizeof w->buf) row_flush(w);
-    if (comma) w->buf[w->len++] = ',';
+    size_t len = w->len;
+    for (int c = 0; c < n; c++) {
+        if (len + RUN_FMT_G9_MAX + 1 > sizeof w->buf) {
+            w->len = len;
+            row_flush(w);
+            len = 0;
+        }
+        if (comma || c > 0) w->buf[len++] = ',';
 #ifdef RUN_LOG_PRINTF
-    w->len += (size_t)snprintf(w->buf + w->len, RUN_FMT_G9_MAX, "%.9g", x);
+        len += (size_t)snprintf(w->buf + len, RUN_FMT_G9_MAX, "%.9g", v[c]);
 #else
-    w->len += (size_t)run_fmt_g9(w->buf + w->len, x);
+        len += (size_t)run_fmt_g9(w->buf + len, v[c]);
 #endif
+    }
+    w->len = len;
 }
 
 /* ",%d", without snprintf */
@@ -554,13 +563,12 @@ static int record(run_loop *L)
     if (!L->log) return 0;
     /* The row formatted by run_fmt_g9 (snprintf's "%.9g", byte for byte; mode by "%d") into a
      * buffer written when nearly full and at the end of the row. */
-    log_row w = {L->log, 0, {0}};
-    for (int c = 0; c < nv; c++) {
-        if (c == imode)
-            row_int(&w, (int)o->mode);
-        else
-            row_num(&w, v[c], c > 0);
-    }
+    log_row w; /* buf written before it is read */
+    w.f = L->log;
+    w.len = 0;
+    row_num(&w, v, imode, 0);
+    row_int(&w, (int)o->mode);
+    row_num(&w, v + imode + 1, nv - imode - 1, 1);
     if (w.len == sizeof w.buf) row_flush(&w);
     w.buf[w.len++] = '\n';
     row_flush(&w);
