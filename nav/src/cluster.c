@@ -230,15 +230,24 @@ static void store_point(const sn_map *m, sn_obstacle *o, sn_point p)
     o->pts[o->n_pts++] = p;
 }
 
+#define REFIT_MARGIN 1e-9 /* relative; the roundings are below 1e-15 */
 static void refit(const sn_map *m, sn_obstacle *o)
 {
     double c[2];
     sn_lsq_centre(&o->lsq, m->cfg.fit, c);
-    double rmax = 0.0;
+    /* the largest hypot; a point whose squared distance is below rmax^2 (1 - REFIT_MARGIN)
+     * is nearer than rmax by far more than the roundings of d2 and of hypot, so it is not
+     * measured (the same rmax, bit for bit) */
+    double rmax = 0.0, skip2 = 0.0;
     for (int i = 0; i < o->n_pts; i++) {
-        double d = hypot(o->pts[i].x - c[0], o->pts[i].y - c[1]);
-        if (d > rmax)
+        const double dx = o->pts[i].x - c[0], dy = o->pts[i].y - c[1];
+        if (dx * dx + dy * dy < skip2)
+            continue;
+        double d = hypot(dx, dy);
+        if (d > rmax) {
             rmax = d;
+            skip2 = rmax * rmax * (1.0 - REFIT_MARGIN);
+        }
     }
     o->cx = c[0];
     o->cy = c[1];
