@@ -120,6 +120,20 @@ static void test_lsq_merge_matches_direct(void **st)
         assert_true(fabs(pa[k] - pc[k]) < TOL_SUMS * (1.0 + fabs(pc[k])));
 }
 
+/* An obstacle's radius is the largest distance from its centre to a stored hit (docs/nav.md),
+ * recomputed here over every hit: bit for bit what the map reports. */
+static void assert_radius_is_farthest_hit(const sn_obstacle *o)
+{
+    double rmax = 0.0;
+    for (int i = 0; i < o->n_pts; i++) {
+        const double d = hypot(o->pts[i].x - o->cx, o->pts[i].y - o->cy);
+        if (d > rmax)
+            rmax = d;
+    }
+    assert_true(o->n_pts > 1);
+    assert_true(o->r == rmax);
+}
+
 static void test_map_merges_across_scans(void **st)
 {
     (void)st;
@@ -142,6 +156,7 @@ static void test_map_merges_across_scans(void **st)
         assert_true(fabs(m->obs[j].cy - c[k][1]) < TOL_EXACT * 100);
         assert_true(fabs(m->obs[j].r - c[k][2]) < TOL_EXACT * 100);
         assert_true(m->obs[j].n_pts <= cfg.max_points);
+        assert_radius_is_farthest_hit(&m->obs[j]);
     }
     sn_map_free(m);
 }
@@ -174,6 +189,7 @@ static void test_map_fuses_bridged_obstacles_and_thins(void **st)
     assert_true(m->obs[0].n_pts <= 8 && m->obs[0].keep_every > 1);
     /* the stored hits are thinned but still span the wall: radius near half its length */
     assert_true(m->obs[0].r > 0.4);
+    assert_radius_is_farthest_hit(&m->obs[0]);
     sn_map_free(m);
 }
 
