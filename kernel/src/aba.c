@@ -57,6 +57,36 @@ static inline void sgn_eps2(double vt, double vn, double eps2, double *st, doubl
 #define SK_INLINE inline
 #endif
 
+/* Every link's cos, sin of theta_i = q[2 + i] + hq qd[2 + i] into L[i].c, L[i].s (qd NULL:
+ * theta_i = q[2 + i]), two angles per vector (sk_sincos.h), in a loop of its own. */
+static SK_INLINE void link_trig(sk_link_ws *restrict L, int n, const double *q,
+                                const double *qd, double hq)
+{
+    int i = 0;
+#if defined(__GNUC__)
+    for (; i + 1 < n; i += 2) {
+        double x0 = q[2 + i], x1 = q[3 + i];
+        if (qd) {
+            x0 = x0 + hq * qd[2 + i];
+            x1 = x1 + hq * qd[3 + i];
+        }
+        if (__builtin_expect(fabs(x0) <= SK_SINCOS_MAX && fabs(x1) <= SK_SINCOS_MAX, 1)) {
+            sk_sc_v2d vs, vc;
+            sk_sincos_v2((sk_sc_v2d){x0, x1}, &vs, &vc);
+            L[i].s = vs[0];
+            L[i].c = vc[0];
+            L[i + 1].s = vs[1];
+            L[i + 1].c = vc[1];
+        } else {
+            sk_sincos(x0, &L[i].s, &L[i].c);
+            sk_sincos(x1, &L[i + 1].s, &L[i + 1].c);
+        }
+    }
+#endif
+    for (; i < n; i++)
+        sk_sincos(qd ? q[2 + i] + hq * qd[2 + i] : q[2 + i], &L[i].s, &L[i].c);
+}
+
 /* The model's friction parameters, read once per call into locals: the passes store
  * doubles through pointers, which the compiler must assume could alias m's fields (it
  * would reload them, and square v_eps, on every link). */
@@ -163,27 +193,8 @@ static SK_INLINE void aba_run(const sk_model *m, sk_workspace *ws, const double 
     /* again (a constant at every call): the trigonometry and the kinematics below are
      * those of the last call on ws, at the same q and qd; only hd differs. */
     /* The trigonometry first, in a loop of its own (sk_sincos.h). */
-    if (!again) {
-        int i = 0;
-#if defined(__GNUC__)
-        for (; i + 1 < n; i += 2) { /* two angles per vector */
-            const double x0 = q[2 + i], x1 = q[3 + i];
-            if (__builtin_expect(fabs(x0) <= SK_SINCOS_MAX && fabs(x1) <= SK_SINCOS_MAX, 1)) {
-                sk_sc_v2d vs, vc;
-                sk_sincos_v2((sk_sc_v2d){x0, x1}, &vs, &vc);
-                L[i].s = vs[0];
-                L[i].c = vc[0];
-                L[i + 1].s = vs[1];
-                L[i + 1].c = vc[1];
-            } else {
-                sk_sincos(x0, &L[i].s, &L[i].c);
-                sk_sincos(x1, &L[i + 1].s, &L[i + 1].c);
-            }
-        }
-#endif
-        for (; i < n; i++)
-            sk_sincos(q[2 + i], &L[i].s, &L[i].c);
-    }
+    if (!again)
+        link_trig(L, n, q, NULL, 0.0);
     /* Kinematics, tail to head: joint point velocities, velocity-product terms, centre
      * velocities and the friction's slip (its square roots and divisions, whose latency
      * overlaps across the iterations of this short loop). */
@@ -571,27 +582,7 @@ static SK_INLINE int ros2_run(const sk_model *m, sk_workspace *ws, double *restr
     double *restrict k1 = ws->acc;
 
     /* ---- stage 1 at (q_m, v0): the damped forward dynamics, keeping what stage 2 reuses */
-    {
-        int i = 0;
-#if defined(__GNUC__)
-        for (; i + 1 < n; i += 2) {
-            const double x0 = q[2 + i] + hh * qd[2 + i], x1 = q[3 + i] + hh * qd[3 + i];
-            if (__builtin_expect(fabs(x0) <= SK_SINCOS_MAX && fabs(x1) <= SK_SINCOS_MAX, 1)) {
-                sk_sc_v2d vs, vc;
-                sk_sincos_v2((sk_sc_v2d){x0, x1}, &vs, &vc);
-                L[i].s = vs[0];
-                L[i].c = vc[0];
-                L[i + 1].s = vs[1];
-                L[i + 1].c = vc[1];
-            } else {
-                sk_sincos(x0, &L[i].s, &L[i].c);
-                sk_sincos(x1, &L[i + 1].s, &L[i + 1].c);
-            }
-        }
-#endif
-        for (; i < n; i++)
-            sk_sincos(q[2 + i] + hh * qd[2 + i], &L[i].s, &L[i].c);
-    }
+    link_trig(L, n, q, qd, hh);
     /* kinematics and the friction's slip (square roots and divisions overlap across links) */
     double vx = qd[0], vy = qd[1], wprev = 0.0;
     for (int i = 0; i < n; i++) {
