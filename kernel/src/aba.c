@@ -305,6 +305,53 @@ static SK_INLINE void aba_run(const sk_model *m, sk_workspace *ws, const double 
      * serial chain from one link's D to its parent's is one division, one multiply and
      * two adds long; likewise the bias force's moment.  The running articulated
      * inertia (a..f) and bias (q0..q2) stay in registers. */
+#if defined(__GNUC__)
+    /* The same operations on lane pairs (b, c), (d, e), (e, f), (q1, q2): each lane computes
+     * the scalar expression of the #else branch, so the bits are the same.  Adding -0.0
+     * (the identity, also for -0) fills a lane that has nothing to add. */
+    double a = L[n - 1].ia[0], q0 = L[n - 1].pa[0];
+    sk_v2d bc = {L[n - 1].ia[1], L[n - 1].ia[2]};
+    sk_v2d de = {mass[n - 1], 0.0}, ef = {0.0, mass[n - 1]};
+    if (implicit) { /* pass 1's friction damping: the lower 2x2 block */
+        de = (sk_v2d){mass[n - 1] + L[n - 1].ia[3], L[n - 1].ia[4]};
+        ef = (sk_v2d){L[n - 1].ia[4], mass[n - 1] + L[n - 1].ia[5]};
+    }
+    sk_v2d q12 = {L[n - 1].pa[1], L[n - 1].pa[2]};
+    for (int i = n - 1; i >= 1; i--) {
+        sk_link_ws *k = &L[i];
+        const sk_link_ws *p = &L[i - 1];
+        const double rx = p->rx, ry = p->ry, cb1 = k->cb1, cb2 = k->cb2;
+        const double mp = mass[i - 1], tq = tau[i - 1];
+        const double b = bc[0], c = bc[1];
+        const double inv_d = 1.0 / a;
+        const double ud = (-tq - q0) * inv_d;
+        const double s = ry * b - rx * c;
+        const sk_v2d bcd = bc * inv_d; /* bd, cd */
+        const double sd = s * inv_d;
+        const sk_v2d de2 = de - b * bcd;     /* d2 = d - b bd, e2 = e - b cd */
+        const sk_v2d ef2 = ef - bc * bcd[1]; /* e2 = e - b cd, f2 = f - c cd */
+        k->ud = ud;
+        k->h = sd;
+        k->kb = bcd[0];
+        k->kc = bcd[1];
+        const sk_v2d r = q12 + (de2 * cb1 + ef2 * cb2); /* r1, r2 */
+        const double w0 = (p->pa[0] - tq) + (rx * r[1] - ry * r[0]);
+        const sk_v2d g = rx * ef - ry * de; /* g1 = rx e - ry d, g2 = rx f - ry e */
+        a = (p->ia[0] + (rx * g[1] - ry * g[0])) - (s * s) * inv_d;
+        q0 = w0 - s * ud;
+        q12 = (sk_v2d){p->pa[1], p->pa[2]} + (r + bc * ud); /* before bc moves on */
+        bc = ((sk_v2d){p->ia[1], p->ia[2]} + g) + bc * sd;
+        if (implicit) {
+            de = (sk_v2d){mp + p->ia[3], p->ia[4]} + de2;
+            ef = (sk_v2d){p->ia[4], mp + p->ia[5]} + ef2;
+        } else {
+            de = (sk_v2d){mp, -0.0} + de2;
+            ef = (sk_v2d){-0.0, mp} + ef2;
+        }
+    }
+    const double b = bc[0], c = bc[1], d = de[0], e = de[1], f = ef[1];
+    const double q1 = q12[0], q2 = q12[1];
+#else
     double a = L[n - 1].ia[0], b = L[n - 1].ia[1], c = L[n - 1].ia[2];
     double d = mass[n - 1], e = 0.0, f = mass[n - 1];
     if (implicit) { /* pass 1's friction damping: the lower 2x2 block */
@@ -355,6 +402,8 @@ static SK_INLINE void aba_run(const sk_model *m, sk_workspace *ws, const double 
             f = mp + f2;
         }
     }
+
+#endif
 
     /* Base: free joint, I^A_1 a_1 = -p^A_1.  The 3x3 articulated inertia is symmetric
      * positive definite; its inverse by cofactors needs one division (a factorization
@@ -476,6 +525,202 @@ void sk__forward_implicit_again(const sk_model *m, sk_workspace *ws, const doubl
         aba_run(m, ws, q, qd, tau, fext != NULL, fext, SK_FRICTION_VISCOUS, NULL, 1, 1, h, qdd);
     else
         sk__forward_at(m, ws, q, qd, tau, fext, NULL, qdd); /* explicit: nothing to reuse */
+}
+
+#if defined(__GNUC__)
+/* ---- SK_IMPLICIT's two solves at the step's start (h/2, h) in one pass ----
+ * aba_run with implicit = 1 and the damping-dependent quantities (the inertias and biases
+ * from the damping on, pass 2, the base, pass 3) in two lanes, one per h: every lane goes
+ * through the operations of aba_run, in the same order, so each gives its call's bits;
+ * the trigonometry, the kinematics and the friction are computed once. */
+static inline sk_v2d ld2(const double *p)
+{
+    sk_v2d v;
+    memcpy(&v, p, sizeof v);
+    return v;
+}
+
+static inline void st2(double *p, sk_v2d v)
+{
+    memcpy(p, &v, sizeof v);
+}
+
+static SK_INLINE void aba_pair_run(const sk_model *m, sk_workspace *ws, const double *q,
+                                   const double *qd, const double *tau, int has_wext,
+                                   const double *wext, sk_friction mode, double *ffric,
+                                   double h0, double h1, double *qdd0, double *qdd1)
+{
+    const int n = m->n;
+    sk_link_ws *restrict L = ws->link;
+    const double *mass = m->mass, *half_len = m->half_len, *inertia = m->inertia;
+    const fric_par fp = fric_params(m);
+    const sk_v2d hd = {h0, h1};
+
+    link_trig(L, n, q, NULL, 0.0);
+    double vx = qd[0], vy = qd[1];
+    double wprev = 0.0;
+    for (int i = 0; i < n; i++) { /* as aba_run's */
+        sk_link_ws *k = &L[i];
+        const double c = k->c, s = k->s;
+        const double li = half_len[i], w = qd[2 + i];
+        const double psid = w - wprev;
+        k->cb1 = psid * vy;
+        k->cb2 = -psid * vx;
+        const double cx = li * c, cy = li * s;
+        const double vcx = vx - w * cy, vcy = vy + w * cx;
+        k->vcx = vcx;
+        k->vcy = vcy;
+        k->vd = vx * cx + vy * cy;
+        if (mode == SK_FRICTION_COULOMB)
+            friction_slip_jac(&fp, c, s, vcx, vcy, &k->zt, &k->zn, &k->dzt, &k->dzn);
+        else
+            friction_slip(&fp, mode, c, s, vcx, vcy, &k->zt, &k->zn);
+        const double rx = 2.0 * cx, ry = 2.0 * cy;
+        k->rx = rx;
+        k->ry = ry;
+        vx -= w * ry;
+        vy += w * rx;
+        wprev = w;
+    }
+    double chx = 0.0, chy = 0.0;
+    for (int i = 0; i < n; i++) {
+        sk_link_ws *k = &L[i];
+        const double c = k->c, s = k->s;
+        const double mi = mass[i], li = half_len[i], w = qd[2 + i];
+        const double cx = li * c, cy = li * s;
+        double fx = 0.0, fy = 0.0, nz = 0.0;
+        if (has_wext) {
+            nz = wext[3 * i];
+            fx = wext[3 * i + 1];
+            fy = wext[3 * i + 2];
+        }
+        double ffx, ffy;
+        friction_force(&fp, mode, i, c, s, k->zt, k->zn, &ffx, &ffy);
+        if (ffric) {
+            ffric[3 * i] = 0.0;
+            ffric[3 * i + 1] = ffx;
+            ffric[3 * i + 2] = ffy;
+        }
+        fx += ffx;
+        fy += ffy;
+        const double nP = nz + (cx * fy - cy * fx);
+        const double mw = mi * w;
+        const double i0 = inertia[i] + mi * li * li, i1 = -mi * cy, i2 = mi * cx;
+        const double p0 = mw * k->vd - nP, p1 = -mw * k->vcy - fx, p2 = mw * k->vcx - fy;
+        sk_v2d kt, kn;
+        if (mode == SK_FRICTION_COULOMB) {
+            const double mg = mass[i] * fp.g;
+            kt = hd * (fp.mu_t[i] * mg) * k->dzt;
+            kn = hd * (fp.mu_n[i] * mg) * k->dzn;
+        } else {
+            kt = hd * fp.c_t[i];
+            kn = hd * fp.c_n[i];
+        }
+        const sk_v2d hxx = kt * c * c + kn * s * s, hyy = kt * s * s + kn * c * c;
+        const sk_v2d hxy = (kt - kn) * c * s;
+        const sk_v2d ux = hxy * cx - hxx * cy, uy = hyy * cx - hxy * cy;
+        st2(k->ia2[0], i0 + (-cy * ux + cx * uy));
+        st2(k->ia2[1], i1 + ux);
+        st2(k->ia2[2], i2 + uy);
+        st2(k->ia2[3], hxx);
+        st2(k->ia2[4], hxy);
+        st2(k->ia2[5], hyy);
+        chx += k->cb1;
+        chy += k->cb2;
+        st2(k->pa2[0], p0 - (ux * chx + uy * chy));
+        st2(k->pa2[1], p1 - (hxx * chx + hxy * chy));
+        st2(k->pa2[2], p2 - (hxy * chx + hyy * chy));
+    }
+    /* pass 2 as aba_run's (its scalar form), per lane */
+    const sk_link_ws *kl = &L[n - 1];
+    sk_v2d a = ld2(kl->ia2[0]), b = ld2(kl->ia2[1]), c = ld2(kl->ia2[2]);
+    sk_v2d d = mass[n - 1] + ld2(kl->ia2[3]), e = ld2(kl->ia2[4]);
+    sk_v2d f = mass[n - 1] + ld2(kl->ia2[5]);
+    sk_v2d q0 = ld2(kl->pa2[0]), q1 = ld2(kl->pa2[1]), q2 = ld2(kl->pa2[2]);
+    for (int i = n - 1; i >= 1; i--) {
+        sk_link_ws *k = &L[i];
+        const sk_link_ws *p = &L[i - 1];
+        const double rx = p->rx, ry = p->ry, cb1 = k->cb1, cb2 = k->cb2;
+        const double mp = mass[i - 1], tq = tau[i - 1];
+        const sk_v2d inv_d = 1.0 / a;
+        const sk_v2d ud = (-tq - q0) * inv_d;
+        const sk_v2d s = ry * b - rx * c;
+        const sk_v2d bd = b * inv_d, cd = c * inv_d, sd = s * inv_d;
+        const sk_v2d d2 = d - b * bd, e2 = e - b * cd, f2 = f - c * cd;
+        st2(k->ud2, ud);
+        st2(k->hg2, sd);
+        st2(k->kb2, bd);
+        st2(k->kc2, cd);
+        const sk_v2d r1 = q1 + (d2 * cb1 + e2 * cb2);
+        const sk_v2d r2 = q2 + (e2 * cb1 + f2 * cb2);
+        const sk_v2d w0 = (ld2(p->pa2[0]) - tq) + (rx * r2 - ry * r1);
+        const sk_v2d g1 = rx * e - ry * d, g2 = rx * f - ry * e;
+        const sk_v2d na = (ld2(p->ia2[0]) + (rx * g2 - ry * g1)) - (s * s) * inv_d;
+        const sk_v2d nb = (ld2(p->ia2[1]) + g1) + b * sd;
+        const sk_v2d nc = (ld2(p->ia2[2]) + g2) + c * sd;
+        q0 = w0 - s * ud;
+        q1 = ld2(p->pa2[1]) + (r1 + b * ud);
+        q2 = ld2(p->pa2[2]) + (r2 + c * ud);
+        a = na;
+        b = nb;
+        c = nc;
+        d = (mp + ld2(p->ia2[3])) + d2;
+        e = ld2(p->ia2[4]) + e2;
+        f = (mp + ld2(p->ia2[5])) + f2;
+    }
+    /* the base and pass 3 as aba_run's, per lane */
+    sk_v2d a0, a1, a2;
+    {
+        const sk_v2d c00 = d * f - e * e, c01 = c * e - b * f, c02 = b * e - c * d;
+        const sk_v2d c11 = a * f - c * c, c12 = b * c - a * e, c22 = a * d - b * b;
+        const sk_v2d inv_det = 1.0 / (a * c00 + b * c01 + c * c02);
+        const sk_v2d b0 = -q0, b1 = -q1, b2 = -q2;
+        a0 = (c00 * b0 + c01 * b1 + c02 * b2) * inv_det;
+        a1 = (c01 * b0 + c11 * b1 + c12 * b2) * inv_det;
+        a2 = (c02 * b0 + c12 * b1 + c22 * b2) * inv_det;
+        const sk_v2d x = a1 - L[0].cb1, y = a2 - L[0].cb2;
+        qdd0[0] = x[0];
+        qdd1[0] = x[1];
+        qdd0[1] = y[0];
+        qdd1[1] = y[1];
+        qdd0[2] = a0[0];
+        qdd1[2] = a0[1];
+    }
+    for (int i = 1; i < n; i++) {
+        const sk_link_ws *k = &L[i];
+        const sk_v2d b1 = a1 + k->cb1, b2 = a2 + k->cb2;
+        const sk_v2d a0n = (ld2(k->ud2) - ld2(k->kb2) * b1 - ld2(k->kc2) * b2) + ld2(k->hg2) * a0;
+        a1 = b1 - a0 * L[i - 1].ry;
+        a2 = b2 + a0 * L[i - 1].rx;
+        a0 = a0n;
+        qdd0[2 + i] = a0[0];
+        qdd1[2 + i] = a0[1];
+    }
+}
+#endif
+
+void sk__forward_implicit_pair(const sk_model *m, sk_workspace *ws, const double *q,
+                               const double *qd, const double *tau, const double *fext,
+                               double h0, double h1, double *ffric, double *qdd0, double *qdd1)
+{
+#if defined(__GNUC__)
+    if (m->friction == SK_FRICTION_COULOMB) {
+        if (fext)
+            aba_pair_run(m, ws, q, qd, tau, 1, fext, SK_FRICTION_COULOMB, ffric, h0, h1, qdd0,
+                         qdd1);
+        else
+            aba_pair_run(m, ws, q, qd, tau, 0, NULL, SK_FRICTION_COULOMB, ffric, h0, h1, qdd0,
+                         qdd1);
+        return;
+    }
+    if (m->friction == SK_FRICTION_VISCOUS) {
+        aba_pair_run(m, ws, q, qd, tau, fext != NULL, fext, SK_FRICTION_VISCOUS, ffric, h0, h1,
+                     qdd0, qdd1);
+        return;
+    }
+#endif
+    sk__forward_implicit(m, ws, q, qd, tau, fext, h0, ffric, qdd0);
+    sk__forward_implicit_again(m, ws, q, qd, tau, fext, h1, qdd1);
 }
 
 void sk_forward(const sk_model *m, sk_data *d)

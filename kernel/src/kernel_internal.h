@@ -32,6 +32,9 @@ typedef struct {
     double id, sa;      /* 1 / D and s of pass 2                                      */
     double ba, ca;      /* U's translational part (b, c) of pass 2                    */
     double d2, e2, f2;  /* I^a's lower 2x2 block of pass 2                            */
+    /* SK_IMPLICIT: its two damped solves at the step's start (h / 2 and h) as the two
+     * lanes [2] of one pass: ia, pa, ud, h, kb, kc above, per lane */
+    double ia2[6][2], pa2[3][2], ud2[2], hg2[2], kb2[2], kc2[2];
 } sk_link_ws;
 
 struct sk_workspace {
@@ -67,6 +70,15 @@ void sk__forward_implicit(const sk_model *m, sk_workspace *ws, const double *q,
 void sk__forward_implicit_again(const sk_model *m, sk_workspace *ws, const double *q,
                                 const double *qd, const double *tau, const double *fext,
                                 double h, double *qdd);
+
+/* sk__forward_implicit at one q, qd, tau, fext for two steps at once, h0 into qdd0 and h1
+ * into qdd1, bit for bit the results of two calls (one pass, the damping-dependent
+ * quantities in two lanes); ffric (or NULL) gets the friction at q, qd. ws holds what
+ * sk__forward_implicit_again reuses, as after a sk__forward_implicit call.  No allocation. */
+void sk__forward_implicit_pair(const sk_model *m, sk_workspace *ws, const double *q,
+                               const double *qd, const double *tau, const double *fext,
+                               double h0, double h1, double *ffric, double *qdd0,
+                               double *qdd1);
 
 /* One SK_ROSENBROCK step of h in place on q, qd (N+2 each), inputs held: qdd gets the
  * step's mean acceleration, ffric (or NULL) the friction of the first stage.  Returns 1

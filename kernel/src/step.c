@@ -79,14 +79,10 @@ static void step_euler(const sk_model *m, sk_data *d, double h)
  * qo = q + h vo.  Without friction it is semi-implicit Euler.  ffric (or NULL) gets the
  * friction at (q, v). */
 static void lin_implicit(const sk_model *m, sk_data *d, const double *q, const double *v,
-                         double h, double *ffric, double *acc, double *qo, double *vo,
-                         int again)
+                         double h, double *ffric, double *acc, double *qo, double *vo)
 {
     const int nq = m->n + 2;
-    if (again) /* the same (q, v) as the last call: its kinematics reused */
-        sk__forward_implicit_again(m, d->ws, q, v, d->tau, d->fext, h, acc);
-    else
-        sk__forward_implicit(m, d->ws, q, v, d->tau, d->fext, h, ffric, acc);
+    sk__forward_implicit(m, d->ws, q, v, d->tau, d->fext, h, ffric, acc);
     for (int k = 0; k < nq; k++) {
         vo[k] = v[k] + h * acc[k];
         qo[k] = q[k] + h * vo[k];
@@ -107,10 +103,16 @@ static void step_implicit(const sk_model *m, sk_data *d, double h)
         q0[k] = d->q[k];
         v0[k] = d->qd[k];
     }
-    /* the step of h right after the first half step: both start at (q0, v0) */
-    lin_implicit(m, d, q0, v0, 0.5 * h, d->ffric, acc, qa, va, 0);
-    lin_implicit(m, d, q0, v0, h, NULL, acc, qb, vb, 1);
-    lin_implicit(m, d, qa, va, 0.5 * h, NULL, acc, qa, va, 0);
+    /* the first half step and the step of h both start at (q0, v0): one pass solves both
+     * (the accelerations of h land in vb first) */
+    sk__forward_implicit_pair(m, ws, q0, v0, d->tau, d->fext, 0.5 * h, h, d->ffric, acc, vb);
+    for (int k = 0; k < nq; k++) {
+        va[k] = v0[k] + (0.5 * h) * acc[k];
+        qa[k] = q0[k] + (0.5 * h) * va[k];
+        vb[k] = v0[k] + h * vb[k];
+        qb[k] = q0[k] + h * vb[k];
+    }
+    lin_implicit(m, d, qa, va, 0.5 * h, NULL, acc, qa, va);
     const double inv_h = 1.0 / h;
     for (int k = 0; k < nq; k++) {
         const double q = 2.0 * qa[k] - qb[k], v = 2.0 * va[k] - vb[k];
