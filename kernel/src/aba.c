@@ -87,6 +87,19 @@ static SK_INLINE void link_trig(sk_link_ws *restrict L, int n, const double *q,
         sk_sincos(qd ? q[2 + i] + hq * qd[2 + i] : q[2 + i], &L[i].s, &L[i].c);
 }
 
+/* With GCC on x86-64 every entry point is compiled twice, for AVX and for the baseline,
+ * and the loader picks one (an ifunc): the same operations in the same order without FMA,
+ * so the same bits, in about a fifth fewer instructions (three-operand forms, no register
+ * copies).  docs/kernel-step.md has the measurement. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__has_attribute)
+#if __has_attribute(target_clones)
+#define SK_CLONES __attribute__((target_clones("avx", "default")))
+#endif
+#endif
+#ifndef SK_CLONES
+#define SK_CLONES
+#endif
+
 /* The model's friction parameters, read once per call into locals: the passes store
  * doubles through pointers, which the compiler must assume could alias m's fields (it
  * would reload them, and square v_eps, on every link). */
@@ -445,32 +458,33 @@ static SK_INLINE void aba_run(const sk_model *m, sk_workspace *ws, const double 
 }
 
 /* One specialization per friction model and per presence of the wrenches. */
-static void aba_wext(const sk_model *m, sk_workspace *ws, const double *q, const double *qd,
+static SK_INLINE void aba_wext(const sk_model *m, sk_workspace *ws, const double *q, const double *qd,
                      const double *tau, const double *wext, double *qdd)
 {
     aba_run(m, ws, q, qd, tau, 1, wext, SK_FRICTION_NONE, NULL, 0, 0, 0.0, qdd);
 }
 
-static void aba_nowext(const sk_model *m, sk_workspace *ws, const double *q,
+static SK_INLINE void aba_nowext(const sk_model *m, sk_workspace *ws, const double *q,
                        const double *qd, const double *tau, double *qdd)
 {
     aba_run(m, ws, q, qd, tau, 0, NULL, SK_FRICTION_NONE, NULL, 0, 0, 0.0, qdd);
 }
 
-static void aba_coulomb(const sk_model *m, sk_workspace *ws, const double *q,
+static SK_INLINE void aba_coulomb(const sk_model *m, sk_workspace *ws, const double *q,
                         const double *qd, const double *tau, const double *wext,
                         double *ffric, double *qdd)
 {
     aba_run(m, ws, q, qd, tau, 1, wext, SK_FRICTION_COULOMB, ffric, 0, 0, 0.0, qdd);
 }
 
-static void aba_viscous(const sk_model *m, sk_workspace *ws, const double *q,
+static SK_INLINE void aba_viscous(const sk_model *m, sk_workspace *ws, const double *q,
                         const double *qd, const double *tau, const double *wext,
                         double *ffric, double *qdd)
 {
     aba_run(m, ws, q, qd, tau, 1, wext, SK_FRICTION_VISCOUS, ffric, 0, 0, 0.0, qdd);
 }
 
+SK_CLONES
 void sk_aba(const sk_model *m, sk_workspace *ws, const double *q, const double *qd,
             const double *tau, const double *wext, double *qdd)
 {
@@ -480,6 +494,7 @@ void sk_aba(const sk_model *m, sk_workspace *ws, const double *q, const double *
         aba_nowext(m, ws, q, qd, tau, qdd);
 }
 
+SK_CLONES
 void sk__forward_at(const sk_model *m, sk_workspace *ws, const double *q, const double *qd,
                     const double *tau, const double *fext, double *ffric, double *qdd)
 {
@@ -503,6 +518,7 @@ void sk__forward_at(const sk_model *m, sk_workspace *ws, const double *q, const 
     }
 }
 
+SK_CLONES
 void sk__forward_implicit(const sk_model *m, sk_workspace *ws, const double *q,
                           const double *qd, const double *tau, const double *fext, double h,
                           double *ffric, double *qdd)
@@ -515,6 +531,7 @@ void sk__forward_implicit(const sk_model *m, sk_workspace *ws, const double *q,
         sk__forward_at(m, ws, q, qd, tau, fext, ffric, qdd); /* no damping: explicit */
 }
 
+SK_CLONES
 void sk__forward_implicit_again(const sk_model *m, sk_workspace *ws, const double *q,
                                 const double *qd, const double *tau, const double *fext,
                                 double h, double *qdd)
@@ -699,6 +716,7 @@ static SK_INLINE void aba_pair_run(const sk_model *m, sk_workspace *ws, const do
 }
 #endif
 
+SK_CLONES
 void sk__forward_implicit_pair(const sk_model *m, sk_workspace *ws, const double *q,
                                const double *qd, const double *tau, const double *fext,
                                double h0, double h1, double *ffric, double *qdd0, double *qdd1)
@@ -733,6 +751,7 @@ void sk_forward_damped(const sk_model *m, sk_data *d, double h)
     sk__forward_implicit(m, d->ws, d->q, d->qd, d->tau, d->fext, h, d->ffric, d->qdd);
 }
 
+SK_CLONES
 void sk_friction_eval(const sk_model *m, sk_data *d)
 {
     const int n = m->n;
@@ -1083,20 +1102,7 @@ static SK_INLINE int ros2_run(const sk_model *m, sk_workspace *ws, double *restr
     return nan_sum == 0.0 && !(vmax > m->runaway_speed);
 }
 
-/* With GCC on x86-64 the step is compiled twice, for AVX and for the baseline, and the
- * loader picks one (an ifunc): the same operations in the same order without FMA, so the
- * same bits, in about a fifth fewer instructions (three-operand forms, no register
- * copies).  docs/kernel-step.md has the measurement. */
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__has_attribute)
-#if __has_attribute(target_clones)
-#define SK_ROS2_CLONES __attribute__((target_clones("avx", "default")))
-#endif
-#endif
-#ifndef SK_ROS2_CLONES
-#define SK_ROS2_CLONES
-#endif
-
-SK_ROS2_CLONES
+SK_CLONES
 int sk__step_rosenbrock(const sk_model *m, sk_workspace *ws, double *q, double *qd,
                         const double *tau, const double *fext, double h, double *ffric,
                         double *qdd)
