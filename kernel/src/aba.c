@@ -324,7 +324,10 @@ static SK_INLINE void aba_run(const sk_model *m, sk_workspace *ws, const double 
      * (the identity, also for -0) fills a lane that has nothing to add. */
     double a = L[n - 1].ia[0], q0 = L[n - 1].pa[0];
     sk_v2d bc = {L[n - 1].ia[1], L[n - 1].ia[2]};
-    sk_v2d de = {mass[n - 1], 0.0}, ef = {0.0, mass[n - 1]};
+    /* e = +0 as mh - mh (mh finite): a literal zero lane compiles, with AVX, to a form of
+     * vmovq that valgrind 3.19 cannot decode */
+    const double mh = mass[n - 1], zh = mh - mh;
+    sk_v2d de = {mh, zh}, ef = {zh, mh};
     if (implicit) { /* pass 1's friction damping: the lower 2x2 block */
         de = (sk_v2d){mass[n - 1] + L[n - 1].ia[3], L[n - 1].ia[4]};
         ef = (sk_v2d){L[n - 1].ia[4], mass[n - 1] + L[n - 1].ia[5]};
