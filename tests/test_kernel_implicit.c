@@ -186,8 +186,9 @@ static void test_implicit_order(void **st)
     }
 }
 
-/* One SK_IMPLICIT step (which reuses the kinematics of its first half step for its full
- * step) against the same extrapolation composed from sk_forward_damped calls, bit for bit:
+/* One SK_IMPLICIT step (which solves its first half step and its full step in one
+ * two-lane pass) against the same extrapolation composed from sk_forward_damped calls, bit
+ * for bit:
  * Coulomb and viscous friction, with link wrenches, random bent and moving states. */
 static void test_implicit_step_composition(void **st)
 {
