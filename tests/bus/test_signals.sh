@@ -63,16 +63,37 @@ PIDS=()
 echo "ok: real time: SIGINT to either process: exit 130, summaries written (snake-sim's marked interrupted)"
 
 # A signal during the set-up (before the first period): the same clean end, not the default
-# action's death by signal (exit 143), however early it comes.
-# A sanitized build (make SANITIZE=...) spends 20 ms to seconds (a loaded host) in the
-# sanitizer's own start before main, when no program can catch a signal yet: there the
-# delays count from the moment the program catches SIGTERM (the first thing main does).
+# action's death by signal (exit 143), however early it comes once main has begun.  Before
+# main (the dynamic loader; a sanitized build's own start, 20 ms to seconds on a loaded host)
+# no program can catch a signal: each delay runs on from the moment the program catches
+# SIGTERM (lib.sh catches, its SigCgt mask) if it did not yet when the delay was over.
 DELAYS="0.001 0.01 0.05"
-SANITIZED=; grep -qa __asan_init "$BIN/snake-ctrl" && SANITIZED=1
 early_wait() { # PID DELAY
-  if [ -n "$SANITIZED" ]; then catches "$1" 15 || fail "process $1 never caught SIGTERM"; fi
   sleep "$2"
+  catches "$1" 15 || fail "process $1 never caught SIGTERM"
 }
+# The set-up held at its first step (the scenario a FIFO no one writes, open blocks): the
+# program already catches SIGTERM there and ends as interrupted (130, one line, nothing
+# written).  With the handlers installed after the scenario is read it dies by the signal.
+mkfifo "$WORK/fifo.json"
+for prog in snake-ctrl snake-sim; do
+  case $prog in
+    snake-ctrl) out=(--summary "$WORK/fifo_summary.json") ;;
+    snake-sim) out=(--out "$WORK/fifo_out") ;;
+  esac
+  $BIN/$prog --bus "$BUS" --realtime "$WORK/fifo.json" --duration 1 "${out[@]}" --quiet 2> "$WORK/fifo.err" &
+  pid=$!; PIDS=($pid)
+  sleep 0.2
+  catches "$pid" 15 || fail "$prog blocked reading its scenario does not catch SIGTERM"
+  kill -TERM "$pid"
+  waitfor "$pid" $QUICK_S; rc=$?
+  [ $rc -eq 130 ] || fail "$prog: SIGTERM while reading its scenario: exit $rc, want 130: $(cat "$WORK/fifo.err")"
+  [ "$(cat "$WORK/fifo.err")" = "$prog: $WORK/fifo.json: interrupted while reading the scenario" ] ||
+    fail "$prog: SIGTERM while reading its scenario: '$(cat "$WORK/fifo.err")'"
+  [ -e "$WORK/fifo_summary.json" ] || [ -e "$WORK/fifo_out" ] && fail "$prog: wrote output before anything ran"
+done
+PIDS=()
+echo "ok: SIGTERM while reading the scenario (a FIFO): snake-ctrl and snake-sim exit 130, one line, nothing written"
 for delay in $DELAYS; do
   rm -f "$WORK/early.json"
   $BIN/snake-ctrl --bus "$BUS" --realtime "$SCN" --duration 600 --summary "$WORK/early.json" --quiet &
@@ -93,4 +114,4 @@ for delay in $DELAYS; do
     fail "snake-sim interrupted ${delay} s after its start left temporary files: $(ls -A "$WORK/early_sim")"
 done
 PIDS=()
-echo "ok: SIGTERM $DELAYS s after the start${SANITIZED:+ (from the handler, after the sanitizer start)}: both exit 130, snake-ctrl's summary marked incomplete"
+echo "ok: SIGTERM $DELAYS s after the start (or after main's first step): both exit 130, snake-ctrl's summary marked incomplete"

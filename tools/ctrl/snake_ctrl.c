@@ -494,6 +494,12 @@ int main(int argc, char **argv)
     char err[1024];
     scn_scenario s;
     if (scn_load_file(&s, path, app_sections, app_n_sections, err, sizeof err)) {
+        /* a signal while the scenario was being read (a slow file system, a FIFO): the
+         * run ends as interrupted, before anything ran (no summary: no settings yet) */
+        if (stop_requested) {
+            fprintf(stderr, "snake-ctrl: %s: interrupted while reading the scenario\n", path);
+            return 130;
+        }
         fprintf(stderr, "snake-ctrl: %s\n", err);
         return 2;
     }

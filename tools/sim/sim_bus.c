@@ -513,6 +513,12 @@ static int run_bus(const sim_options *o)
     char err[1024];
     scn_scenario s;
     if (scn_load_file(&s, o->arg, app_sections, app_n_sections, err, sizeof err)) {
+        /* a signal while the scenario was being read (a FIFO, a slow file system): ended
+         * as interrupted before anything ran; nothing written */
+        if (sim_stop) {
+            fprintf(stderr, "snake-sim: %s: interrupted while reading the scenario\n", o->arg);
+            return 130;
+        }
         fprintf(stderr, "snake-sim: %s\n", err);
         return 2;
     }
