@@ -26,7 +26,11 @@ $BIN/snake-sim --bus "$BUS" --realtime "$SCN" --duration "$DURATION" --out "$WOR
 wait "${PIDS[0]}" || fail "snake-ctrl exited $?"
 PIDS=()
 $BIN/snake-busload --json > "$WORK/busload.json"
-/usr/bin/python3 - "$WORK/busload.json" "$WORK/sim/summary.json" "$WORK/ctrl.json" <<'PY' || fail "real-time run"
+# A sanitized build (make SANITIZE=...) runs every program several times slower: there the
+# periods answered in time count against 0.85 (measured 0.94 beside a benchmark), the
+# frame checks stay the same.
+SANITIZED=0; grep -qa __asan_init "$BIN/snake-ctrl" && SANITIZED=1
+/usr/bin/python3 - "$WORK/busload.json" "$WORK/sim/summary.json" "$WORK/ctrl.json" "$SANITIZED" <<'PY' || fail "real-time run"
 import json, sys
 rep = json.load(open(sys.argv[1]))
 sim = json.load(open(sys.argv[2]))["bus"]; ctrl = json.load(open(sys.argv[3]))
@@ -52,7 +56,7 @@ sent[0x080] = sent.get(0x080, 0) - 1  # the end-of-run SYNC
 # a period whose frames came late on this time-sliced host goes unanswered.  Its frames are
 # checked per period it answered (its status frames), and at least MIN_ANSWERED of the
 # periods must be answered (measured 0.97 to 0.99 here).
-MIN_ANSWERED = 0.95
+MIN_ANSWERED = 0.85 if sys.argv[4] == "1" else 0.95
 answered = sent.get(0x180, 0)
 frac = answered / sim["periods"]
 print(f'{"ok" if frac >= MIN_ANSWERED else "BAD"}: the controller answered {answered} of {sim["periods"]} periods ({100 * frac:.1f} %, at least {100 * MIN_ANSWERED:g} %)')
