@@ -27,7 +27,14 @@
  *                                (every 50 ms), then, every 100 ms until an answer (at
  *                                most 5 s), the state and the pose; prints the answers
  *                                "before_state N WAYPOINT" and "after_state N STEP WAYPOINT"
- *                                (WAYPOINT of the first, -1 when none) */
+ *                                (WAYPOINT of the first, -1 when none)
+ *   lcm-tool flood URL SECONDS RATE
+ *                                a flooded bus: waits for the controller's heartbeat and
+ *                                the plant's SYNC, then for SECONDS publishes RATE batches
+ *                                a second of 32 frames that each fail a check: the
+ *                                schedule's identifiers with random lengths and bytes and
+ *                                a wrong CRC, and identifiers outside the table; prints
+ *                                {"batches": N, "frames": N} */
 #include <math.h>
 #include <poll.h>
 #include <stdio.h>
@@ -310,16 +317,64 @@ static int forge(lcm_t *l, int rounds)
     return 0;
 }
 
+/* ---- flood ---------------------------------------------------------------------- */
+static int flood(lcm_t *l, double seconds, double rate)
+{
+    static const uint16_t ids[] = { 0x010, 0x080, 0x100, 0x101, 0x180, 0x190, 0x200, 0x210,
+                                    0x300, 0x301, 0x302, 0x303, 0x304, 0x555, 0x7F0 };
+    enum { PER_BATCH = 32 };
+    snake_can_batch_t_subscription_t *bsub =
+        snake_can_batch_t_subscribe(l, "SNAKE_CAN", on_batch, NULL);
+    for (int i = 0; i < 200 && !(seen_status && seen_sync); i++)
+        if (wait_fd(l, 100) > 0) lcm_handle(l);
+    snake_can_batch_t_unsubscribe(l, bsub);
+    if (!seen_status || !seen_sync) {
+        fprintf(stderr, "lcm-tool: no %s before the flood\n", seen_status ? "SYNC" : "CTRL_STATUS");
+        return 1;
+    }
+    uint32_t x = 0x9E3779B9u; /* xorshift32: the same flood every run */
+    snake_can_frame_t c[PER_BATCH];
+    snake_can_batch_t b = { .utime = 0, .source = 0x0F100D, .seq = 0, .n = PER_BATCH, .frames = c };
+    long sent_batches = 0, frames = 0, total = (long)(seconds * rate);
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    const long step_ns = (long)(1e9 / rate);
+    for (long k = 0; k < total; k++) {
+        for (int i = 0; i < PER_BATCH; i++) {
+            x ^= x << 13, x ^= x >> 17, x ^= x << 5;
+            sw_frame f = { .id = ids[x % (sizeof ids / sizeof ids[0])], .dlc = (uint8_t)(1 + (x >> 8) % 8) };
+            for (int j = 0; j < f.dlc; j++) {
+                x ^= x << 13, x ^= x >> 17, x ^= x << 5;
+                f.data[j] = (uint8_t)x;
+            }
+            f.data[0] = (uint8_t)(sw_frame_crc(&f) ^ 0xA5); /* never the right CRC */
+            c[i].id = (int16_t)f.id;
+            c[i].dlc = (int8_t)f.dlc;
+            memcpy(c[i].data, f.data, 8);
+        }
+        b.seq = (int32_t)k;
+        snake_can_batch_t_publish(l, "SNAKE_CAN", &b);
+        sent_batches++;
+        frames += PER_BATCH;
+        t.tv_nsec += step_ns;
+        while (t.tv_nsec >= 1000000000L) { t.tv_nsec -= 1000000000L; t.tv_sec++; }
+        clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &t, NULL);
+    }
+    printf("{\"batches\": %ld, \"frames\": %ld}\n", sent_batches, frames);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 3 ||
         (strcmp(argv[1], "count") && strcmp(argv[1], "inject") && strcmp(argv[1], "forge") &&
-         strcmp(argv[1], "navcmd") && strcmp(argv[1], "navrace")) ||
+         strcmp(argv[1], "navcmd") && strcmp(argv[1], "navrace") && strcmp(argv[1], "flood")) ||
+        (!strcmp(argv[1], "flood") && argc < 5) ||
         (strcmp(argv[1], "count") && argc < 4) || (!strcmp(argv[1], "navcmd") && argc < 6) ||
         (!strcmp(argv[1], "navrace") && argc < 5)) {
         fprintf(stderr, "usage: lcm-tool count URL SECONDS | lcm-tool inject URL FRAMES | "
                 "lcm-tool forge URL ROUNDS | lcm-tool navcmd URL SECONDS HEADING SPEED | "
-                "lcm-tool navrace URL STEP WAYPOINT\n");
+                "lcm-tool navrace URL STEP WAYPOINT | lcm-tool flood URL SECONDS RATE\n");
         return 2;
     }
     lcm_t *l = lcm_create(argv[2]);
@@ -334,6 +389,11 @@ int main(int argc, char **argv)
     }
     if (!strcmp(argv[1], "navrace")) {
         int rc = navrace(l, atol(argv[3]), atoi(argv[4]));
+        lcm_destroy(l);
+        return rc;
+    }
+    if (!strcmp(argv[1], "flood")) {
+        int rc = flood(l, atof(argv[3]), atof(argv[4]));
         lcm_destroy(l);
         return rc;
     }

@@ -27,7 +27,7 @@ SCRIPT_TESTS += tests/bus/test_lcm_lockstep.sh tests/bus/test_lcm_realtime.sh \
                 tests/bus/test_layering.sh tests/bus/test_torque_watchdog.sh \
                 tests/bus/test_ctrl_stall.sh tests/bus/test_peer_lost.sh tests/bus/test_restart.sh \
                 tests/bus/test_faults.sh tests/bus/test_nav_restart.sh tests/bus/test_run_faults.sh \
-                tests/bus/test_lcm_input.sh tests/bus/test_fd_faults.sh
+                tests/bus/test_lcm_input.sh tests/bus/test_fd_faults.sh tests/bus/test_flood.sh
 # 60 s real-time soak on LCM loopback: no frame may be lost.
 .PHONY: soak
 soak: all
