@@ -149,6 +149,51 @@ static void test_complete_and_hold(void **state)
     assert_false(sp_nodes_complete(&s, 8, true));
 }
 
+/* Lockstep staging: an answer whose status was lost never lends frames to the next.  The
+ * plant repeats step 8 while the controller's answer to its repeat of step 7 is still on
+ * the way: that late answer (step 7) loses its status and the answer to step 8 its first
+ * torque group.  Taking what is staged at step 8's status would mix the two (the torques
+ * of step 7 on joints 1-3); the step must stay incomplete until the answer comes again
+ * whole, and then hold only step 8's values. */
+static int answer(sc_port *p, long k, float tau0, sw_frame *f)
+{
+    sc_output o;
+    memset(&o, 0, sizeof o);
+    for (int j = 0; j < J6; j++) o.tau[j] = tau0 * (float)(j + 1);
+    sc_input in;
+    memset(&in, 0, sizeof in);
+    return sc_port_output(p, &o, &in, (uint16_t)k, true, f);
+}
+
+static void test_stage_one_answer(void **state)
+{
+    (void)state;
+    /* which of the late answer's frames survive: its torques; its torques and all but
+     * one telemetry value; only its telemetry */
+    const int keep[3][2] = { { 0, 2 }, { 0, 12 }, { 2, 13 } };
+    for (int c = 0; c < 3; c++) {
+        sp_nodes s;
+        sp_nodes_init(&s, N6, 50);
+        sc_port p;
+        sc_port_init(&p, N6, 0);
+        sw_frame a[SC_PORT_MAX_TX], b[SC_PORT_MAX_TX];
+        int na = answer(&p, 7, 0.1f, a);
+        int nb = answer(&p, 8, -0.2f, b);
+        assert_int_equal(na, 2 + 11 + 1); /* 2 torque groups, 11 telemetry, status */
+        s.want_step = 8;
+        for (int i = keep[c][0]; i < keep[c][1]; i++) assert_int_equal(sp_nodes_rx(&s, &a[i]), SW_OK);
+        for (int i = 1; i < nb; i++) assert_int_equal(sp_nodes_rx(&s, &b[i]), SW_OK);
+        assert_true(s.status_seen && s.status_step == 8); /* its status was taken */
+        assert_false(sp_nodes_complete(&s, 8, true));
+        /* the plant repeats; the controller sends the same answer again (fresh counters) */
+        for (int i = 0; i < nb; i++) sw_protect(&p.tx, &b[i]);
+        for (int i = 0; i < nb; i++) assert_int_equal(sp_nodes_rx(&s, &b[i]), SW_OK);
+        assert_true(sp_nodes_complete(&s, 8, true));
+        for (int j = 0; j < J6; j++)
+            assert_float_equal(s.tau[j], -0.2 * (double)(j + 1), HALF(SW_RES_TORQUE));
+    }
+}
+
 /* The controller's torque frames for step k, every joint commanded tau0 * (j + 1). */
 static void deliver(sp_nodes *s, sc_port *p, long k, float tau0)
 {
@@ -276,6 +321,7 @@ int main(void)
         cmocka_unit_test(test_yaw_unwrap_over_turns),
         cmocka_unit_test(test_command_timing),
         cmocka_unit_test(test_complete_and_hold),
+        cmocka_unit_test(test_stage_one_answer),
         cmocka_unit_test(test_watchdog_stops_stale_torque),
         cmocka_unit_test(test_watchdog_off_holds),
         cmocka_unit_test(test_every_joint_torque),

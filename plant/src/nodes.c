@@ -14,12 +14,28 @@ void sp_nodes_init(sp_nodes *s, int n_links, long cmd_every)
     s->cmd_every = cmd_every > 0 ? cmd_every : 1;
     s->cmd_last = -1;
     s->want_step = -1;
+    s->stage_pos = -1;
     sp_nodes_set_watchdog(s, SP_NODES_WATCHDOG_DEFAULT);
 }
 
 void sp_nodes_set_watchdog(sp_nodes *s, long periods)
 {
     s->wd_periods = periods > 0 ? periods : 0;
+}
+
+void sp_nodes_stage_clear(sp_nodes *s)
+{
+    s->stage_tau_fresh = 0;
+    s->stage_telem_fresh[0] = s->stage_telem_fresh[1] = 0;
+    s->stage_pos = -1;
+}
+
+/* Stages a frame at order position pos of an answer (sp_nodes.h, want_step): one that
+ * does not come after the last staged begins another answer. */
+static void stage_at(sp_nodes *s, int pos)
+{
+    if (pos <= s->stage_pos) sp_nodes_stage_clear(s);
+    s->stage_pos = pos;
 }
 
 int sp_nodes_sense(sp_nodes *s, const double *phi, const double *phi_rate, double imu_yaw,
@@ -66,12 +82,7 @@ sw_result sp_nodes_rx(sp_nodes *s, const sw_frame *f)
     switch (m.type) {
     case SW_T_TORQUE: {
         const bool stage = s->want_step >= 0;
-        if (stage && m.index == 0) {
-            /* an answer starts with torque group 0: what is staged belongs to another
-             * (one whose closing status was lost) */
-            s->stage_tau_fresh = 0;
-            s->stage_telem_fresh[0] = s->stage_telem_fresh[1] = 0;
-        }
+        if (stage) stage_at(s, m.index);
         for (int i = 0; i < m.u.torque.n; i++) {
             int j = m.index * SW_TORQUE_PER_FRAME + i;
             (stage ? s->stage_tau : s->tau)[j] = (double)m.u.torque.tau[i];
@@ -93,8 +104,7 @@ sw_result sp_nodes_rx(sp_nodes *s, const sw_frame *f)
                 s->telem_fresh[0] |= s->stage_telem_fresh[0];
                 s->telem_fresh[1] |= s->stage_telem_fresh[1];
             }
-            s->stage_tau_fresh = 0;
-            s->stage_telem_fresh[0] = s->stage_telem_fresh[1] = 0;
+            sp_nodes_stage_clear(s);
             if (!ours && m.u.status.step != 0xFFFF) break; /* another step's answer */
         }
         s->status_seen = true;
@@ -102,6 +112,7 @@ sw_result sp_nodes_rx(sp_nodes *s, const sw_frame *f)
         break;
     case SW_T_TELEM:
         if (s->want_step >= 0) {
+            stage_at(s, sw_torque_groups((uint8_t)s->n_joints) + m.index);
             s->stage_telem[m.index] = m.u.telem.value;
             s->stage_telem_fresh[m.index / 64] |= (uint64_t)1 << (m.index % 64);
             break;

@@ -149,8 +149,7 @@ static int to_ctrl(void *self, const run_sensors *s, double hc, double vc, long 
     memcpy(b->period_tx, f, (size_t)n * sizeof f[0]);
     b->n_period_tx = n;
     /* nothing that came before we asked is the answer of this step */
-    b->nodes.stage_tau_fresh = 0;
-    b->nodes.stage_telem_fresh[0] = b->nodes.stage_telem_fresh[1] = 0;
+    sp_nodes_stage_clear(&b->nodes);
     for (int i = 0; i < n; i++) {
         sc_host_rx(&b->monitor, &f[i], NULL);
         if (sb_send(b->bus, &f[i])) {

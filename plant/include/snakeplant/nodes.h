@@ -49,13 +49,17 @@ typedef struct {
     /* lockstep answer staging: with want_step >= 0 (the step awaited), torques and
      * telemetry are held until the CTRL_STATUS that closes them (the controller sends
      * it last) and taken only when its echo is want_step: a late or repeated answer of
-     * another step never changes what the plant applies or logs.  -1 (default): every
+     * another step never changes what the plant applies or logs.  An answer's frames
+     * come in one order (torque groups, then telemetry by index, then the status), so a
+     * frame that does not come after the last one staged starts another answer: what is
+     * staged (an answer whose status was lost) is dropped first.  -1 (default): every
      * frame applies as it comes (real time). */
     long want_step;
     double stage_tau[SW_MAX_JOINTS];
     uint64_t stage_tau_fresh;
     float stage_telem[SW_TEL_PHI_REF + SW_MAX_JOINTS];
     uint64_t stage_telem_fresh[2];
+    int stage_pos;                /* order of the last frame staged, -1: none        */
     /* command watchdog (sp_nodes_apply) */
     long wd_periods;              /* timeout in periods; 0: hold commands forever    */
     long tau_age[SW_MAX_JOINTS];  /* periods since the joint's last command          */
@@ -72,6 +76,9 @@ void sp_nodes_init(sp_nodes *s, int n_links, long cmd_every);
 /* The joints' command watchdog timeout in control periods (>= 1), or 0 to hold every
  * command until the next however old (no watchdog). */
 void sp_nodes_set_watchdog(sp_nodes *s, long periods);
+
+/* Drops the staged (lockstep) answer: nothing staged so far is taken. */
+void sp_nodes_stage_clear(sp_nodes *s);
 
 /* Sensor frames for one period: JOINT_STATE_1..J (phi, phi_rate), IMU (yaw of the IMU
  * link, any angle: sent modulo 2 pi; its rate), BODY_VEL (vel, world), in that order.
