@@ -20,15 +20,4 @@ fail() { echo "FAIL: $*"; exit 1; }
 need() { for f in "$@"; do [ -e "$f" ] || fail "missing $f (run make all)"; done; }
 # json FILE EXPR: evaluates a Python expression on the JSON document d.
 json() { /usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print($2)" "$1"; }
-# catches PID SIGNO: waits (up to 30 s) until process PID has a handler for signal SIGNO
-# (its SigCgt mask in /proc); fails when the process is gone or never catches it
-catches() {
-  local n m
-  for ((n = 0; n < 3000; n++)); do
-    m=$(sed -n 's/^SigCgt:[[:space:]]*//p' "/proc/$1/status" 2>/dev/null)
-    [ -n "$m" ] || return 1
-    (( 0x$m >> ($2 - 1) & 1 )) && return 0
-    sleep 0.01
-  done
-  return 1
-}
+. tests/lib/proc.sh # catches PID SIGNO

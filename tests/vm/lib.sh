@@ -3,7 +3,8 @@
 #   inner        runs on a vcan interface $CAN_IF and writes its files to $OUT; exit 0 = pass
 #   host_check   (optional) runs afterwards on the host, in the repo, with $OUT holding the
 #                files inner wrote (python-can and other host-only checks)
-#   VM_FILES     repo-relative files inner needs (programs get their shared libraries)
+#   VM_FILES     repo-relative files inner needs (programs get their shared libraries;
+#                lib.sh and tests/lib/proc.sh come anyway)
 #   VM_PYTHON    (optional) python modules inner imports in the VM (run-in-vm.sh --python)
 #   VM_ENV       (optional) names of environment variables passed on to inner in the VM
 #                (those set on the host; direct mode has them anyway)
@@ -13,6 +14,8 @@
 #   VCAN_MODE=vm      in the VM of scripts/vm/run-in-vm.sh (qemu, TCG), on its vcan0
 #   VCAN_MODE=auto    (default) direct when this host's kernel has vcan, else vm, else skip (77)
 # VCAN_KEEP=DIR keeps the files inner wrote in DIR.
+
+. "$(dirname "$0")/../lib/proc.sh" # catches PID SIGNO
 
 vt_name=$(basename "$0" .sh)
 # The script as seen from the repo root (vcan_test_main changes there).
@@ -164,7 +167,7 @@ run_direct() {
 }
 
 run_vm() {
-  set -- --file tests/vm/lib.sh --file "$vt_self"
+  set -- --file tests/vm/lib.sh --file tests/lib/proc.sh --file "$vt_self"
   for f in $VM_FILES; do set -- "$@" --file "$f"; done
   [ -n "${VM_PYTHON:-}" ] && set -- "$@" --python "$VM_PYTHON"
   set -- "$@" -- env

@@ -62,19 +62,6 @@ lockstep() {
   wait "$c_pid" || fail "$1: snake-ctrl exited $?"
 }
 
-# catches PID SIGNO: waits (up to 60 s) until process PID has a handler for signal SIGNO
-# (its SigCgt mask in /proc); fails when the process is gone
-catches() {
-  local n=0 m
-  while [ $n -lt 600 ]; do
-    m=$(sed -n 's/^SigCgt:[[:space:]]*//p' "/proc/$1/status" 2>/dev/null) || return 1
-    [ -n "$m" ] || return 1
-    [ $(( 0x$m >> ($2 - 1) & 1 )) -eq 1 ] && return 0
-    sleep 0.1; n=$((n + 1))
-  done
-  return 1
-}
-
 # realtime NAME DURATION SIM_FAULTS CTRL_FAULTS [stall]: the controller runs until it gets
 # SIGTERM once the plant has ended (the emulated plant runs slower than real time)
 realtime() {
