@@ -177,7 +177,10 @@ static void test_roundtrip_every_frame(void **state)
     sw_pack_sync_flags(&tx, &f, 7, SW_SYNC_FLAG_END);
     roundtrip(&f, &m);
     assert_int_equal(m.u.sync.flags, SW_SYNC_FLAG_END);
-    f.data[1] |= 0x20; /* an undefined SYNC flag */
+    sw_pack_sync_flags(&tx, &f, 8, SW_SYNC_FLAG_CMD);
+    roundtrip(&f, &m);
+    assert_int_equal(m.u.sync.flags, SW_SYNC_FLAG_CMD);
+    f.data[1] |= 0x40; /* an undefined SYNC flag */
     f.data[0] = sw_frame_crc(&f);
     assert_int_equal(sw_unpack(&f, J6, &m), SW_REJ_RANGE);
 

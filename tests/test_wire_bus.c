@@ -248,6 +248,54 @@ static void test_ctrlside_steps(void **state)
     assert_int_equal(sc_host_step_t_us(3, 0.002), 6000);
 }
 
+/* One lockstep period of the plant into c: the sensor frames, a NAV_CMD unless lost
+ * (cmd 0: the period has none), the SYNC flagged when the period carried one.  Returns
+ * sc_host_rx's verdict on the SYNC. */
+static int plant_period(sc_host *c, sw_tx *tx, uint16_t k, int cmd, bool cmd_lost, float speed)
+{
+    sw_frame f;
+    sw_result r;
+    for (uint8_t j = 0; j < 5; j++) {
+        sw_pack_joint(tx, &f, j, 0.01f * (float)k, 0.0f);
+        assert_int_equal(sc_host_rx(c, &f, &r), 0);
+    }
+    sw_pack_imu(tx, &f, 0.0f, 0.0f);
+    assert_int_equal(sc_host_rx(c, &f, &r), 0);
+    sw_pack_body_vel(tx, &f, 0.0f, 0.0f);
+    assert_int_equal(sc_host_rx(c, &f, &r), 0);
+    if (cmd) {
+        sw_pack_nav_cmd(tx, &f, 0.0f, speed, 0);
+        if (!cmd_lost) assert_int_equal(sc_host_rx(c, &f, &r), 0);
+    }
+    sw_pack_sync_flags(tx, &f, k, cmd ? SW_SYNC_FLAG_CMD : 0u);
+    return sc_host_rx(c, &f, &r);
+}
+
+/* Lockstep: a period whose SYNC says it carried a command is not ready until the
+ * command is in (a lost one comes with the plant's repeat); one without is ready on its
+ * sensor frames. */
+static void test_ctrlside_waits_for_command(void **state)
+{
+    (void)state;
+    sc_host c;
+    sc_host_init(&c, 6, 0.002);
+    sw_tx tx;
+    sw_tx_init(&tx);
+    sc_input in;
+    assert_int_equal(plant_period(&c, &tx, 0, 0, false, 0.0f), 1);
+    assert_true(sc_host_ready(&c));
+    sc_host_input(&c, &in);
+    assert_int_equal(plant_period(&c, &tx, 1, 1, true, 0.2f), 1);
+    assert_false(sc_host_ready(&c)); /* the command was lost: wait */
+    assert_int_equal(plant_period(&c, &tx, 1, 1, false, 0.2f), 2); /* the repeat */
+    assert_true(sc_host_ready(&c));
+    sc_host_input(&c, &in);
+    assert_float_equal(in.speed_cmd, 0.2, 0.5 * SW_RES_SPEED);
+    assert_true(in.fresh & SC_IN_CMD);
+    assert_int_equal(plant_period(&c, &tx, 2, 1, false, 0.3f), 1);
+    assert_true(sc_host_ready(&c));
+}
+
 /* A raw LCM sender: one batch of a joint frame with the given sequence number. */
 static void raw_batch(lcm_t *l, int64_t source, int32_t seq, float angle)
 {
@@ -684,6 +732,7 @@ int main(void)
         cmocka_unit_test(test_can_errors_say_what_to_do),
         cmocka_unit_test(test_lcm_two_nodes),
         cmocka_unit_test(test_ctrlside_steps),
+        cmocka_unit_test(test_ctrlside_waits_for_command),
         cmocka_unit_test(test_ctrlside_sync_window),
         cmocka_unit_test(test_ctrlside_restarted_peers),
         cmocka_unit_test(test_lcm_replayed_batches_dropped),

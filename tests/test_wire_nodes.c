@@ -1,6 +1,7 @@
 /* test_wire_nodes.c: the plant's bus nodes (plant/nodes): sensor frames as the
  * controller's port decodes them, yaw of many turns, the command source's timing (first
- * frame starts, repeats at its period, sends on change), the lockstep completeness rule,
+ * frame starts, repeats at its period, sends on change; the SYNC flags the periods that
+ * carried one), the lockstep completeness rule,
  * torque hold and the joint nodes' command watchdog. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -80,7 +81,8 @@ static void test_command_timing(void **state)
     long first = -1;
     for (long k = 0; k < 200; k++) {
         double h = k < 120 ? 0.5 : 0.7; /* a change at k = 120 */
-        if (sp_nodes_command(&s, k, h, 0.1, &f)) {
+        const int cmd = sp_nodes_command(&s, k, h, 0.1, &f);
+        if (cmd) {
             assert_int_equal(sw_rx_accept(&rx, &f, J6, &m), SW_OK);
             if (first < 0) {
                 first = k;
@@ -91,6 +93,13 @@ static void test_command_timing(void **state)
             assert_true(k % 50 == 0 || k == 120 || k == 170);
             sent++;
         }
+        /* the period's SYNC says whether it carried a command (a lockstep controller
+         * waits for a lost one) */
+        sw_frame sy;
+        sp_nodes_sync(&s, k, &sy);
+        assert_int_equal(sw_rx_accept(&rx, &sy, J6, &m), SW_OK);
+        assert_int_equal(m.u.sync.step, (uint16_t)k);
+        assert_int_equal(m.u.sync.flags, cmd ? SW_SYNC_FLAG_CMD : 0);
         /* the controller reports running after the first command */
         sw_pack_status(&ctrl, &st, 1, 0, (uint16_t)k);
         assert_int_equal(sp_nodes_rx(&s, &st), SW_OK);

@@ -31,6 +31,7 @@ static int host_rx(sc_host *c, const sw_frame *f, bool stamped, uint32_t t_rx_us
     if (res) *res = r;
     if (r != SW_OK || f->id != SW_ID_SYNC || c->port.ended != ended) return 0;
     const uint8_t ctr = (uint8_t)(f->data[1] & 0x0Fu);
+    c->sync_cmd = ((f->data[1] >> 4) & SW_SYNC_FLAG_CMD) != 0u;
     c->sync_gap = c->have_ctr && (uint8_t)((ctr - c->sync_ctr) & 0x0Fu) != 1u;
     c->have_ctr = true;
     c->sync_ctr = ctr;
@@ -55,6 +56,14 @@ int sc_host_rx(sc_host *c, const sw_frame *f, sw_result *res)
 int sc_host_rx_at(sc_host *c, const sw_frame *f, uint32_t t_rx_us, sw_result *res)
 {
     return host_rx(c, f, true, t_rx_us, res);
+}
+
+bool sc_host_ready(const sc_host *c)
+{
+    const sc_port *q = &c->port;
+    const uint64_t all = q->n_joints >= 64 ? ~(uint64_t)0 : (((uint64_t)1 << q->n_joints) - 1u);
+    const uint32_t need = SC_IN_IMU | SC_IN_VEL | (c->sync_cmd ? SC_IN_CMD : 0u);
+    return (q->in.joints_fresh & all) == all && (q->in.fresh & need) == need;
 }
 
 void sc_host_input(sc_host *c, sc_input *in)

@@ -71,7 +71,10 @@ int sp_nodes_command(sp_nodes *s, long k, double heading, double speed, sw_frame
 
 void sp_nodes_sync(sp_nodes *s, long k, sw_frame *out)
 {
-    sw_pack_sync(&s->tx, out, (uint16_t)(k & 0xFFFF));
+    /* flagged when this period's frames carry a command (sp_nodes_command of step k): a
+     * lockstep controller that lost it waits for the repeat instead of running on the
+     * previous one */
+    sw_pack_sync_flags(&s->tx, out, (uint16_t)(k & 0xFFFF), s->cmd_last == k ? SW_SYNC_FLAG_CMD : 0u);
 }
 
 sw_result sp_nodes_rx(sp_nodes *s, const sw_frame *f)

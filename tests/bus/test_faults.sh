@@ -2,7 +2,8 @@
 # The missions under injected faults (bus/src/sb_fault.c, --faults), over LCM.  Each case
 # states what must hold:
 #  lockstep, faults on one side of the link (drop 1 % / 5 %, corrupt 2 %, duplicates +
-#  replays 5 % each, reorders 5 % on the plant's side): the run completes and its log
+#  replays 5 % each, reorders 5 % on the plant's side; the navigation mission with 5 % of
+#  the plant's frames lost): the run completes and its log
 #  equals the fault-free
 #  in-process log byte for byte: no frame that failed a check was ever acted on (a
 #  duplicate, a replay, a late or a corrupted frame changed nothing) and every lost one
@@ -18,7 +19,7 @@
 SCN=${SCN:-scenarios/paper_heading_45.json}
 LS=${LS_DURATION:-3}; RT=${RT_DURATION:-5}
 [ -n "${SOAK:-}" ] && { LS=10; RT=20; }
-need "$SCN" $BIN/snake-run $BIN/snake-sim $BIN/snake-ctrl
+need "$SCN" $BIN/snake-run $BIN/snake-sim $BIN/snake-ctrl $BIN/snake-nav
 $BIN/snake-run "$SCN" --duration "$LS" --out "$WORK/ref" --quiet || fail "snake-run"
 
 # run NAME MODE DURATION SIM_FAULTS CTRL_FAULTS [SCENARIO]
@@ -44,6 +45,22 @@ for c in "s_drop1|drop=0.01,seed=11|" "s_drop5|drop=0.05,seed=12|" "c_drop5||dro
   cmp -s "$WORK/ref/log.csv" "$WORK/$name/log.csv" || fail "$name: lockstep log differs from the fault-free one"
   echo "ok: lockstep $name (${sf:+plant $sf}${cf:+controller $cf}): log identical to the fault-free run; repeats $(json "$WORK/$name/summary.json" 'd["bus"]["repeats"]'), $( [ -n "$sf" ] && echo "injected $(injected "$name"), controller rx $(ctrl_injected "$name")" || echo "plant rx $(json "$WORK/$name/summary.json" 'd["bus"]["plant_rx"]')")"
 done
+
+# lockstep navigation (commands that change at 10 Hz, relayed by the plant): with the
+# plant's frames lost, every lost command is waited for (the SYNC says the period carried
+# one), so the log equals the fault-free in-process one
+NAV=scenarios/paper_nav.json
+$BIN/snake-run "$NAV" --duration "$LS" --out "$WORK/nav_ref" --quiet || fail "snake-run $NAV"
+$BIN/snake-ctrl --bus "$BUS" --lockstep "$NAV" --duration "$LS" --summary "$WORK/nav5.ctrl.json" --quiet 2> "$WORK/nav5.ctrl.err" &
+cp=$!; PIDS+=($cp)
+$BIN/snake-nav --bus "$BUS" "$NAV" --quiet 2> "$WORK/nav5.nav.err" &
+np=$!; PIDS+=($np)
+$BIN/snake-sim --bus "$BUS" --lockstep "$NAV" --duration "$LS" --faults drop=0.05,seed=19 --repeat 0.005 \
+  --out "$WORK/nav5" --quiet 2> "$WORK/nav5.sim.err" || fail "nav5: snake-sim exited $?: $(cat "$WORK/nav5.sim.err")"
+wait $cp || fail "nav5: snake-ctrl exited $?: $(cat "$WORK/nav5.ctrl.err")"
+kill $np 2>/dev/null; wait $np 2>/dev/null; PIDS=()
+cmp -s "$WORK/nav_ref/log.csv" "$WORK/nav5/log.csv" || fail "nav5: lockstep navigation log differs from the fault-free one"
+echo "ok: lockstep nav5 (plant drop=0.05,seed=19, $NAV): log identical to the fault-free run; commands sent $(json "$WORK/nav5/summary.json" 'd["bus"]["frames_by_id"]["0x010"]'), injected $(injected nav5), steps run on incomplete inputs $(json "$WORK/nav5.ctrl.json" 'd["forced"]')"
 
 # real time: bounded
 SANITIZED=0; grep -qa __asan_init "$BIN/snake-ctrl" && SANITIZED=1

@@ -25,20 +25,20 @@
 #  a 1 s controller stall at 3 s (bus.faults.controller "stall=3:1", 6 s run): the
 #    joints drive no torque from 3 periods (3 ms) after its last command to the stall's
 #    end, it safe-stops (sensor timeout) and the drives are off over the last second.
-# Over LCM (SNAKE_CANFD batches), lockstep, 1 s: faults on the plant's side (--faults:
+# Over LCM (SNAKE_CANFD batches), lockstep, 3 s: faults on the plant's side (--faults:
 # drop, corrupt 2 %, duplicates, replays 3 %) and on the controller's (the scenario's
 # bus.faults.controller with the FD layout, read by snake-ctrl; drop and corrupt 0.3 %:
 # its 39 frames a period, telemetry included, would otherwise make most periods repeat)
 # the log equals
 # snake-run's fault-free log byte for byte (every lost frame made good by a repeat,
 # no rejected one acted on).
-# make soak (SOAK=1): the scenario's 30 s, the random loss with three seeds (the LCM
-# lockstep runs stay 1 s: docs/faults.md, "Limits", a lost first command).
+# make soak (SOAK=1): the scenario's 30 s, the random loss with three seeds, the LCM
+# lockstep runs 10 s.
 . "$(dirname "$0")/lib.sh"
 SCN=scenarios/fd_16link_1khz.json
 DISP=${DISP:-0.95}
-LS=1; seeds=(1); DUR=10
-[ -n "${SOAK:-}" ] && { seeds=(1 2 3); DUR=30; }
+LS=3; seeds=(1); DUR=10
+[ -n "${SOAK:-}" ] && { seeds=(1 2 3); DUR=30; LS=10; }
 need $BIN/snake-run $BIN/snake-sim $BIN/snake-ctrl "$SCN"
 
 # check NAME MUST: the bounds, nothing lost, and MUST (run | bounded | same | corrupt | stall)

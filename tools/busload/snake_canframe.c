@@ -111,7 +111,7 @@ static int decode_one(sw_rx *rx, uint8_t nj, const char *text, unsigned long *n)
         printf(" ctr=%u", m.counter);
         switch (m.type) {
         case SW_T_NAV_CMD: printf(" NAV_CMD heading=%.4f speed=%.4f flags=%u", m.u.nav.heading, m.u.nav.speed, m.u.nav.flags); break;
-        case SW_T_SYNC: printf(" SYNC step=%u", m.u.sync.step); break;
+        case SW_T_SYNC: printf(" SYNC step=%u flags=%u", m.u.sync.step, m.u.sync.flags); break;
         case SW_T_TORQUE:
             printf(" TORQUE_CMD group=%u", m.index);
             for (int i = 0; i < m.u.torque.n; i++) printf(" tau%d=%.4f", m.index * 3 + i + 1, m.u.torque.tau[i]);
@@ -223,7 +223,7 @@ static void print_dbc(int n_links, int fd)
     printf(" SG_ HeadingCmd : 16|16@1- (0.001,0) [-32|32] \"rad\" CTRL\n"
            " SG_ SpeedCmd : 32|16@1- (0.0001,0) [0|1] \"m/s\" CTRL\n\n");
     printf("BO_ %u SYNC: %d PLANT\n", SW_ID_SYNC, SW_DLC_SYNC);
-    e2e("CTRL", "Flags", 1);
+    e2e("CTRL", "Flags", 3);
     printf(" SG_ Step : 16|16@1+ (1,0) [0|65535] \"\" CTRL\n\n");
     if (fd) print_fd_torque(nj);
     for (int g = 0; !fd && g < groups; g++) {
@@ -271,7 +271,7 @@ static void print_dbc(int n_links, int fd)
     }
     printf("\n\n");
     printf("CM_ BO_ %u \"Navigation command: desired heading (not wrapped) and forward speed. Flags bit0 start, bit1 stop.\";\n", SW_ID_NAV_CMD);
-    printf("CM_ BO_ %u \"End of the sensor frames of plant step k (low 16 bits). Flags bit0: the run is over, no step k follows.\";\n", SW_ID_SYNC);
+    printf("CM_ BO_ %u \"End of the sensor frames of plant step k (low 16 bits). Flags bit0: the run is over, no step k follows; bit1: the period carried a NAV_CMD (a lockstep controller waits for it).\";\n", SW_ID_SYNC);
     for (int g = 0; !fd && g < groups; g++) {
         int k = nj - 3 * g > 3 ? 3 : nj - 3 * g;
         printf("CM_ BO_ %u \"Torque commands, joints %d..%d.\";\n", SW_ID_TORQUE_BASE + (unsigned)g, 3 * g + 1, 3 * g + k);

@@ -117,6 +117,7 @@ typedef struct {
     sw_frame last_tx[SC_PORT_MAX_TX]; /* the last period's frames, for a repeat        */
     int n_last_tx;
     long resent;          /* lockstep: answers sent again on the plant's repeated SYNC */
+    long forced;          /* lockstep: steps run on incomplete inputs after the repeats */
     /* real time: frames carry their receive time (sb_recv_at) to the supervisor */
     int64_t t0;           /* the controller clock's zero, ns (sb_now_ns)              */
     sw_frame held;        /* a frame that arrived after the input in hand was closed  */
@@ -226,16 +227,8 @@ static int wait_first_sync(ctrl_proc *p, double timeout, bool *synced)
     return 0;
 }
 
-/* Lockstep: every sensor frame of step k is in (all joints, IMU, velocity). */
-static bool sensors_complete(const ctrl_proc *p)
-{
-    const sc_port *q = &p->cs.port;
-    const uint64_t all = q->n_joints >= 64 ? ~(uint64_t)0 : (((uint64_t)1 << q->n_joints) - 1u);
-    return (q->in.joints_fresh & all) == all &&
-           (q->in.fresh & (SC_IN_IMU | SC_IN_VEL)) == (SC_IN_IMU | SC_IN_VEL);
-}
-
-/* One period per SYNC.  A step runs when its SYNC and every sensor frame of it are in; a
+/* One period per SYNC.  A step runs when its SYNC and every sensor frame of it are in, and
+ * its command when the SYNC says the period carried one (sc_host_ready); a
  * step whose frames were lost waits for the plant's repeats (which resend them), and is
  * run on what is there after 8 of them; a repeat of a step already answered gets the same
  * answer again (fresh counters).  So lost, duplicated or late frames never change what
@@ -249,7 +242,9 @@ static int run_lockstep(ctrl_proc *p, long n_periods, double timeout)
     bool done = false, force = false;
     unsigned pending_repeats = 0;
     for (;;) {
-        if (pending && !done && (force || sensors_complete(p))) {
+        const bool ready = sc_host_ready(&p->cs);
+        if (pending && !done && (force || ready)) {
+            if (!ready) p->forced++;
             sc_input in;
             sc_host_input(&p->cs, &in);
             if (period(p, &in)) {
@@ -286,7 +281,8 @@ static int run_lockstep(ctrl_proc *p, long n_periods, double timeout)
                 /* a SYNC was lost before this one: sensor frames of that (repeated)
                  * period may be among the fresh ones; wait for this step's own */
                 p->cs.port.in.joints_fresh = 0;
-                p->cs.port.in.fresh &= ~(uint32_t)(SC_IN_IMU | SC_IN_VEL);
+                p->cs.port.in.fresh &=
+                    ~(uint32_t)(SC_IN_IMU | SC_IN_VEL | (p->cs.sync_cmd ? SC_IN_CMD : 0u));
             }
         }
         if (got == 1) {
@@ -595,6 +591,7 @@ int main(int argc, char **argv)
         /* written whatever ended the run: "completed": false when the plant fell silent,
          * the bus failed or a signal came (docs/faults.md) */
         json_object_set_new(root, "resent", json_integer((json_int_t)p.resent));
+        json_object_set_new(root, "forced", json_integer((json_int_t)p.forced));
         /* the CAN FD layout: what its receiver rejected of the packed frames */
         const sw_counts *fdc = sb_fd_get_counts(p.bus);
         if (fdc) json_object_set_new(root, "rx_fd", run_bus_counts_json(fdc));

@@ -284,7 +284,7 @@ void sw_pack_nav_cmd(sw_tx *tx, sw_frame *f, float heading, float speed, uint8_t
 
 void sw_pack_sync_flags(sw_tx *tx, sw_frame *f, uint16_t step, uint8_t flags)
 {
-    start(f, SW_ID_SYNC, SW_DLC_SYNC, flags & SW_SYNC_FLAG_END);
+    start(f, SW_ID_SYNC, SW_DLC_SYNC, flags & (SW_SYNC_FLAG_END | SW_SYNC_FLAG_CMD));
     put16(&f->data[2], step);
     protect_slot(tx, f, SLOT_SYNC);
 }
@@ -422,7 +422,7 @@ static sw_result decode(const sw_frame *f, uint8_t n_joints, bool crc, sw_msg *m
         return SW_OK;
     }
     if (s == SLOT_SYNC) {
-        if ((flags & ~SW_SYNC_FLAG_END) != 0)
+        if ((flags & ~(SW_SYNC_FLAG_END | SW_SYNC_FLAG_CMD)) != 0)
             return SW_REJ_RANGE;
         m->type = SW_T_SYNC;
         m->u.sync.step = getu16(&d[2]);

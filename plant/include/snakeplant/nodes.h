@@ -95,7 +95,8 @@ int sp_nodes_sense(sp_nodes *s, const double *phi, const double *phi_rate, doubl
  * safe stop is never restarted this way).  Returns 0 or 1 frames. */
 int sp_nodes_command(sp_nodes *s, long k, double heading, double speed, sw_frame *out);
 
-/* The SYNC that closes period k's sensor frames. */
+/* The SYNC that closes period k's sensor frames; flagged SW_SYNC_FLAG_CMD when
+ * sp_nodes_command sent a command for step k. */
 void sp_nodes_sync(sp_nodes *s, long k, sw_frame *out);
 
 /* One frame from the bus: checked and applied (torques, status, telemetry, rejects).

@@ -62,6 +62,8 @@
 
 /* SYNC flags (byte 1, bits 7:4). */
 #define SW_SYNC_FLAG_END 0x1u      /* the plant's run is over: no step k follows */
+#define SW_SYNC_FLAG_CMD 0x2u      /* the period's frames include a NAV_CMD (sent before
+                                      the SYNC): a lockstep controller waits for it */
 
 /* NAV_CMD flags (byte 1, bits 7:4). */
 #define SW_NAV_FLAG_START 0x1u     /* request IDLE -> RUNNING */
@@ -170,7 +172,8 @@ void sw_protect(sw_tx *tx, sw_frame *f);
  * nearest count and saturated to the valid range (docs/wire.md). */
 void sw_pack_nav_cmd(sw_tx *tx, sw_frame *f, float heading, float speed, uint8_t flags);
 void sw_pack_sync(sw_tx *tx, sw_frame *f, uint16_t step);
-/* SYNC with flags (SW_SYNC_FLAG_END: the plant stops; step = the step that will not come). */
+/* SYNC with flags (SW_SYNC_FLAG_END: the plant stops; step = the step that will not come;
+ * SW_SYNC_FLAG_CMD: the period carried a NAV_CMD). */
 void sw_pack_sync_flags(sw_tx *tx, sw_frame *f, uint16_t step, uint8_t flags);
 /* Torque group g: joints 3g .. 3g+k-1 from tau[0..k-1], k = 1..3. */
 void sw_pack_torque(sw_tx *tx, sw_frame *f, uint8_t group, const float *tau, uint8_t k);

@@ -21,6 +21,8 @@ typedef struct {
                          before it (its period's frames may be among the fresh) */
     bool have_ctr;
     uint8_t sync_ctr; /* alive counter of the last accepted SYNC    */
+    bool sync_cmd;    /* the last accepted SYNC (new or repeated) says its period carried
+                         a NAV_CMD (SW_SYNC_FLAG_CMD): sc_host_ready waits for it */
 } sc_host;
 
 void sc_host_init(sc_host *c, int n_links, double tc);
@@ -32,6 +34,9 @@ int sc_host_rx(sc_host *c, const sw_frame *f, sw_result *res);
 /* The same for a frame received at t_rx_us on the controller clock (the port's rx_stamp
  * and rx_t, sc_port.h: every frame of a port this way, or none). */
 int sc_host_rx_at(sc_host *c, const sw_frame *f, uint32_t t_rx_us, sw_result *res);
+/* Lockstep: whether every input of the current step is in: each joint's state, the IMU,
+ * the body velocity, and the period's NAV_CMD when its SYNC says it carried one. */
+bool sc_host_ready(const sc_host *c);
 /* The controller input of the current step (t_us from the step). */
 void sc_host_input(sc_host *c, sc_input *in);
 /* The controller's frames for the current step (step echo = c->step). */
