@@ -22,7 +22,7 @@ if host_has_vcan; then
 fi
 command -v qemu-system-x86_64 >/dev/null || skip "qemu-system-x86_64 missing (scripts/deps.sh)"
 for f in build/bin/snake-sim build/bin/snake-ctrl; do [ -e "$f" ] || fail "missing $f (make all)"; done
-scripts/vm/run-in-vm.sh --timeout "${VM_TIMEOUT:-180}" --file tests/vm/lib.sh \
+scripts/vm/run-in-vm.sh --timeout "${VM_TIMEOUT:-180}" --file tests/vm/lib.sh --file tests/lib/proc.sh \
   --file tests/vm/test_vcan_smoke.sh --file tests/vm/test_vcan_navcmd.sh --file tests/vm/pycan_recv.py \
   --file build/bin/snake-sim --file build/bin/snake-ctrl --file scenarios/paper_heading_45.json \
   --file "$vt_self" -- sh "$vt_self" --inner
