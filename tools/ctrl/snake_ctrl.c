@@ -227,10 +227,16 @@ static int wait_first_sync(ctrl_proc *p, double timeout, bool *synced)
     return 0;
 }
 
+/* Repeats of a pending step before it runs on incomplete inputs.  8 (twice the resync
+ * and two) ran a step of paper_nav at 5 % loss on a stale sensor in 1 of 6 runs of
+ * 10 s: a loss of 4 frames of one identifier in a row is that frequent there, and its
+ * resynchronisation then needs 3 repeats in a row that arrive. */
+#define LOCKSTEP_FORCE_REPEATS 32u
+
 /* One period per SYNC.  A step runs when its SYNC and every sensor frame of it are in, and
  * its command when the SYNC says the period carried one (sc_host_ready); a
  * step whose frames were lost waits for the plant's repeats (which resend them), and is
- * run on what is there after 8 of them; a repeat of a step already answered gets the same
+ * run on what is there after LOCKSTEP_FORCE_REPEATS of them; a repeat of a step already answered gets the same
  * answer again (fresh counters).  So lost, duplicated or late frames never change what
  * the controller computes. */
 static int run_lockstep(ctrl_proc *p, long n_periods, double timeout)
@@ -291,9 +297,10 @@ static int run_lockstep(ctrl_proc *p, long n_periods, double timeout)
             t_in = now;
         } else if (got == 2 && pending) {
             /* the plant resends all it has; a sensor whose counter fell out of its window
-             * needs SW_COUNTER_RESYNC resends to be taken again: run on what is there
-             * only after a few more (a plant that never sends it) */
-            if (++pending_repeats >= 2 * SW_COUNTER_RESYNC + 2) force = true;
+             * (SW_COUNTER_WINDOW of it lost in a row) needs SW_COUNTER_RESYNC resends in a
+             * row to be taken again, and some of those are lost too: run on what is there
+             * only after LOCKSTEP_FORCE_REPEATS (a plant that never sends it) */
+            if (++pending_repeats >= LOCKSTEP_FORCE_REPEATS) force = true;
         } else if (got == 2 && p->n_last_tx > 0) {
             /* the plant did not get our answer (lost, or it took us for a new
              * controller): the same frames again, fresh counters */
