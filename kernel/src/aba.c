@@ -185,6 +185,43 @@ static SK_INLINE void friction_force(const fric_par *m, sk_friction mode, int i,
     *fy = ft * s + fn * c;
 }
 
+/* Kinematics, tail to head, of the links whose cos, sin are in L (link_trig): joint point
+ * velocities, velocity-product terms, centre velocities and the friction's slip (with its
+ * slopes when jac, for Coulomb friction; nothing for none).  Its square roots and divisions
+ * overlap across the iterations of this short loop.  aba_run's and aba_pair_run's. */
+static SK_INLINE void link_kinematics(sk_link_ws *restrict L, int n, const double *half_len,
+                                      const double *qd, const fric_par *fp, sk_friction mode,
+                                      int jac)
+{
+    double vx = qd[0], vy = qd[1]; /* velocity of the joint point P_i */
+    double wprev = 0.0;
+    for (int i = 0; i < n; i++) {
+        sk_link_ws *k = &L[i];
+        const double c = k->c, s = k->s;
+        const double li = half_len[i], w = qd[2 + i];
+        const double psid = w - wprev; /* base: w itself */
+        /* c_i = v_i x S psid = psid [0, vy, -vx] (also the base's, with S = I). */
+        k->cb1 = psid * vy;
+        k->cb2 = -psid * vx;
+        const double cx = li * c, cy = li * s;             /* centre from P_i */
+        const double vcx = vx - w * cy, vcy = vy + w * cx; /* centre velocity */
+        k->vcx = vcx;
+        k->vcy = vcy;
+        k->vd = vx * cx + vy * cy;
+        if (jac && mode == SK_FRICTION_COULOMB)
+            friction_slip_jac(fp, c, s, vcx, vcy, &k->zt, &k->zn, &k->dzt, &k->dzn);
+        else if (mode != SK_FRICTION_NONE)
+            friction_slip(fp, mode, c, s, vcx, vcy, &k->zt, &k->zn);
+        /* the next joint point: r = P_{i+1} - P_i = 2 l e_i (past the head: unused) */
+        const double rx = 2.0 * cx, ry = 2.0 * cy;
+        k->rx = rx;
+        k->ry = ry;
+        vx -= w * ry;
+        vy += w * rx;
+        wprev = w;
+    }
+}
+
 /* The three passes.  wext: applied wrenches at link centres (3N; read only when
  * has_wext); mode: the ground friction to add (SK_FRICTION_NONE for none), written to
  * ffric when ffric is not NULL.  implicit (a constant at every call): add hd G^T D G to
@@ -206,37 +243,9 @@ static SK_INLINE void aba_run(const sk_model *m, sk_workspace *ws, const double 
     /* again (a constant at every call): the trigonometry and the kinematics below are
      * those of the last call on ws, at the same q and qd; only hd differs. */
     /* The trigonometry first, in a loop of its own (sk_sincos.h). */
-    if (!again)
+    if (!again) {
         link_trig(L, n, q, NULL, 0.0);
-    /* Kinematics, tail to head: joint point velocities, velocity-product terms, centre
-     * velocities and the friction's slip (its square roots and divisions, whose latency
-     * overlaps across the iterations of this short loop). */
-    double vx = qd[0], vy = qd[1]; /* velocity of the joint point P_i */
-    double wprev = 0.0;
-    for (int i = 0; i < n && !again; i++) {
-        sk_link_ws *k = &L[i];
-        const double c = k->c, s = k->s;
-        const double li = half_len[i], w = qd[2 + i];
-        const double psid = w - wprev; /* base: w itself */
-        /* c_i = v_i x S psid = psid [0, vy, -vx] (also the base's, with S = I). */
-        k->cb1 = psid * vy;
-        k->cb2 = -psid * vx;
-        const double cx = li * c, cy = li * s;             /* centre from P_i */
-        const double vcx = vx - w * cy, vcy = vy + w * cx; /* centre velocity */
-        k->vcx = vcx;
-        k->vcy = vcy;
-        k->vd = vx * cx + vy * cy;
-        if (implicit && mode == SK_FRICTION_COULOMB)
-            friction_slip_jac(&fp, c, s, vcx, vcy, &k->zt, &k->zn, &k->dzt, &k->dzn);
-        else if (mode != SK_FRICTION_NONE)
-            friction_slip(&fp, mode, c, s, vcx, vcy, &k->zt, &k->zn);
-        /* the next joint point: r = P_{i+1} - P_i = 2 l e_i (past the head: unused) */
-        const double rx = 2.0 * cx, ry = 2.0 * cy;
-        k->rx = rx;
-        k->ry = ry;
-        vx -= w * ry;
-        vy += w * rx;
-        wprev = w;
+        link_kinematics(L, n, half_len, qd, &fp, mode, implicit);
     }
     /* Forces: link i's rigid-body inertia at P_i is [J + m l^2, -m cy, m cx; ., m, 0;
      * ., 0, m] with (cx, cy) = l e_i the centre from P_i (only the first row is stored,
@@ -577,31 +586,7 @@ static SK_INLINE void aba_pair_run(const sk_model *m, sk_workspace *ws, const do
     const sk_v2d hd = {h0, h1};
 
     link_trig(L, n, q, NULL, 0.0);
-    double vx = qd[0], vy = qd[1];
-    double wprev = 0.0;
-    for (int i = 0; i < n; i++) { /* as aba_run's */
-        sk_link_ws *k = &L[i];
-        const double c = k->c, s = k->s;
-        const double li = half_len[i], w = qd[2 + i];
-        const double psid = w - wprev;
-        k->cb1 = psid * vy;
-        k->cb2 = -psid * vx;
-        const double cx = li * c, cy = li * s;
-        const double vcx = vx - w * cy, vcy = vy + w * cx;
-        k->vcx = vcx;
-        k->vcy = vcy;
-        k->vd = vx * cx + vy * cy;
-        if (mode == SK_FRICTION_COULOMB)
-            friction_slip_jac(&fp, c, s, vcx, vcy, &k->zt, &k->zn, &k->dzt, &k->dzn);
-        else
-            friction_slip(&fp, mode, c, s, vcx, vcy, &k->zt, &k->zn);
-        const double rx = 2.0 * cx, ry = 2.0 * cy;
-        k->rx = rx;
-        k->ry = ry;
-        vx -= w * ry;
-        vy += w * rx;
-        wprev = w;
-    }
+    link_kinematics(L, n, half_len, qd, &fp, mode, 1);
     double chx = 0.0, chy = 0.0;
     for (int i = 0; i < n; i++) {
         sk_link_ws *k = &L[i];
