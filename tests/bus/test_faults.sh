@@ -3,11 +3,11 @@
 # states what must hold:
 #  lockstep, faults on one side of the link (drop 1 % / 5 %, corrupt 2 %, duplicates +
 #  replays 5 % each, reorders 5 % on the plant's side; the navigation mission with 5 % of
-#  the plant's frames lost): the run completes and its log
-#  equals the fault-free
-#  in-process log byte for byte: no frame that failed a check was ever acted on (a
-#  duplicate, a replay, a late or a corrupted frame changed nothing) and every lost one
-#  was made good by the plant's repeat;
+#  the plant's frames lost; 30 % of the plant's frames lost for 1 s): the run completes,
+#  its log equals the fault-free in-process log byte for byte and the controller ran no
+#  step on incomplete inputs (its summary's "forced" is 0): no frame that failed a check
+#  was ever acted on (a duplicate, a replay, a late or a corrupted frame changed nothing)
+#  and every lost one was made good by the plant's repeat;
 #  real time, random loss on both sides (1 %, 5 %, 20 %), 50 ms bursts, duplicates and
 #  replays: the plant completes and writes every period, |tau| <= tau_max always and
 #  <= tau_max/4 (+ one count) in safe stop; at 1 % loss and with duplicates/replays the
@@ -34,6 +34,11 @@ run() {
   PIDS=()
 }
 injected() { json "$WORK/$1/summary.json" 'd["bus"].get("faults_injected", {})'; }
+# the controller ran every lockstep step on complete inputs (its summary's "forced" is 0)
+no_forced() {
+  local f; f=$(json "$WORK/$1.ctrl.json" 'd["forced"]')
+  [ "$f" = 0 ] || fail "$1: the controller ran $f steps on incomplete inputs (forced)"
+}
 ctrl_injected() { /usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(d['rx'])" "$WORK/$1.ctrl.json"; }
 
 # lockstep: exact
@@ -43,8 +48,20 @@ for c in "s_drop1|drop=0.01,seed=11|" "s_drop5|drop=0.05,seed=12|" "c_drop5||dro
   IFS='|' read -r name sf cf <<< "$c"
   run "$name" lockstep "$LS" "$sf" "$cf"
   cmp -s "$WORK/ref/log.csv" "$WORK/$name/log.csv" || fail "$name: lockstep log differs from the fault-free one"
-  echo "ok: lockstep $name (${sf:+plant $sf}${cf:+controller $cf}): log identical to the fault-free run; repeats $(json "$WORK/$name/summary.json" 'd["bus"]["repeats"]'), $( [ -n "$sf" ] && echo "injected $(injected "$name"), controller rx $(ctrl_injected "$name")" || echo "plant rx $(json "$WORK/$name/summary.json" 'd["bus"]["plant_rx"]')")"
+  no_forced "$name"
+  echo "ok: lockstep $name (${sf:+plant $sf}${cf:+controller $cf}): log identical to the fault-free run, no step on incomplete inputs; repeats $(json "$WORK/$name/summary.json" 'd["bus"]["repeats"]'), $( [ -n "$sf" ] && echo "injected $(injected "$name"), controller rx $(ctrl_injected "$name")" || echo "plant rx $(json "$WORK/$name/summary.json" 'd["bus"]["plant_rx"]')")"
 done
+
+# lockstep at 30 % of the plant's frames lost (1 s): counters fall out of their window
+# often (4 of an identifier lost in a row); the controller waits the repeats out
+# (LOCKSTEP_FORCE_REPEATS) and runs no step on a stale input, so the log is still exact
+$BIN/snake-run "$SCN" --duration 1 --out "$WORK/ref1" --quiet || fail "snake-run 1 s"
+t0=$(date +%s.%N)
+run s_drop30 lockstep 1 "drop=0.3,seed=2" ""
+t1=$(date +%s.%N)
+cmp -s "$WORK/ref1/log.csv" "$WORK/s_drop30/log.csv" || fail "s_drop30: lockstep log differs from the fault-free one"
+no_forced s_drop30
+echo "ok: lockstep s_drop30 (plant drop=0.3,seed=2, 1 s): log identical to the fault-free run, no step on incomplete inputs; repeats $(json "$WORK/s_drop30/summary.json" 'd["bus"]["repeats"]'), injected $(injected s_drop30), $(/usr/bin/python3 -c "import sys; print('%.1f' % (float(sys.argv[2]) - float(sys.argv[1])))" "$t0" "$t1") s wall"
 
 # lockstep navigation (commands that change at 10 Hz, relayed by the plant): with the
 # plant's frames lost, every lost command is waited for (the SYNC says the period carried
@@ -60,7 +77,8 @@ $BIN/snake-sim --bus "$BUS" --lockstep "$NAV" --duration "$LS" --faults drop=0.0
 wait $cp || fail "nav5: snake-ctrl exited $?: $(cat "$WORK/nav5.ctrl.err")"
 kill $np 2>/dev/null; wait $np 2>/dev/null; PIDS=()
 cmp -s "$WORK/nav_ref/log.csv" "$WORK/nav5/log.csv" || fail "nav5: lockstep navigation log differs from the fault-free one"
-echo "ok: lockstep nav5 (plant drop=0.05,seed=19, $NAV): log identical to the fault-free run; commands sent $(json "$WORK/nav5/summary.json" 'd["bus"]["frames_by_id"]["0x010"]'), injected $(injected nav5), steps run on incomplete inputs $(json "$WORK/nav5.ctrl.json" 'd["forced"]')"
+no_forced nav5
+echo "ok: lockstep nav5 (plant drop=0.05,seed=19, $NAV): log identical to the fault-free run; commands sent $(json "$WORK/nav5/summary.json" 'd["bus"]["frames_by_id"]["0x010"]'), injected $(injected nav5), no step on incomplete inputs"
 
 # real time: bounded
 SANITIZED=0; grep -qa __asan_init "$BIN/snake-ctrl" && SANITIZED=1

@@ -227,10 +227,10 @@ static int wait_first_sync(ctrl_proc *p, double timeout, bool *synced)
     return 0;
 }
 
-/* Repeats of a pending step before it runs on incomplete inputs.  8 (twice the resync
- * and two) ran a step of paper_nav at 5 % loss on a stale sensor in 1 of 6 runs of
- * 10 s: a loss of 4 frames of one identifier in a row is that frequent there, and its
- * resynchronisation then needs 3 repeats in a row that arrive. */
+/* Repeats of a pending step before it runs on incomplete inputs: a sensor whose counter
+ * fell out of its window (4 of its identifier lost in a row) needs 3 repeats in a row that
+ * arrive, or the counter to come round, before it is taken again.  test_faults.sh's
+ * s_drop30 (30 % of the plant's frames lost) fails with 4. */
 #define LOCKSTEP_FORCE_REPEATS 32u
 
 /* One period per SYNC.  A step runs when its SYNC and every sensor frame of it are in, and
