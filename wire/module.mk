@@ -19,13 +19,19 @@ $(call objs,$(WIRE_SRCS)): CPPFLAGS += $(WIRE_CPPFLAGS)
 $(call objs,$(WIRE_SRCS)): CFLAGS += $(WIRE_CFLAGS)
 # The bus-load report (host-side, double precision): in the host library only, not in
 # the MCU build (firmware_ctrl/arm takes wire/src/*.c).
-WIRE_HOST_SRCS := wire/busload/sw_busload.c
+# The values without the frames (snakewire/sw_values.h, snake-run's in-memory link): host
+# side too, the same freestanding float32 flags as the codec it shares sw_scale.h with.
+WIRE_VALUES_SRCS := wire/values/sw_values.c
+$(call objs,$(WIRE_VALUES_SRCS)): CPPFLAGS += $(WIRE_CPPFLAGS)
+$(call objs,$(WIRE_VALUES_SRCS)): CFLAGS += $(WIRE_CFLAGS)
+WIRE_HOST_SRCS := wire/busload/sw_busload.c $(WIRE_VALUES_SRCS)
 $(call objs,$(WIRE_HOST_SRCS)): CPPFLAGS += $(WIRE_CPPFLAGS)
 $(WIRE_LIB): $(call objs,$(WIRE_SRCS) $(WIRE_HOST_SRCS))
 	$(archive)
 $(eval $(call installed_lib,snakewire,$(WIRE_SRCS) $(WIRE_HOST_SRCS),WIRE_CPPFLAGS,WIRE_CFLAGS,,))
 LIBS += $(WIRE_LIB)
 INSTALL_HEADERS += wire/include/snakewire/sw_wire.h wire/include/snakewire/sw_busload.h \
+    wire/include/snakewire/sw_values.h \
     wire/include/snakewire/sw_fd.h
 PC_snakewire_DESC := Snake robot CAN wire protocol (frame codec, CRC-8, alive counters)
 PC_snakewire_LIBS :=

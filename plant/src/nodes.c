@@ -1,6 +1,7 @@
 /* nodes.c: the plant's joint nodes and sensors on the CAN bus (see nodes.h). */
 #include "snakeplant/nodes.h"
 
+#include <math.h>
 #include <string.h>
 
 void sp_nodes_init(sp_nodes *s, int n_links, long cmd_every)
@@ -38,17 +39,25 @@ static void stage_at(sp_nodes *s, int pos)
     s->stage_pos = pos;
 }
 
+float sp_nodes_imu_yaw(double imu_yaw)
+{
+    /* The IMU frame carries yaw modulo 2 pi; wrap in double first so that a yaw of many
+     * turns keeps its resolution when it becomes a float. */
+    const double two_pi = 6.283185307179586;
+    const double turns = imu_yaw / two_pi;
+    /* NaN, an infinity, or more turns than a long holds (no conversion for them): as it
+     * is; the frame's count is 0 for each (sw_pack_imu) */
+    if (!(fabs(turns) < 9.2e18)) return (float)imu_yaw;
+    return (float)(imu_yaw - two_pi * (double)(long)turns);
+}
+
 int sp_nodes_sense(sp_nodes *s, const double *phi, const double *phi_rate, double imu_yaw,
                    double imu_rate, const double vel[2], sw_frame *out)
 {
     int n = 0;
     for (int j = 0; j < s->n_joints; j++)
         sw_pack_joint(&s->tx, &out[n++], (uint8_t)j, (float)phi[j], (float)phi_rate[j]);
-    /* The IMU frame carries yaw modulo 2 pi; wrap in double first so that a yaw of many
-     * turns keeps its resolution when it becomes a float. */
-    const double two_pi = 6.283185307179586;
-    double w = imu_yaw - two_pi * (double)(long)(imu_yaw / two_pi);
-    sw_pack_imu(&s->tx, &out[n++], (float)w, (float)imu_rate);
+    sw_pack_imu(&s->tx, &out[n++], sp_nodes_imu_yaw(imu_yaw), (float)imu_rate);
     sw_pack_body_vel(&s->tx, &out[n++], (float)vel[0], (float)vel[1]);
     return n;
 }

@@ -10,10 +10,17 @@ SIM_S=${SIM_S:-10}
 REPS=${REPS:-5}
 need "$SCN" $BIN/snake-run $BIN/snake-sim $BIN/snake-ctrl
 now() { date +%s%N; }
+# snake-run encodes, sends and checks every frame, as the processes do (bus.carry "frames";
+# its default without faults carries their values: docs/wire.md, "In memory")
+/usr/bin/python3 - "$SCN" "$WORK/frames.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1])); d.setdefault("bus", {})["carry"] = "frames"
+json.dump(d, open(sys.argv[2], "w"))
+PY
 mem=(); lcm=()
 for r in $(seq "$REPS"); do
   t0=$(now)
-  $BIN/snake-run "$SCN" --duration "$SIM_S" --out "$WORK/mem" --quiet || fail "snake-run"
+  $BIN/snake-run "$WORK/frames.json" --duration "$SIM_S" --out "$WORK/mem" --quiet || fail "snake-run"
   t1=$(now); mem+=($(( t1 - t0 )))
   $BIN/snake-ctrl --bus "$BUS" --lockstep "$SCN" --duration "$SIM_S" --quiet &
   cp=$!

@@ -30,6 +30,8 @@ SCRIPT_TESTS += tests/test_scenario_ranges.py
 # resumed, and a 40-field sweep through Slurm job arrays on a single-node cluster started by
 # the test (docs/sweeps.md; about 45 s of CPU together, 2 to 4 min on this shared machine).
 SCRIPT_TESTS += tests/sweep/test_shard.sh tests/sweep/test_resume.sh tests/sweep/test_slurm.sh
+# snake-run's in-memory link: the values without the frames give the frames' outputs
+SCRIPT_TESTS += tests/bus/test_values_link.sh
 # The auto preset on a few robots (< 60 s); make validate: the whole grid (docs/tuning.md).
 SCRIPT_TESTS += tests/paper/validate_subset.sh tests/paper/autotune_rule.py
 .PHONY: validate

@@ -15,7 +15,8 @@ within one run).
    The logs of the two formatters are compared byte for byte, and bench_fmt times the two
    formatters alone on the numbers of the log.  The binary log (log.bin, docs/logs.md:
    analysis.log_format "binary") in the same rounds, its snake-log csv compared byte for
-   byte with the log.csv.
+   byte with the log.csv.  The in-memory bus carrying every frame (bus.carry "frames")
+   against its default, the frames' values (docs/wire.md, "In memory"), logs compared.
 2. Where the time goes: instructions per part of the implicit 2 ms run (valgrind's
    callgrind, inclusive, so independent of the machine's load), when valgrind is there.
 3. The sweep (snake-run --sweep scenarios/nav_clutter.json --jobs 1, one core): fields per
@@ -50,7 +51,8 @@ def timed_once(args):
     return cpu, wall
 
 
-def variant(tmp, name, integrator=None, plant_step=None, log=True, src=NAV, log_format=None):
+def variant(tmp, name, integrator=None, plant_step=None, log=True, src=NAV, log_format=None,
+            carry=None):
     with open(src) as fh:
         sc = json.load(fh)
     t = sc.setdefault("timing", {})
@@ -62,14 +64,28 @@ def variant(tmp, name, integrator=None, plant_step=None, log=True, src=NAV, log_
         sc.setdefault("analysis", {})["log_every"] = NO_LOG
     if log_format:
         sc.setdefault("analysis", {})["log_format"] = log_format
+    if carry:
+        sc.setdefault("bus", {})["carry"] = carry
     path = os.path.join(tmp, name + ".json")
     with open(path, "w") as fh:
         json.dump(sc, fh)
     return path
 
 
+def summary_of(path):
+    """summary.json without what only says how the in-memory bus carried the run (bus.carry,
+    settings.bus.carry: a build before the key had none)."""
+    with open(path) as fh:
+        d = json.load(fh)
+    d.get("bus", {}).pop("carry", None)
+    d.get("settings", {}).get("bus", {}).pop("carry", None)
+    return d
+
+
 def same_outputs(a, b, names=("log.csv", "summary.json")):
-    return all(filecmp.cmp(os.path.join(a, f), os.path.join(b, f), shallow=False) for f in names)
+    return all(summary_of(os.path.join(a, f)) == summary_of(os.path.join(b, f))
+               if f == "summary.json" else
+               filecmp.cmp(os.path.join(a, f), os.path.join(b, f), shallow=False) for f in names)
 
 
 def load():
@@ -96,6 +112,14 @@ def nav_table(tmp):
         ("rosenbrock 2 ms, no log", RUN, variant(tmp, "ros_2ms_nolog", "rosenbrock", 0.002, False)),
         ("rosenbrock 2 ms, binary log", RUN,
          variant(tmp, "ros_2ms_bin", "rosenbrock", 0.002, log_format="binary")),
+        # the in-memory bus encoding, sending and checking every frame (bus.carry "frames")
+        # against the default, its values (docs/wire.md, "In memory")
+        ("implicit 2 ms, no log, frames", RUN,
+         variant(tmp, "imp_2ms_nolog_fr", "implicit", 0.002, False, carry="frames")),
+        ("rosenbrock 2 ms, binary log, frames", RUN,
+         variant(tmp, "ros_2ms_bin_fr", "rosenbrock", 0.002, log_format="binary", carry="frames")),
+        ("rosenbrock 2 ms, no log, frames", RUN,
+         variant(tmp, "ros_2ms_nolog_fr", "rosenbrock", 0.002, False, carry="frames")),
     ]
     I_LOG, I_NOLOG, R_BIN, I_BIN = 6, 7, 8, 9
     S_LOG, S_NOLOG, S_BIN = 10, 11, 12
@@ -151,6 +175,14 @@ def nav_table(tmp):
                               capture_output=True, check=True).stdout
         with open(os.path.join(outs[c], "log.csv"), "rb") as fh:
             same_bin.append(conv == fh.read())
+    fr = ((I_NOLOG, 13, "implicit 2 ms, no log"), (S_BIN, 14, "rosenbrock 2 ms, binary log"),
+          (S_NOLOG, 15, "rosenbrock 2 ms, no log"))
+    same_fr = all(filecmp.cmp(os.path.join(outs[a], f), os.path.join(outs[b], f), shallow=False)
+                  for a, b, _ in fr for f in ("log.csv", "log.bin")
+                  if os.path.exists(os.path.join(outs[a], f)) or os.path.exists(os.path.join(outs[b], f)))
+    print("the bus's values (default) against its frames (bus.carry \"frames\"), CPU time: "
+          + ", ".join(f"{lab} {med[b] / med[a]:.2f}x faster" for a, b, lab in fr)
+          + f"; logs byte-identical: {'yes' if same_fr else 'NO'}")
     print(f"snake-log csv of log.bin byte-identical to log.csv: rk4 "
           f"{'yes' if same_bin[0] else 'NO'}, implicit {'yes' if same_bin[1] else 'NO'}; log.bin "
           f"{os.path.getsize(os.path.join(outs[I_BIN], 'log.bin')) / 1e6:.1f} MB, log.csv "
@@ -232,7 +264,9 @@ def where_table(tmp, imp_log, imp_nolog, imp_bin):
     if not shutil.which("valgrind") or not shutil.which("callgrind_annotate"):
         print("where the time goes: valgrind not installed (skipped)\n")
         return
-    mine = (("no log", imp_nolog), ("log", imp_log), ("binary log", imp_bin))
+    imp_nolog_fr = variant(tmp, "imp_2ms_nolog_fr", "implicit", 0.002, False, carry="frames")
+    mine = (("no log", imp_nolog), ("log", imp_log), ("binary log", imp_bin),
+            ("no log, frames", imp_nolog_fr))
     progs = [("this build", RUN, mine)] + ([(BASE_LABEL, BASE, mine[:2])] if BASE else [])
     cols = []
     for lab, prog, scens in progs:

@@ -11,6 +11,7 @@
 #include "snakebus/sb_bus.h"
 #include "snakectl/sc_host.h"
 #include "snakewire/sw_busload.h"
+#include "snakewire/sw_values.h"
 
 #define MEM_QUEUE 1024 /* frames each way; one period needs fewer than 100 */
 /* With faults: a stall's held frames (at most sb_fault's 4096) go at once */
@@ -26,6 +27,10 @@ typedef struct {
     long ctrl_unread; /* frames sent to a stopped or dead controller   */
     int64_t rx_ns;    /* the last receive time converted (sim_rx_us) ... */
     uint32_t rx_us;   /* ... and its value (rx_ns < 0: none yet)         */
+    /* The values link (run_bus_open: no faults, the classic layout): each end gets what
+     * the frames would bring it, without the frames (values_to_ctrl, values_to_plant). */
+    bool values;
+    uint64_t *tx_by_id[2]; /* frames each end would have sent, 0x800 each */
 } mem_link;
 
 #define RX_BATCH 64 /* frames taken from the bus per sb_recv_many */
@@ -35,6 +40,7 @@ typedef struct {
 typedef struct {
     char *spec[2]; /* plant, controller (NULL: none) */
     run_bus_cfg cfg; /* layout and bit rates (bitrate 0: the defaults) */
+    int frames;      /* "carry": 1 "frames" (always the encoded frames), 0 "values" */
 } bus_scn;
 
 static void bus_scn_free(void *data)
@@ -67,7 +73,8 @@ static int bus_scn_spec(scn_ctx *ctx, const json_t *v, const char *path, const c
 
 static int bus_scn_parse(scn_ctx *ctx, const json_t *v, void **data)
 {
-    static const char *const keys[] = { "faults", "layout", "bitrate", "data_bitrate", NULL };
+    static const char *const keys[] = { "faults", "layout", "bitrate", "data_bitrate", "carry", NULL };
+    static const char *const carries[] = { "values", "frames", NULL };
     static const char *const sides[] = { "plant", "controller", NULL };
     static const char *const layouts[] = { "classic", "fd", NULL };
     if (scn_expect_object(ctx, v, "bus") || scn_check_keys(ctx, v, "bus", keys)) return -1;
@@ -77,6 +84,7 @@ static int bus_scn_parse(scn_ctx *ctx, const json_t *v, void **data)
     b->cfg.bitrate = SW_BUSLOAD_BITRATE;
     b->cfg.data_bitrate = SW_BUSLOAD_FD_DATA_BITRATE;
     if (scn_get_enum(ctx, v, "bus", "layout", layouts, &b->cfg.fd) ||
+        scn_get_enum(ctx, v, "bus", "carry", carries, &b->frames) ||
         scn_get_number(ctx, v, "bus", "bitrate", 1e4, 1e6, &b->cfg.bitrate) ||
         scn_get_number(ctx, v, "bus", "data_bitrate", 1e5, 1.6e7, &b->cfg.data_bitrate))
         return -1;
@@ -107,6 +115,7 @@ static json_t *bus_scn_dump(const void *data)
     json_t *o = json_pack("{so ss sf}", "faults", f, "layout", c.fd ? "fd" : "classic",
                           "bitrate", c.bitrate);
     if (c.fd) json_object_set_new(o, "data_bitrate", json_real(c.data_bitrate));
+    json_object_set_new(o, "carry", json_string(b->frames ? "frames" : "values"));
     return o;
 }
 
@@ -147,6 +156,10 @@ int run_bus_set_faults(scn_scenario *s, const char *plant, const char *ctrl, cha
 }
 
 static int64_t sim_clock(void *ctx);
+static int values_to_ctrl(mem_link *m, const run_sensors *s, double hc, double vc, long period,
+                          sc_input *in, char *err, size_t errlen);
+static int values_to_plant(mem_link *m, const sc_output *out, int nj, long period, double *tau,
+                           char *err, size_t errlen);
 
 /* A receive time of the in-memory bus (the simulated send time, sim_clock) on the
  * controller's clock: the time of its period, sc_host_step_t_us, exactly as the period's
@@ -190,6 +203,7 @@ static int to_ctrl(void *self, const run_sensors *s, double hc, double vc, long 
                    sc_input *in, char *err, size_t errlen)
 {
     mem_link *m = self;
+    if (m->values) return values_to_ctrl(m, s, hc, vc, period, in, err, errlen);
     /* the period's simulated time: the in-memory bus stamps it on the frames sent (their
      * receive times), and the faults run on it */
     m->now_ns = llround((double)period * m->cs.tc * 1e9);
@@ -214,6 +228,7 @@ static int to_plant(void *self, const sc_output *out, int nj, long period, doubl
                     char *err, size_t errlen)
 {
     mem_link *m = self;
+    if (m->values) return values_to_plant(m, out, nj, period, tau, err, errlen);
     sw_frame f[SC_PORT_MAX_TX];
     int n = sc_host_output(&m->cs, out, &m->in, false, f);
     if (sb_send_many(m->ctrl_end, f, n) || sb_flush(m->ctrl_end)) {
@@ -238,6 +253,112 @@ static int to_plant(void *self, const sc_output *out, int nj, long period, doubl
     }
     /* what the joint nodes drive, as on a bus run (sp_nodes_apply: torque, hold, watchdog) */
     sp_nodes_apply(&m->nodes, tau);
+    return 0;
+}
+
+/* ---- the values link ------------------------------------------------------------
+ * Without faults, on the classic layout, the in-memory bus delivers every frame in the
+ * period it is sent, in order, whole.  What the receivers make of the signal frames
+ * (JOINT_STATE, IMU, BODY_VEL, TORQUE_CMD) is then a function of their values alone:
+ * the scaled counts the packers store, as the decoder reads them back (sw_value_*), and
+ * the period's receive time; the values link writes those into the port's input and the
+ * nodes' torques directly.  The frames that carry state (NAV_CMD when due, SYNC,
+ * CTRL_REJECTS, CTRL_STATUS) are still packed and taken by the real receivers
+ * (sc_host_rx_at, sp_nodes_rx).  Every frame is counted as sent, and the ones standing
+ * for values as accepted, so the summary is the same.  tests/bus/test_values_link.sh
+ * holds every shipped scenario's outputs to those of the frames, tests/test_values_link.c
+ * each period's controller input and joint torques. */
+
+static void values_sent(mem_link *m, int end, uint16_t id)
+{
+    m->tx_by_id[end][id]++;
+}
+
+static int values_to_ctrl(mem_link *m, const run_sensors *s, double hc, double vc, long period,
+                          sc_input *in, char *err, size_t errlen)
+{
+    m->now_ns = llround((double)period * m->cs.tc * 1e9);
+    const uint32_t t_rx = sim_rx_us(m, m->now_ns);
+    sc_port *p = &m->cs.port;
+    sc_input *v = &p->in;
+    const int nj = m->nodes.n_joints;
+    /* JOINT_STATE_1..J, IMU, BODY_VEL (sp_nodes_sense), as sc_port_rx takes them */
+    for (int j = 0; j < nj; j++) {
+        v->phi[j] = sw_value_angle((float)s->phi[j]);
+        v->phi_rate[j] = sw_value_rate((float)s->phi_rate[j]);
+        v->joints_fresh |= (uint64_t)1 << j;
+        v->t_rx_joint[j] = t_rx;
+        values_sent(m, 0, (uint16_t)(SW_ID_JOINT_BASE + j));
+    }
+    const uint16_t raw = sw_value_yaw_raw(sp_nodes_imu_yaw(s->imu_yaw));
+    if (!p->yaw_seen) p->yaw_count = (int16_t)raw; /* sc_port_rx: unwrapped in counts */
+    else p->yaw_count += (int16_t)(uint16_t)(raw - p->yaw_raw);
+    p->yaw_raw = raw;
+    p->yaw_seen = true;
+    v->imu_yaw = (float)p->yaw_count * SW_RES_YAW;
+    v->imu_rate = sw_value_rate((float)s->imu_rate);
+    v->fresh |= SC_IN_IMU;
+    v->t_rx_in[0] = t_rx;
+    v->vel[0] = sw_value_vel((float)s->vel[0]);
+    v->vel[1] = sw_value_vel((float)s->vel[1]);
+    v->fresh |= SC_IN_VEL;
+    v->t_rx_in[1] = t_rx;
+    v->rx_stamped = true;
+    values_sent(m, 0, SW_ID_IMU);
+    values_sent(m, 0, SW_ID_BODY_VEL);
+    p->rx.n.ok += (uint32_t)nj + 2u;
+    /* NAV_CMD when due, and the SYNC: frames, to the controller's receiver */
+    sw_frame f[2];
+    int n = sp_nodes_command(&m->nodes, period, hc, vc, &f[0]);
+    sp_nodes_sync(&m->nodes, period, &f[n++]);
+    int synced = 0;
+    for (int i = 0; i < n; i++) {
+        values_sent(m, 0, f[i].id);
+        synced |= sc_host_rx_at(&m->cs, &f[i], t_rx, NULL) == 1;
+    }
+    if (!synced || m->cs.step != period) {
+        snprintf(err, errlen, "in-memory bus: period %ld: the SYNC frame did not arrive", period);
+        return -1;
+    }
+    sc_host_input(&m->cs, in);
+    return 0;
+}
+
+static int values_to_plant(mem_link *m, const sc_output *out, int nj, long period, double *tau,
+                           char *err, size_t errlen)
+{
+    sc_port *p = &m->cs.port;
+    sp_nodes *s = &m->nodes;
+    if (nj != s->n_joints) {
+        snprintf(err, errlen, "in-memory bus: %d joints asked, the nodes drive %d", nj, s->n_joints);
+        return -1;
+    }
+    /* sc_port_output's frames: the torque groups as values, the rejects (every
+     * rejects_every periods) and the status as frames, to the nodes' receiver */
+    const int groups = sw_torque_groups((uint8_t)nj);
+    for (int g = 0; g < groups; g++) values_sent(m, 1, (uint16_t)(SW_ID_TORQUE_BASE + g));
+    for (int j = 0; j < nj; j++) {
+        s->tau[j] = (double)sw_value_torque(out->tau[j]);
+        s->tau_fresh |= (uint64_t)1 << j;
+    }
+    s->rx.n.ok += (uint32_t)groups;
+    sw_frame f[2];
+    int n = 0;
+    if (p->rejects_every != 0 && ++p->period_count >= p->rejects_every) {
+        p->period_count = 0;
+        sw_pack_rejects(&p->tx, &f[n++], &p->rx.n);
+    }
+    sw_pack_status(&p->tx, &f[n++], (uint8_t)out->mode,
+                   (uint8_t)(out->faults > 255u ? 255u : out->faults), (uint16_t)(m->cs.step & 0xFFFF));
+    for (int i = 0; i < n; i++) {
+        values_sent(m, 1, f[i].id);
+        sp_nodes_rx(s, &f[i]);
+    }
+    if (!sp_nodes_complete(s, period, false)) {
+        snprintf(err, errlen, "in-memory bus: period %ld: torque or status frames missing", period);
+        return -1;
+    }
+    sp_nodes_apply(s, tau);
     return 0;
 }
 
@@ -267,8 +388,9 @@ static json_t *summary(void *self)
     json_t *tx = json_object();
     sb_bus *ends[2] = { m->plant_end, m->ctrl_end };
     for (int e = 0; e < 2; e++)
-        run_bus_tx_by_id_json(tx, sb_get_stats(ends[e])->tx_by_id);
-    json_t *j = json_pack("{ss so so so}", "transport", "mem", "frames_by_id", tx, "ctrl_rx",
+        run_bus_tx_by_id_json(tx, m->values ? m->tx_by_id[e] : sb_get_stats(ends[e])->tx_by_id);
+    json_t *j = json_pack("{ss ss so so so}", "transport", "mem", "carry",
+                          m->values ? "values" : "frames", "frames_by_id", tx, "ctrl_rx",
                           run_bus_counts_json(&m->cs.port.rx.n), "plant_rx",
                           run_bus_counts_json(&m->nodes.rx.n));
     const sw_counts *pc = sb_fd_get_counts(m->plant_end), *cc = sb_fd_get_counts(m->ctrl_end);
@@ -349,6 +471,21 @@ int run_bus_open(run_link *link, const scn_scenario *s, char *err, size_t errlen
     }
     m->lossy = lossy;
     m->rx_ns = -1;
+    const bus_scn *bs = scn_ext_data(s, "bus");
+    if (!lossy && !run_bus_settings(s).fd && !(bs && bs->frames)) {
+        m->values = true;
+        for (int e = 0; e < 2; e++) {
+            m->tx_by_id[e] = calloc(0x800, sizeof(uint64_t));
+            if (!m->tx_by_id[e]) {
+                free(m->tx_by_id[0]);
+                sb_close(m->plant_end);
+                sb_close(m->ctrl_end);
+                free(m);
+                snprintf(err, errlen, "in-memory bus: out of memory");
+                return -1;
+            }
+        }
+    }
     if (run_bus_settings(s).fd) {
         /* the CAN FD layout on both ends (each owns its end from here) */
         m->plant_end = run_bus_apply_layout(s, m->plant_end, err, errlen);
@@ -378,6 +515,8 @@ void run_bus_close(run_link *link)
     if (!m) return;
     sb_close(m->plant_end);
     sb_close(m->ctrl_end);
+    free(m->tx_by_id[0]);
+    free(m->tx_by_id[1]);
     free(m);
     link->self = NULL;
 }
@@ -385,5 +524,6 @@ void run_bus_close(run_link *link)
 const uint64_t *run_bus_counts(const run_link *link, int ctrl_end)
 {
     const mem_link *m = link->self;
+    if (m->values) return m->tx_by_id[ctrl_end ? 1 : 0];
     return sb_get_stats(ctrl_end ? m->ctrl_end : m->plant_end)->tx_by_id;
 }

@@ -3,7 +3,11 @@
  * readings and the schedule's commands into the protocol's frames, the frames cross an
  * in-memory bus to the controller's port (firmware_ctrl/host/sc_host, the code that
  * snake-ctrl runs), and the torque and status frames come back the same way: the same
- * encoded frames as the multi-process runs, so the logs are the same bytes. */
+ * encoded frames as the multi-process runs, so the logs are the same bytes.
+ * Without faults, on the classic layout, the link carries the values those frames would
+ * deliver (the wire's scaled counts, sw_value_*) instead of the frames, unless the
+ * scenario's bus section says "carry": "frames": the same outputs (every shipped
+ * scenario: tests/bus/test_values_link.sh), without the per-frame codec work. */
 #ifndef SNAKE_RUN_BUS_LINK_H
 #define SNAKE_RUN_BUS_LINK_H
 
@@ -16,7 +20,9 @@ typedef struct sb_bus sb_bus; /* snakebus/sb_bus.h */
 /* The bus section's frame layout and the bit rates the budget is computed for.
  *   layout        "classic" (default) or "fd" (the CAN FD layout, docs/wire.md)
  *   bitrate       bit/s, classic or FD arbitration rate (default 1e6; 1e4 .. 1e6)
- *   data_bitrate  bit/s, FD data phase (default 5e6; 1e5 .. 1.6e7; "fd" only) */
+ *   data_bitrate  bit/s, FD data phase (default 5e6; 1e5 .. 1.6e7; "fd" only)
+ * and "carry": "values" (default: the frames' values without faults on the classic
+ * layout, the frames otherwise) or "frames" (always the encoded frames). */
 typedef struct {
     int fd;
     double bitrate, data_bitrate;

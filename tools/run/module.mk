@@ -22,6 +22,12 @@ $(TESTBIN)/test_scenario_loop: $(call objs,tests/test_scenario_loop.c) $$(RUN_LI
 $(TESTBIN)/test_scenario_loop: LDLIBS += $(RUN_LDLIBS) $(CMOCKA_LIBS)
 $(call objs,tests/test_scenario_loop.c): CPPFLAGS += $(RUN_CPPFLAGS) $(CMOCKA_CFLAGS)
 TESTS += $(TESTBIN)/test_scenario_loop
+# The in-memory bus's values against its frames, period by period (cmocka).
+$(TESTBIN)/test_values_link: $(call objs,tests/test_values_link.c) $$(RUN_LIBS)
+	$(link)
+$(TESTBIN)/test_values_link: LDLIBS += $(RUN_LDLIBS) $(CMOCKA_LIBS)
+$(call objs,tests/test_values_link.c): CPPFLAGS += $(RUN_CPPFLAGS) $(CMOCKA_CFLAGS)
+TESTS += $(TESTBIN)/test_values_link
 # metrics.c against figures recomputed from log.csv (tests/paper/recompute.py)
 SCRIPT_TESTS += tests/paper/test_metrics.py
 

@@ -1,5 +1,6 @@
 /* sw_wire.c: CAN frame codec, E2E protection and receiver checks (docs/wire.md). */
 #include "snakewire/sw_wire.h"
+#include "sw_scale.h"
 
 #include <string.h>
 
@@ -210,28 +211,6 @@ static uint16_t getu16(const uint8_t *p)
     return (uint16_t)(p[0] | ((uint16_t)p[1] << 8));
 }
 
-/* Round to nearest (half away from zero) without libm. */
-static int32_t round_f(float x)
-{
-    return x >= 0.0f ? (int32_t)(x + 0.5f) : -(int32_t)(-x + 0.5f);
-}
-
-/* raw = round(x / res), saturated to +-max (physical); NaN maps to 0 so that a
- * non-finite value never becomes an arbitrary count.  Within [-max, max] the count is
- * already within +-round(max / res) (x / res and round_f are monotonic), so only the
- * value is compared. */
-static int32_t scale(float x, float res, float max)
-{
-    if (!(x == x))
-        return 0;
-    const int32_t lim = round_f(max / res);
-    if (x > max)
-        return lim;
-    if (x < -max)
-        return -lim;
-    return round_f(x / res);
-}
-
 static bool in_range(int16_t raw, float res, float max)
 {
     int32_t lim = round_f(max / res);
@@ -327,14 +306,6 @@ void sw_pack_rejects(sw_tx *tx, sw_frame *f, const sw_counts *c)
     f->data[5] = sat8(c->counter);
     f->data[6] = sat8(c->range);
     protect_slot(tx, f, SLOT_REJECTS);
-}
-
-/* The yaw in counts of SW_RES_YAW.  A yaw whose count does not fit int32_t (|yaw| beyond
- * 2.06e5 rad: no heading, and its conversion would be undefined) encodes as 0, as NaN. */
-static int32_t yaw_counts(float yaw)
-{
-    const float q = yaw / SW_RES_YAW;
-    return ((q > -2147483520.0f) && (q < 2147483520.0f)) ? round_f(q) : 0;
 }
 
 void sw_pack_imu(sw_tx *tx, sw_frame *f, float yaw, float rate)

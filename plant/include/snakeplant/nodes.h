@@ -80,6 +80,10 @@ void sp_nodes_set_watchdog(sp_nodes *s, long periods);
 /* Drops the staged (lockstep) answer: nothing staged so far is taken. */
 void sp_nodes_stage_clear(sp_nodes *s);
 
+/* The yaw the IMU frame is packed from (sp_nodes_sense): imu_yaw less its whole turns,
+ * in double before it becomes a float, so that a yaw of many turns keeps its resolution. */
+float sp_nodes_imu_yaw(double imu_yaw);
+
 /* Sensor frames for one period: JOINT_STATE_1..J (phi, phi_rate), IMU (yaw of the IMU
  * link, any angle: sent modulo 2 pi; its rate), BODY_VEL (vel, world), in that order.
  * Returns the count written to out. */
