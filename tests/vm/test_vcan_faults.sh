@@ -26,16 +26,20 @@
 #     queued in its socket meanwhile carry the kernel's receive time, SO_TIMESTAMPNS: it
 #     counts those it takes older than its sensor timeout, rx_late > 0, and the period it
 #     computes on waking has only input older than that), and stays stopped; every
-#     safe-stop period's |tau| <= tau_max / 4 (+ one count); the plant runs every period
-#     and exits 0.  VCAN_FAULT_STALL_RUNS (1) runs this case that many times in the boot.
+#     safe-stop period's |tau| <= tau_max / 4 (+ one count).  The plant runs until
+#     VCAN_FAULT_AFTER_STALL (2) s of wall time after the controller woke, then gets SIGTERM
+#     (exit 130, its log whole, summary "completed": false): however fast the emulated
+#     plant runs, it outlives the stall and shows at least STALL_AFTER_PERIODS (50) periods
+#     after it.  VCAN_FAULT_STALL_RUNS (1) runs this case that many times in the boot.
 # The real-time runs use supervision.sensor_timeout 0.25 s (as tests/bus/test_faults.sh:
 # the emulator stalls the plant for up to 48 ms, docs/vcan-vm.md) and cmd_timeout 5 s (the
 # emulated plant runs at 0.1-0.5 x real time: its 10 Hz commands come 0.2-1 s apart on the
 # controller's clock); the controller runs longer than the plant and is stopped with
 # SIGTERM when the plant has ended.  Durations (simulated s): VCAN_FAULT_LS (0.5, each
-# lockstep run), VCAN_FAULT_RT (1), VCAN_FAULT_STALL_RT (3: the emulated plant, at 0.1-0.5
-# x real time, outlives the stall at 2.5-3.5 s wall); the VCAN_FAULT_* variables
-# set on the host reach the VM (VM_ENV).
+# lockstep run), VCAN_FAULT_RT (1), VCAN_FAULT_STALL_RT (600, a bound: the stall case's
+# plant ends on SIGTERM; a fixed simulated length ended before the controller woke when
+# the emulated plant ran near real time); the VCAN_FAULT_* variables set on the host
+# reach the VM (VM_ENV).
 . "$(dirname "$0")/lib.sh"
 SCN=scenarios/paper_heading_45.json
 BIN=build/bin
@@ -45,9 +49,11 @@ LS=${VCAN_FAULT_LS:-0.5}
 # under TCG, docs/vcan-vm.md; 5 ms, as on LCM, made the plant repeat nearly every period)
 REPEAT=${VCAN_FAULT_REPEAT:-0.03}
 RT=${VCAN_FAULT_RT:-1}
-ST=${VCAN_FAULT_STALL_RT:-3}
+ST=${VCAN_FAULT_STALL_RT:-600}
+AFTER_STALL=${VCAN_FAULT_AFTER_STALL:-2}
 STALL_RUNS=${VCAN_FAULT_STALL_RUNS:-1}
-VM_ENV="VCAN_FAULT_LS VCAN_FAULT_REPEAT VCAN_FAULT_RT VCAN_FAULT_STALL_RT VCAN_FAULT_STALL_RUNS"
+VM_ENV="VCAN_FAULT_LS VCAN_FAULT_REPEAT VCAN_FAULT_RT VCAN_FAULT_STALL_RT VCAN_FAULT_AFTER_STALL
+  VCAN_FAULT_STALL_RUNS"
 PLANT_FAULTS=drop=0.01,corrupt=0.01,dup=0.02,replay=0.02:20,seed=5
 CTRL_FAULTS=drop=0.01,corrupt=0.01,dup=0.02,replay=0.02:5,seed=6
 
@@ -81,9 +87,11 @@ realtime() {
     catches "$s_pid" 10 || fail "$1: snake-sim did not catch SIGUSR1 within 60 s of its start"
     sleep 1.5; kill -USR1 "$s_pid"; sleep 0.5; kill -USR1 "$s_pid"; sleep 0.5
     kill -STOP "$c_pid"; sleep 1; kill -CONT "$c_pid"
+    sleep "$AFTER_STALL"; kill -TERM "$s_pid"
   fi
   wait "$s_pid"; rc=$?
-  [ $rc -eq 0 ] || { kill "$c_pid" 2>/dev/null; fail "$1: snake-sim exited $rc"; }
+  want=0; [ "${5:-}" = stall ] && want=130
+  [ $rc -eq $want ] || { kill "$c_pid" 2>/dev/null; fail "$1: snake-sim exited $rc, want $want"; }
   kill -TERM "$c_pid"; wait "$c_pid"; rc=$?
   [ $rc -eq 130 ] || fail "$1: snake-ctrl exited $rc on SIGTERM, want 130"
 }
@@ -109,7 +117,7 @@ inner() {
     i=$((i + 1))
   done
   t4=$(now_ms)
-  say "real time over $CAN_IF: 5 % loss $RT s in $((t3 - t2)) ms, 1 s controller stall $ST s ($STALL_RUNS runs) in $((t4 - t3)) ms wall"
+  say "real time over $CAN_IF: 5 % loss $RT s in $((t3 - t2)) ms, 1 s controller stall, the plant stopped $AFTER_STALL s after it ($STALL_RUNS runs), in $((t4 - t3)) ms wall"
   # only what the host reads goes back over the console
   i=1; stalls=
   while [ $i -le "$STALL_RUNS" ]; do stalls="$stalls rt_stall$i"; i=$((i + 1)); done
@@ -200,8 +208,13 @@ for d, dur, stall in [("rt_loss", float(os.environ["RT"]), False)] + \
     ss = [tau(r) for r in rows if r["mode"] == "2"]
     mx = max(tau(r) for r in rows)
     inj = s["bus"].get("faults_injected") or {}
-    check(len(rows) == round(dur / 0.002) and s["completed"],
-          f"{d}: the plant ran all {len(rows)} periods of {dur:g} s, completed")
+    if stall:
+        # ended by SIGTERM after the stall: what ran is written whole, marked incomplete
+        check(not s["completed"] and len(rows) == s["metrics"]["periods"] and 0 < len(rows) < round(dur / 0.002),
+              f"{d}: the plant ran {len(rows)} periods until its SIGTERM, log whole, summary incomplete")
+    else:
+        check(len(rows) == round(dur / 0.002) and s["completed"],
+              f"{d}: the plant ran all {len(rows)} periods of {dur:g} s, completed")
     check(mx <= TAU_MAX + 1e-4, f"{d}: max |tau| {mx:.4f} N m <= tau_max {TAU_MAX}")
     check(not ss or max(ss) <= STOP, f"{d}: safe stop |tau| max {max(ss) if ss else 0:.4f} <= {STOP:.4f} ({len(ss)} periods)")
     if stall:
@@ -217,6 +230,10 @@ for d, dur, stall in [("rt_loss", float(os.environ["RT"]), False)] + \
         # when it was stopped while computing one), and kept to the end
         RESUME = 5
         first = next((k for k in range(z1, len(rows)) if rows[k]["mode"] == "2"), None) if z is not None else None
+        after = int(os.environ.get("STALL_AFTER_PERIODS", "50"))
+        check(z is not None and len(rows) - z1 >= after,
+              f"{d}: the plant ran {len(rows) - z1 if z is not None else 0} periods after the stall "
+              f"(at least {after})")
         ok = first is not None and first <= z1 + RESUME and all(r["mode"] == "2" for r in rows[first:])
         stopped += ok
         check(ok, f"{d}: on waking the controller safe-stopped and stayed stopped " +
