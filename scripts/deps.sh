@@ -21,6 +21,7 @@ PACKAGES=(
   gcc-riscv64-unknown-elf picolibc-riscv64-unknown-elf # firmware build for RV32IMAC
   qemu-system-x86 busybox-static cpio iproute2 xz-utils # the vcan VM
   libmujoco-dev                       # side-by-side benchmark
+  libeigen3-dev                       # Pinocchio's C++ ABA in the side-by-side benchmark (bench_pinocchio.py)
   valgrind cppcheck clang             # checks
   qemu-system-arm                     # runs the Cortex-M images (microbit, mps2-an385/-an386/-an500)
   qemu-system-misc                    # runs the RV32IMAC images (virt)

@@ -9,13 +9,23 @@ joint with the relative angle psi_i = theta_i - theta_{i-1}, whose generalized f
 accelerations are checked against the kernel's sk_aba at the bench's state
 (build/bench/bench_kernel --state N); then ns per call of pin.aba through its Python
 binding, median of REPS batches, beside a binding-only call (pin.neutral on the same
-model) as the floor of the binding's own cost.  Compare its C++ cost with bench_kernel's
-sk_aba and mj_forward rows as (pin.aba - floor)."""
-import os, statistics, subprocess, sys, time
+model) as the floor of the binding's own cost.  Then Pinocchio's C++ pinocchio::aba against
+sk_aba in one process (tools/bench/bench_pinocchio_aba.cpp, built here into build/bench/ with
+g++ against the wheel's headers, header-only, -O3 -march=native, and Debian's Eigen): the
+same chain and state, 21 interleaved batches, thread CPU time; when g++ or Eigen is missing,
+one line says so."""
+import os, statistics, subprocess, sys, sysconfig, time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 VENV = os.path.join(ROOT, "build", "venv-pin")
 BENCH_KERNEL = os.path.join(ROOT, "build", "bench", "bench_kernel")
+CXX_SRC = os.path.join(ROOT, "tools", "bench", "bench_pinocchio_aba.cpp")
+CXX_BIN = os.path.join(ROOT, "build", "bench", "bench_pinocchio_aba")
+KERNEL_LIB = os.path.join(ROOT, "build", "lib", "libsnakekernel.a")
+EIGEN = "/usr/include/eigen3"
+# pinocchio::pinocchio_headers' compile definitions (the wheel's lib/cmake/pinocchio)
+PIN_DEFS = ["-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30",
+            "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS", "-DBOOST_FUSION_INVOKE_MAX_ARITY=12"]
 NS = [6, 12, 24, 48, 96]
 REPS = 21
 BATCH_S = 0.002
@@ -116,7 +126,62 @@ def main():
         print(f"| {n} | {t_aba:.0f} | {t_floor:.0f} | {t_aba - t_floor:.0f} | {diff:.1e}"
               f"{'' if diff <= REL_TOL else ' DISAGREE'} |")
     print(f"accelerations agree with sk_aba within {REL_TOL:.0e} relative: {'yes' if not bad else 'NO'}")
+    bad |= cxx_table()
     return 1 if bad else 0
+
+
+def cxx_build():
+    """build/bench/bench_pinocchio_aba, made when missing or older than its inputs; the
+    reason as a string when it cannot be made."""
+    prefix = os.path.join(sysconfig.get_paths()["purelib"], "cmeel.prefix")
+    if not os.path.isdir(os.path.join(prefix, "include", "pinocchio")):
+        return f"no Pinocchio headers under {prefix}"
+    if not os.path.isdir(EIGEN):
+        return f"no Eigen headers in {EIGEN} (Debian libeigen3-dev: scripts/deps.sh)"
+    inputs = [CXX_SRC, KERNEL_LIB, os.path.join(ROOT, "kernel", "include", "snake", "kernel.h")]
+    if os.path.exists(CXX_BIN) and all(os.path.getmtime(CXX_BIN) >= os.path.getmtime(f) for f in inputs):
+        return None
+    print("pinocchio::aba in C++: building build/bench/bench_pinocchio_aba (header-only: about "
+          "2 to 3 minutes)", flush=True)
+    cmd = (["g++", "-std=c++17", "-O3", "-march=native", "-DNDEBUG"] + PIN_DEFS +
+           ["-I" + os.path.join(prefix, "include"), "-I" + EIGEN,
+            "-I" + os.path.join(ROOT, "kernel", "include"), CXX_SRC, KERNEL_LIB, "-lm",
+            "-o", CXX_BIN + ".tmp"])
+    try:
+        r = subprocess.run(cmd, capture_output=True, text=True)
+    except OSError as e:
+        return f"g++: {e.strerror}"
+    if r.returncode != 0:
+        err = (r.stderr.strip().splitlines() or ["?"])[0]
+        return f"g++ failed: {err}"
+    os.replace(CXX_BIN + ".tmp", CXX_BIN)
+    return None
+
+
+def cxx_table():
+    """Pinocchio's C++ ABA against sk_aba, one process per N; 1 when they disagree."""
+    why = cxx_build()
+    if why:
+        print(f"pinocchio::aba in C++: skipped ({why})")
+        return 0
+    print()
+    print("pinocchio::aba (C++, -O3 -march=native, header-only) against sk_aba (as built) in one "
+          "process, same chain and state: thread CPU time per call, medians of 21 interleaved "
+          "batches of ~1 ms")
+    print("| N | pinocchio::aba (ns) | sk_aba (ns) | pinocchio / sk_aba | max relative diff |")
+    print("|---|---|---|---|---|")
+    bad = 0
+    for n in NS:
+        state = subprocess.run([BENCH_KERNEL, "--state", str(n)], check=True,
+                               capture_output=True, text=True).stdout
+        out = subprocess.run([CXX_BIN], input=state, check=True, capture_output=True,
+                             text=True).stdout.split()
+        t_pin, t_sk, diff = float(out[1]), float(out[2]), float(out[3])
+        bad |= diff > REL_TOL
+        print(f"| {n} | {t_pin:.0f} | {t_sk:.0f} | {t_pin / t_sk:.1f} | {diff:.1e}"
+              f"{'' if diff <= REL_TOL else ' DISAGREE'} |")
+    print(f"pinocchio::aba and sk_aba agree within {REL_TOL:.0e} relative: {'yes' if not bad else 'NO'}")
+    return bad
 
 
 if __name__ == "__main__":
