@@ -11,7 +11,8 @@ within one run).
    same rounds and its outputs are compared byte for byte with this build's.  REPEATS
    interleaved rounds; medians of the process's CPU time (user + system: one core) and of
    the wall time; x real = simulated / CPU.  The targets: the implicit 2 ms run at
-   >= 500x real time with its log and >= 1000x without, on one core.
+   >= 500x real time with its log and >= 1000x without, on one core; with SNAKE_RUN_FILED
+   (the build the targets were set on) also scaled to that day's machine speed.
    The logs of the two formatters are compared byte for byte, and bench_fmt times the two
    formatters alone on the numbers of the log.  The binary log (log.bin, docs/logs.md:
    analysis.log_format "binary") in the same rounds, its snake-log csv compared byte for
@@ -32,6 +33,14 @@ NAV = os.path.join(ROOT, "scenarios", "paper_nav_obstacle.json")
 CLUTTER = os.path.join(ROOT, "scenarios", "nav_clutter.json")
 BASE = os.environ.get("SNAKE_RUN_BASELINE")
 BASE_LABEL = os.environ.get("SNAKE_RUN_BASELINE_LABEL", "baseline")
+# SNAKE_RUN_FILED=path/to/snake-run built at the commit the throughput targets were set on
+# (SNAKE_RUN_FILED_LABEL names it): its as-shipped runs in the same rounds scale this run's
+# figures to the machine's speed of that day, when the as-shipped navigation run took 0.373 s
+# with its log.csv (FILED_LOG_X real time) and 0.237 s without (FILED_NOLOG_X).  The shared
+# host's speed moves by up to 2x between hours; the ratio to that build in one run does not.
+FILED = os.environ.get("SNAKE_RUN_FILED")
+FILED_LABEL = os.environ.get("SNAKE_RUN_FILED_LABEL", "filed")
+FILED_LOG_X, FILED_NOLOG_X = 109.0, 172.0
 REPEATS = 7          # interleaved rounds for the navigation run
 REPEATS_ALL = 3      # for the per-scenario table
 REPEATS_SWEEP = 3    # for the sweep
@@ -129,6 +138,12 @@ def nav_table(tmp):
                        (I_NOLOG, "implicit 2 ms, no log")):
             rows.append((f"{BASE_LABEL}: {lab}", BASE, rows[i][2]))
             pairs.append((i, len(rows) - 1))
+    F_LOG = F_NOLOG = None
+    if FILED:
+        rows.append((f"{FILED_LABEL}: rk4 0.25 ms, log", FILED, rows[1][2]))
+        F_LOG = len(rows) - 1
+        rows.append((f"{FILED_LABEL}: rk4 0.25 ms, no log", FILED, rows[2][2]))
+        F_NOLOG = len(rows) - 1
     cpu = [[] for _ in rows]
     wall = [[] for _ in rows]
     outs = [os.path.join(tmp, "out%d" % i) for i in range(len(rows))]
@@ -206,6 +221,24 @@ def nav_table(tmp):
             extra = f" {med[j] / med[i]:13.2f}x"
         print(f"{lab:44s} {xr:7.0f} {tgt:7.0f} {xr / tgt:8.2f}x{extra}  "
               f"{'met' if xr >= tgt else 'not met'}")
+    if FILED:
+        print()
+        print(f"targets scaled to the day they were set: x real = (CPU time of {FILED_LABEL}'s "
+              f"as-shipped run / this row's, in these rounds) x that run's figure then "
+              f"({FILED_LOG_X:.0f}x with log.csv, {FILED_NOLOG_X:.0f}x without); {FILED_LABEL} "
+              f"in these rounds: {sims[F_LOG] / med[F_LOG]:.0f}x and {sims[F_NOLOG] / med[F_NOLOG]:.0f}x")
+        print(f"{'':44s} {'speedup':>8s} {'x real':>7s} {'target':>7s} {'of target':>9s}")
+        for i, tgt, lab in ((I_LOG, TARGET_LOG, "with log.csv"), (I_BIN, TARGET_LOG, "with binary log"),
+                            (I_NOLOG, TARGET_NOLOG, "without log"),
+                            (S_LOG, TARGET_LOG, "rosenbrock, with log.csv"),
+                            (S_BIN, TARGET_LOG, "rosenbrock, with binary log"),
+                            (S_NOLOG, TARGET_NOLOG, "rosenbrock, without log")):
+            f, then = (F_NOLOG, FILED_NOLOG_X) if tgt == TARGET_NOLOG else (F_LOG, FILED_LOG_X)
+            # per simulated second: the implicit run ends 0.2 s after the RK4 one
+            up = (med[f] / sims[f]) / (med[i] / sims[i])
+            xr = up * then
+            print(f"{lab:44s} {up:7.2f}x {xr:7.0f} {tgt:7.0f} {xr / tgt:8.2f}x  "
+                  f"{'met' if xr >= tgt else 'not met'}")
     if BASE:
         same = [same_outputs(outs[a], outs[b]) for a, b in pairs]
         print(f"log.csv and summary.json byte-identical to {BASE_LABEL}'s: "
