@@ -28,7 +28,8 @@ MODULE_MKS := $(shell printf '%s\n' $(MODULE_MKS) | tac)
 endif
 include $(MODULE_MKS)
 
-.PHONY: all deps deps-run test test-unit bench-record run bench firmware clean install check-deps \
+.PHONY: all deps deps-run test test-unit bench-record bench-throughput run bench firmware clean \
+        install check-deps \
         build-everything check-opt
 all: $(LIBS) $(SHLIBS) $(PROGRAMS) $(PCFILES)
 
@@ -68,8 +69,23 @@ bench-record: all
 	@$(if $(BENCH_ONLY),$(MAKE) --no-print-directory $(filter-out %.sh %.py,$(BENCH_ONLY)) && \
 	  scripts/record-bench.sh --section "$(BENCH_SECTION)" $(BENCH_ONLY),scripts/record-bench.sh)
 
+# docs/bench.md, "Throughput run": bench_kernel, bench_pinocchio.py and bench_run.py with
+# snake-run built at the commit the throughput targets were set on (THROUGHPUT_FILED) and at
+# the one before this round's bus path, dynamics step and log rows (THROUGHPUT_BASE) in the
+# same rounds (scripts/build-baseline.sh builds them once under build/baselines/).
+THROUGHPUT_FILED ?= 7983c9d
+THROUGHPUT_BASE ?= 6156365
+bench-throughput: all
+	@filed=$$(scripts/build-baseline.sh $(THROUGHPUT_FILED)) && \
+	 base=$$(scripts/build-baseline.sh $(THROUGHPUT_BASE)) && \
+	 SNAKE_RUN_FILED=$$filed SNAKE_RUN_FILED_LABEL="filed $(THROUGHPUT_FILED)" \
+	 SNAKE_RUN_BASELINE=$$base SNAKE_RUN_BASELINE_LABEL="main $(THROUGHPUT_BASE)" \
+	 $(MAKE) --no-print-directory bench-record BENCH_SECTION="Throughput run" \
+	   BENCH_ONLY="build/bench/bench_kernel tools/bench/bench_pinocchio.py tools/run/bench_run.py"
+
 clean:
 	rm -rf $(BUILD) build-O1 build-O3 out
+	git worktree prune 2>/dev/null || true
 
 # Installs the programs and the installed libraries (static and shared, each with its
 # headers and .pc file; the programs' own libraries stay in build/), the generated LCM
