@@ -66,22 +66,12 @@ sw_result sc_port_rx(sc_port *p, const sw_frame *f)
         in->joints_fresh |= (uint64_t)1 << m.index;
         in->t_rx_joint[m.index] = t_rx_us;
         break;
-    case SW_T_IMU: {
-        /* Unwrap the binary angle in integer counts: exact, so every run that sees
-         * the same frames computes the same continuous yaw. */
-        uint16_t raw = (uint16_t)m.u.imu.yaw_raw;
-        if (!p->yaw_seen)
-            p->yaw_count = (int16_t)raw;
-        else
-            p->yaw_count += (int16_t)(uint16_t)(raw - p->yaw_raw);
-        p->yaw_raw = raw;
-        p->yaw_seen = true;
-        in->imu_yaw = (float)p->yaw_count * SW_RES_YAW;
+    case SW_T_IMU:
+        in->imu_yaw = sc_port_take_yaw(p, (uint16_t)m.u.imu.yaw_raw);
         in->imu_rate = m.u.imu.rate;
         in->fresh |= SC_IN_IMU;
         in->t_rx_in[0] = t_rx_us;
         break;
-    }
     case SW_T_BODY_VEL:
         in->vel[0] = m.u.vel.vx;
         in->vel[1] = m.u.vel.vy;
@@ -165,7 +155,6 @@ int sc_port_output(sc_port *p, const sc_output *o, const sc_input *in, uint16_t 
                    bool telemetry, sw_frame *out)
 {
     int n = 0;
-    forget_silent(p, o->faults);
     uint8_t groups = sw_torque_groups(p->n_joints);
     for (uint8_t g = 0; g < groups; g++) {
         uint8_t first = (uint8_t)(g * SW_TORQUE_PER_FRAME);
@@ -184,6 +173,13 @@ int sc_port_output(sc_port *p, const sc_output *o, const sc_input *in, uint16_t 
         for (uint8_t j = 0; j < p->n_joints; j++)
             sw_pack_telem(&p->tx, &out[n++], (uint8_t)(SW_TEL_PHI_REF + j), o->phi_ref[j]);
     }
+    return n + sc_port_output_tail(p, o, step, &out[n]);
+}
+
+int sc_port_output_tail(sc_port *p, const sc_output *o, uint16_t step, sw_frame *out)
+{
+    int n = 0;
+    forget_silent(p, o->faults);
     if (p->rejects_every != 0 && ++p->period_count >= p->rejects_every) {
         p->period_count = 0;
         sw_pack_rejects(&p->tx, &out[n++], &p->rx.n);

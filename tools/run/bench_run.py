@@ -206,11 +206,12 @@ def nav_table(tmp):
     print("targets, implicit 2 ms and rosenbrock 2 ms (x real time on one core, medians above):")
     print(f"{'':44s} {'x real':>7s} {'target':>7s} {'of target':>9s}"
           + (f" {'vs ' + BASE_LABEL:>14s}" if BASE else ""))
-    for i, tgt, lab in ((I_LOG, TARGET_LOG, "with log.csv"), (I_BIN, TARGET_LOG, "with binary log"),
-                        (I_NOLOG, TARGET_NOLOG, "without log"),
-                        (S_LOG, TARGET_LOG, "rosenbrock, with log.csv"),
-                        (S_BIN, TARGET_LOG, "rosenbrock, with binary log"),
-                        (S_NOLOG, TARGET_NOLOG, "rosenbrock, without log")):
+    targets = ((I_LOG, TARGET_LOG, "with log.csv"), (I_BIN, TARGET_LOG, "with binary log"),
+               (I_NOLOG, TARGET_NOLOG, "without log"),
+               (S_LOG, TARGET_LOG, "rosenbrock, with log.csv"),
+               (S_BIN, TARGET_LOG, "rosenbrock, with binary log"),
+               (S_NOLOG, TARGET_NOLOG, "rosenbrock, without log"))
+    for i, tgt, lab in targets:
         xr = sims[i] / med[i]
         extra = ""
         if BASE:
@@ -228,11 +229,7 @@ def nav_table(tmp):
               f"({FILED_LOG_X:.0f}x with log.csv, {FILED_NOLOG_X:.0f}x without); {FILED_LABEL} "
               f"in these rounds: {sims[F_LOG] / med[F_LOG]:.0f}x and {sims[F_NOLOG] / med[F_NOLOG]:.0f}x")
         print(f"{'':44s} {'speedup':>8s} {'x real':>7s} {'target':>7s} {'of target':>9s}")
-        for i, tgt, lab in ((I_LOG, TARGET_LOG, "with log.csv"), (I_BIN, TARGET_LOG, "with binary log"),
-                            (I_NOLOG, TARGET_NOLOG, "without log"),
-                            (S_LOG, TARGET_LOG, "rosenbrock, with log.csv"),
-                            (S_BIN, TARGET_LOG, "rosenbrock, with binary log"),
-                            (S_NOLOG, TARGET_NOLOG, "rosenbrock, without log")):
+        for i, tgt, lab in targets:
             f, then = (F_NOLOG, FILED_NOLOG_X) if tgt == TARGET_NOLOG else (F_LOG, FILED_LOG_X)
             # per simulated second: the implicit run ends 0.2 s after the RK4 one
             up = (med[f] / sims[f]) / (med[i] / sims[i])

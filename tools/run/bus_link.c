@@ -290,12 +290,7 @@ static int values_to_ctrl(mem_link *m, const run_sensors *s, double hc, double v
         v->t_rx_joint[j] = t_rx;
         values_sent(m, 0, (uint16_t)(SW_ID_JOINT_BASE + j));
     }
-    const uint16_t raw = sw_value_yaw_raw(sp_nodes_imu_yaw(s->imu_yaw));
-    if (!p->yaw_seen) p->yaw_count = (int16_t)raw; /* sc_port_rx: unwrapped in counts */
-    else p->yaw_count += (int16_t)(uint16_t)(raw - p->yaw_raw);
-    p->yaw_raw = raw;
-    p->yaw_seen = true;
-    v->imu_yaw = (float)p->yaw_count * SW_RES_YAW;
+    v->imu_yaw = sc_port_take_yaw(p, sw_value_yaw_raw(sp_nodes_imu_yaw(s->imu_yaw)));
     v->imu_rate = sw_value_rate((float)s->imu_rate);
     v->fresh |= SC_IN_IMU;
     v->t_rx_in[0] = t_rx;
@@ -327,29 +322,23 @@ static int values_to_ctrl(mem_link *m, const run_sensors *s, double hc, double v
 static int values_to_plant(mem_link *m, const sc_output *out, int nj, long period, double *tau,
                            char *err, size_t errlen)
 {
-    sc_port *p = &m->cs.port;
     sp_nodes *s = &m->nodes;
     if (nj != s->n_joints) {
         snprintf(err, errlen, "in-memory bus: %d joints asked, the nodes drive %d", nj, s->n_joints);
         return -1;
     }
-    /* sc_port_output's frames: the torque groups as values, the rejects (every
-     * rejects_every periods) and the status as frames, to the nodes' receiver */
+    /* sc_port_output's frames: the torque groups as values (counted as sent and taken),
+     * the rest (sc_port_output_tail: the fault bookkeeping, the rejects when due, the
+     * status) as frames, to the nodes' receiver */
     const int groups = sw_torque_groups((uint8_t)nj);
     for (int g = 0; g < groups; g++) values_sent(m, 1, (uint16_t)(SW_ID_TORQUE_BASE + g));
+    s->rx.n.ok += (uint32_t)groups;
     for (int j = 0; j < nj; j++) {
         s->tau[j] = (double)sw_value_torque(out->tau[j]);
         s->tau_fresh |= (uint64_t)1 << j;
     }
-    s->rx.n.ok += (uint32_t)groups;
     sw_frame f[2];
-    int n = 0;
-    if (p->rejects_every != 0 && ++p->period_count >= p->rejects_every) {
-        p->period_count = 0;
-        sw_pack_rejects(&p->tx, &f[n++], &p->rx.n);
-    }
-    sw_pack_status(&p->tx, &f[n++], (uint8_t)out->mode,
-                   (uint8_t)(out->faults > 255u ? 255u : out->faults), (uint16_t)(m->cs.step & 0xFFFF));
+    const int n = sc_port_output_tail(&m->cs.port, out, (uint16_t)(m->cs.step & 0xFFFF), f);
     for (int i = 0; i < n; i++) {
         values_sent(m, 1, f[i].id);
         sp_nodes_rx(s, &f[i]);

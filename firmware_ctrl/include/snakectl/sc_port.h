@@ -61,6 +61,21 @@ void sc_port_init(sc_port *p, uint8_t n_links, uint16_t rejects_every);
  * plant's sensors and SYNC, and what it relays), so that a restarted command source or plant is accepted from its first
  * frame (sw_rx_forget). */
 
+/* The IMU frame's binary angle taken into the unwrapped yaw, in integer counts (exact:
+ * every run that sees the same frames computes the same continuous yaw); the yaw in
+ * rad.  sc_port_rx applies it to each accepted IMU frame (a host link that carries the
+ * frames' values, snake-run's, to each period's yaw). */
+static inline float sc_port_take_yaw(sc_port *p, uint16_t raw)
+{
+    if (!p->yaw_seen)
+        p->yaw_count = (int16_t)raw;
+    else
+        p->yaw_count += (int16_t)(uint16_t)(raw - p->yaw_raw);
+    p->yaw_raw = raw;
+    p->yaw_seen = true;
+    return (float)p->yaw_count * SW_RES_YAW;
+}
+
 /* One received frame: checked (sw_rx_accept) and applied.  Frames of other nodes'
  * outputs (torque, status, rejects, telemetry) are valid bus traffic and ignored. */
 sw_result sc_port_rx(sc_port *p, const sw_frame *f);
@@ -78,5 +93,10 @@ void sc_port_input(sc_port *p, sc_input *in);
  * frames that may need the input; the commands in use come from o).  Returns the count. */
 int sc_port_output(sc_port *p, const sc_output *o, const sc_input *in, uint16_t step,
                    bool telemetry, sw_frame *out);
+/* The part of sc_port_output after the torque and telemetry frames: the port's fault
+ * bookkeeping (a timeout that started forgets its sequences, above), the rejects frame
+ * when due, the status last; the frames into out[0..], their count returned.  For a host
+ * link that carries the torque frames' values (snake-run's) and sends the rest. */
+int sc_port_output_tail(sc_port *p, const sc_output *o, uint16_t step, sw_frame *out);
 
 #endif
