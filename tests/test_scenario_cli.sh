@@ -66,7 +66,7 @@ grep -qF "$tmp/none.json" "$tmp/err" && ok "missing file named" || fail "missing
 # A short run: the folder is made, columns per docs/logs.md, one row per period.
 expect_exit 0 "2 s run into a new nested folder" -- "$RUN" scenarios/tuned_heading_45.json --out "$tmp/a/b" --duration 2 --quiet
 [ ! -s "$tmp/out" ] && ok "--quiet prints nothing" || fail "--quiet printed: $(cat "$tmp/out")"
-want="t,x,y,theta1,theta2,theta3,theta4,theta5,theta6,com_x,com_y,heading,heading_cmd,vt,vt_cmd,gamma_c,omega_c,phi1,phi2,phi3,phi4,phi5,phi_ref1,phi_ref2,phi_ref3,phi_ref4,phi_ref5,tau1,tau2,tau3,tau4,tau5,mode"
+want="t,x,y,theta1,theta2,theta3,theta4,theta5,theta6,com_x,com_y,com_vx,com_vy,heading,heading_cmd,vt,vt_cmd,gamma_c,omega_c,phi1,phi2,phi3,phi4,phi5,phi_ref1,phi_ref2,phi_ref3,phi_ref4,phi_ref5,tau1,tau2,tau3,tau4,tau5,mode"
 [ "$(head -n 1 "$tmp/a/b/log.csv")" = "$want" ] && ok "log.csv columns as docs/logs.md" || fail "header: $(head -n 1 "$tmp/a/b/log.csv")"
 rows=$(($(wc -l <"$tmp/a/b/log.csv") - 1))
 [ "$rows" -eq 1000 ] && ok "1000 rows for 2 s at 2 ms" || fail "$rows rows, wanted 1000"

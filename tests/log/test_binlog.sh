@@ -218,7 +218,7 @@ check_bad() { # name, the message's part after "PATH", [the programs]
   echo "ok: $1: ${3:-snake-log snake-plot snake-render}: $(sed 's/^snake-[a-z]*: //' "$WORK/e")"
 }
 check_bad short ": 20 bytes, shorter than the 32-byte header (truncated file?)"
-check_bad cut ": 527995 bytes of rows is not a whole number of 33-column rows (truncated file?)"
+check_bad cut ": 559995 bytes of rows is not a whole number of 35-column rows (truncated file?)"
 check_bad row ": header declares 2000 rows, the file holds 1999 (truncated or damaged file?)"
 check_bad magic ": not a binary log" snake-log
 # (the renderer and the plots read a file without the magic as a CSV)

@@ -2,14 +2,17 @@
 
 The reference for tools/run/metrics.c: written from the definitions in
 docs/paper-results.md ("How the figures are measured"), in Python, reading only the logged
-plant truth (link angles theta_i, centre of mass com_x, com_y, one row per control period)
-and the scenario's command schedule from summary.json.  Nothing here calls the project's code.
+plant truth (link angles theta_i, centre of mass com_x, com_y and its velocity com_vx,
+com_vy, one row per control period) and the scenario's command schedule from summary.json.
+Nothing here calls the project's code.
 
   heading  theta_bar = mean of the theta_i (continuous); error theta_bar - theta_d.
-  speed    v_t = centre-of-mass velocity along theta_bar; the velocity is the central
-           difference of the logged centre of mass (one-sided at the ends), since the log
-           holds positions only.
+  speed    v_t = centre-of-mass velocity along theta_bar: (com_vx, com_vy) . (cos, sin)
+           theta_bar, projected here.
   means    over the centred window of round(2 pi / omega0 / Tc) samples, shorter at the ends.
+
+The logged velocity itself is checked against the positions (velocity_check): over each
+gait period, its trapezoid integral against the centre of mass's displacement.
 
 compare(summary, log_path) returns a list of (name, ours, theirs, tolerance) that differ.
 """
@@ -19,24 +22,29 @@ import math
 # Tolerances of the comparison, from what the log loses against the in-memory series:
 # - log.csv prints 9 significant digits: angles to ~1e-9 rad, far below 1e-6 deg;
 HEADING_TOL_DEG = 1e-5
-# - the speed is a central difference of positions printed to 9 digits (~1e-9 m over 2 Tc:
-#   ~3e-7 m/s of noise) whose truncation error is (Tc^2 / 6) |v'''|, with the gait's
-#   ~2 rad/s and 0.02 m/s ripple ~1e-7 m/s: the mean after settling within 1e-5 m/s,
-SPEED_TOL = 1e-5
-#   which is 1e-5 / 0.14 = 0.007 % of the command: compared to 0.01 percentage points;
-ERR_PCT_TOL = 0.01
+# - the speed projects the logged velocity (9 digits: ~3e-10 m/s at 0.3 m/s) on theta_bar
+#   (from 9-digit angles: ~1e-9 rad, ~3e-10 m/s more); means within ~1e-9 m/s; the standard
+#   deviation sqrt(E[v^2] - mean^2) divides that error by 2 std, and every run's std is
+#   above 2e-3 m/s (the gait's ripple): within 1e-7 m/s,
+SPEED_TOL = 1e-7
+#   which is 1e-7 / 0.1 = 1e-4 % of the slowest command: compared to 1e-4 percentage points;
+ERR_PCT_TOL = 1e-4
 # - a threshold crossing of a window mean moves to another sample only when the 9-digit
 #   rounding moves that mean across the threshold (a 1e-9 rad or 1e-8 m/s coincidence): the
 #   same sample, to half a control period (a rise time, a difference of two: one period);
 TIME_PERIODS = 0.5
 # - distances along the path to a crossing: 1e-4 m (the path sums one rounded step of the
 #   centre of mass per period); the end-to-end displacement and progress: 1e-6 m (two
-#   logged positions); the mean forward speed over the run and the speed's standard
-#   deviation after settling, from central differences: 1e-5 m/s, as the mean (the paper's
-#   gains at 2 ms make the torques chatter, whose velocity ripple the difference misses by
-#   up to 7e-6 m/s: paper_heading_0).
+#   logged positions); the mean forward speed over the run: SPEED_TOL.
 DIST_TOL = 1e-4
 DISP_TOL = 1e-6
+# - the logged velocity against the positions (velocity_check), per gait period: the
+#   trapezoid rule misses what the velocity does within a period (the torques are held over
+#   it, and the paper's gains at 2 ms make them chatter), up to 5.2e-4 m/s in the shipped
+#   scenarios with any plant the checks run (RK4 0.25 ms: 3.7e-5; the one-step plants at
+#   2 ms: 2.5e-4; RK4 at 2 ms: 5.2e-4); 1e-3 m/s still refuses a velocity that is not the
+#   positions' derivative: another column, a sign or an axis, or a scale 1 % off at 0.1 m/s.
+VEL_TOL = 1e-3
 
 def read_log(path):
     with open(path) as f:
@@ -46,7 +54,9 @@ def read_log(path):
     th = [[float(r[f"theta{i}"]) for i in range(1, n_links + 1)] for r in rows]
     cx = [float(r["com_x"]) for r in rows]
     cy = [float(r["com_y"]) for r in rows]
-    return t, th, cx, cy
+    vx = [float(r["com_vx"]) for r in rows]
+    vy = [float(r["com_vy"]) for r in rows]
+    return t, th, cx, cy, vx, vy
 
 
 def window_mean(x, w):
@@ -79,16 +89,11 @@ def figures(summary, log_path):
     schedule = st["commands"]["schedule"]
     t_seg = schedule[-1]["t"]
     t_set = max(st["analysis"]["settle_time"], t_seg)
-    t, th, cx, cy = read_log(log_path)
+    t, th, cx, cy, vx, vy = read_log(log_path)
     n = len(t)
     hb = [sum(a) / len(a) for a in th]
     hcmd = [math.radians(command_at(schedule, ti)["heading_deg"]) for ti in t]
     vcmd = [command_at(schedule, ti)["speed"] for ti in t]
-    vx, vy = [], []
-    for i in range(n):
-        a, b = max(0, i - 1), min(n - 1, i + 1)
-        vx.append((cx[b] - cx[a]) / (t[b] - t[a]))
-        vy.append((cy[b] - cy[a]) / (t[b] - t[a]))
     v = [vx[i] * math.cos(hb[i]) + vy[i] * math.sin(hb[i]) for i in range(n)]
     w = max(1, int(math.floor(2 * math.pi / omega0 / tc + 0.5)))
     hav, vav = window_mean(hb, w), window_mean(v, w)
@@ -153,6 +158,29 @@ def figures(summary, log_path):
     return f, tc
 
 
+def velocity_check(log_path, omega0):
+    """The logged centre-of-mass velocity against the logged positions: over each whole gait
+    period (round(2 pi / omega0 / Tc) rows), the trapezoid integral of (com_vx, com_vy)
+    against the displacement of (com_x, com_y), as a mean velocity error in m/s; the largest
+    over the run, and the time its period starts."""
+    t, _, cx, cy, vx, vy = read_log(log_path)
+    n = len(t)
+    if n < 2:
+        return 0.0, None
+    tc = t[1] - t[0]
+    w = max(1, int(math.floor(2 * math.pi / omega0 / tc + 0.5)))
+    worst, at = 0.0, None
+    for j in range(0, n - 1, w):
+        k = min(j + w, n - 1)
+        ix = sum(vx[i] + vx[i + 1] for i in range(j, k)) / 2
+        iy = sum(vy[i] + vy[i + 1] for i in range(j, k)) / 2
+        span = t[k] - t[j]
+        e = math.hypot(ix * (span / (k - j)) - (cx[k] - cx[j]), iy * (span / (k - j)) - (cy[k] - cy[j])) / span
+        if e > worst:
+            worst, at = e, t[j]
+    return worst, at
+
+
 def tolerance(name, tc):
     if name.endswith("_deg"):
         return HEADING_TOL_DEG
@@ -173,6 +201,10 @@ def compare(summary, log_path):
     """(name, recomputed, summary's, tolerance) for every figure that disagrees."""
     ours, tc = figures(summary, log_path)
     bad = []
+    worst, at = velocity_check(log_path, summary["settings"]["gait"]["omega0"])
+    if not worst <= VEL_TOL:
+        bad.append((f"com_vx, com_vy against com_x, com_y (m/s, the gait period from t = {at} s)",
+                    worst, 0.0, VEL_TOL))
     for name, x in ours.items():
         sec, key = name.split(".")
         y = summary["metrics"][sec].get(key, "missing")

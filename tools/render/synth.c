@@ -58,7 +58,7 @@ int synth_write(const synth_cfg *c, const char *dir)
     fprintf(f, "t,x,y");
     for (int i = 1; i <= c->nlinks; i++)
         fprintf(f, ",theta%d", i);
-    fprintf(f, ",com_x,com_y,heading,heading_cmd,vt,vt_cmd,gamma_c,omega_c");
+    fprintf(f, ",com_x,com_y,com_vx,com_vy,heading,heading_cmd,vt,vt_cmd,gamma_c,omega_c");
     for (int i = 1; i <= J; i++)
         fprintf(f, ",phi%d", i);
     for (int i = 1; i <= J; i++)
@@ -81,7 +81,8 @@ int synth_write(const synth_cfg *c, const char *dir)
             fprintf(f, ",%.9g", th[i]);
         }
         double cx = c->x0 + c->speed * t, cy = c->y0;
-        fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", cx, cy, mean, 0.0, c->speed, c->speed, 0.0, c->omega);
+        fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", cx, cy, c->speed, 0.0, mean, 0.0, c->speed,
+                c->speed, 0.0, c->omega);
         for (int i = 0; i < J; i++)
             fprintf(f, ",%.9g", th[i] - th[i + 1]);
         for (int i = 0; i < J; i++)

@@ -207,7 +207,7 @@ static void write_header(run_loop *L)
     int n = L->model->n;
     fputs("t,x,y", f);
     for (int i = 1; i <= n; i++) fprintf(f, ",theta%d", i);
-    fputs(",com_x,com_y,heading,heading_cmd,vt,vt_cmd,gamma_c,omega_c", f);
+    fputs(",com_x,com_y,com_vx,com_vy,heading,heading_cmd,vt,vt_cmd,gamma_c,omega_c", f);
     for (int j = 1; j < n; j++) fprintf(f, ",phi%d", j);
     for (int j = 1; j < n; j++) fprintf(f, ",phi_ref%d", j);
     for (int j = 1; j < n; j++) fprintf(f, ",tau%d", j);
@@ -226,11 +226,12 @@ int run_log_columns(const run_loop *L, const char **names, const char **units,
     RUN_COL("x", "m");
     RUN_COL("y", "m");
     for (int i = 1; i <= n; i++) RUN_COLN("theta%d", i, "rad");
-    static const char *const mid[8][2] = {{"com_x", "m"},     {"com_y", "m"},
-                                          {"heading", "rad"}, {"heading_cmd", "rad"},
-                                          {"vt", "m/s"},      {"vt_cmd", "m/s"},
-                                          {"gamma_c", "rad"}, {"omega_c", "rad/s"}};
-    for (int c = 0; c < 8; c++) RUN_COL(mid[c][0], mid[c][1]);
+    static const char *const mid[10][2] = {{"com_x", "m"},      {"com_y", "m"},
+                                           {"com_vx", "m/s"},   {"com_vy", "m/s"},
+                                           {"heading", "rad"},  {"heading_cmd", "rad"},
+                                           {"vt", "m/s"},       {"vt_cmd", "m/s"},
+                                           {"gamma_c", "rad"},  {"omega_c", "rad/s"}};
+    for (int c = 0; c < 10; c++) RUN_COL(mid[c][0], mid[c][1]);
     for (int j = 1; j < n; j++) RUN_COLN("phi%d", j, "rad");
     for (int j = 1; j < n; j++) RUN_COLN("phi_ref%d", j, "rad");
     for (int j = 1; j < n; j++) RUN_COLN("tau%d", j, "N m");
@@ -542,6 +543,8 @@ static int record(run_loop *L)
     for (int i = 0; i < n; i++) v[nv++] = d->q[2 + i];
     v[nv++] = com[0];
     v[nv++] = com[1];
+    v[nv++] = comd[0]; /* the plant's centre-of-mass velocity (vt is the controller's estimate) */
+    v[nv++] = comd[1];
     v[nv++] = (double)o->heading;
     v[nv++] = (double)o->heading_cmd;
     v[nv++] = (double)o->speed;
