@@ -102,8 +102,9 @@ def test_binary_log_bad_files(tmp_path):
     snake.run_scenario(os.path.join(snake.runner.REPO_ROOT, "scenarios", "tuned_heading_45.json"),
                        duration=0.1, out_dir=good, log_format="binary")
     b = (good / "log.bin").read_bytes()
+    ncols = struct.unpack_from("<I", b, 16)[0]  # the header's column count (docs/logs.md)
     cases = {
-        "cut": (b[:-3], "not a whole number of 33-column rows"),
+        "cut": (b[:-3], f"not a whole number of {ncols}-column rows"),
         "short": (b[:20], "shorter than the 32-byte header"),
         "cols": (b[:16] + struct.pack("<I", 10 ** 9) + b[20:], "header declares 1000000000 columns, outside 1..4096"),
         "rows": (b[:24] + struct.pack("<Q", 1 << 62) + b[32:], "header declares 4611686018427387904 rows"),

@@ -24,7 +24,7 @@ within one run).
    second per core, as shipped (RK4 0.25 ms) and with the implicit 2 ms plant.
 4. Every shipped paper and tuned scenario as it ships, with and without its log.
 """
-import filecmp, glob, json, os, re, resource, shutil, statistics, subprocess, sys, tempfile, time
+import filecmp, glob, itertools, json, os, re, resource, shutil, statistics, subprocess, sys, tempfile, time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 RUN = os.path.join(ROOT, "build", "bin", "snake-run")
@@ -91,10 +91,29 @@ def summary_of(path):
     return d
 
 
+def same_log(a, b):
+    """log.csv a against b's: byte for byte, or, when b's build wrote fewer columns (one before
+    com_vx, com_vy), a's values of b's columns as text, row by row."""
+    if filecmp.cmp(a, b, shallow=False):
+        return True
+    with open(a) as fa, open(b) as fb:
+        ha, hb = fa.readline().rstrip("\n").split(","), fb.readline().rstrip("\n").split(",")
+        if not set(hb) < set(ha):
+            return False
+        idx = [ha.index(c) for c in hb]
+        for la, lb in itertools.zip_longest(fa, fb):
+            if la is None or lb is None:
+                return False
+            va = la.rstrip("\n").split(",")
+            if [va[i] for i in idx] != lb.rstrip("\n").split(","):
+                return False
+    return True
+
+
 def same_outputs(a, b, names=("log.csv", "summary.json")):
     return all(summary_of(os.path.join(a, f)) == summary_of(os.path.join(b, f))
                if f == "summary.json" else
-               filecmp.cmp(os.path.join(a, f), os.path.join(b, f), shallow=False) for f in names)
+               same_log(os.path.join(a, f), os.path.join(b, f)) for f in names)
 
 
 def load():
@@ -238,7 +257,7 @@ def nav_table(tmp):
                   f"{'met' if xr >= tgt else 'not met'}")
     if BASE:
         same = [same_outputs(outs[a], outs[b]) for a, b in pairs]
-        print(f"log.csv and summary.json byte-identical to {BASE_LABEL}'s: "
+        print(f"log.csv (its columns) and summary.json byte-identical to {BASE_LABEL}'s: "
               + ", ".join(f"{rows[a][0]} {'yes' if s else 'NO'}" for (a, _), s in zip(pairs, same)))
     subprocess.run([os.path.join(ROOT, "build", "bench", "bench_fmt"),
                     os.path.join(outs[1], "log.csv")], check=True)
