@@ -30,7 +30,7 @@ $(mcu_qemu "$T") -nographic -monitor none -icount shift="$(mcu_shift "$T")",slee
   2> "$WORK/qemu.txt" >/dev/null &
 QP=$!; PIDS+=($QP)
 for i in $(seq 100); do [ -S "$sock" ] && break; sleep 0.1; done
-build/bin/snake-sim --bus "$BUS" --lockstep "scenarios/$SCN.json" "${DARG[@]}" --out-dir "$WORK/pil" \
+build/bin/snake-sim --bus "$BUS" --lockstep "scenarios/$SCN.json" "${DARG[@]}" --out "$WORK/pil" \
   --quiet --timeout 60 &
 SP=$!; PIDS+=($SP)
 build/bin/snake-nav --bus "$BUS" "scenarios/$SCN.json" --out "$WORK/nav" --quiet --timeout 60 &

@@ -40,7 +40,7 @@ for t in ${PIL_TARGETS:-$mcu_targets}; do
   QP=$!
   for i in $(seq 100); do [ -S "$sock" ] && break; sleep 0.1; done
   if ! build/bin/snake-sim --bus "slcan:$sock" --lockstep "scenarios/$SCN.json" "${DARG[@]}" \
-      --out-dir "$WORK/pil-$t" --quiet; then
+      --out "$WORK/pil-$t" --quiet; then
     echo "FAIL: $t: snake-sim over slcan"; failed=1; kill $QP 2>/dev/null; wait $QP 2>/dev/null; QP=; continue
   fi
   wait $QP; qrc=$?; QP=

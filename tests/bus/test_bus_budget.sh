@@ -22,7 +22,7 @@ PY
 load=$(json "$WORK/bl10.json" "'%.1f' % (100 * d['load'])")
 
 for prog in "snake-ctrl --bus lcm:$URL --lockstep $WORK/n10.json" \
-            "snake-sim --bus lcm:$URL --lockstep $WORK/n10.json --out-dir $WORK/sim"; do
+            "snake-sim --bus lcm:$URL --lockstep $WORK/n10.json --out $WORK/sim"; do
   out=$($BIN/$prog 2>&1); rc=$?
   [ $rc -eq 2 ] || fail "$prog: exit $rc, want 2 (over budget): $out"
   for pat in "$load %" "over the 70 % limit" "at most 6 links at 500 Hz" "--allow-overload"; do
