@@ -59,6 +59,16 @@ def read_log(path):
     return t, th, cx, cy, vx, vy
 
 
+def wrap_pi(a):
+    """a wrapped into (-pi, pi]."""
+    a = math.fmod(a, 2 * math.pi)
+    if a <= -math.pi:
+        a += 2 * math.pi
+    elif a > math.pi:
+        a -= 2 * math.pi
+    return a
+
+
 def window_mean(x, w):
     half = w // 2
     n = len(x)
@@ -118,6 +128,18 @@ def figures(summary, log_path):
         if not inside[k]:
             break
         settle = seg[k]
+    # the gait-period mean heading on the gait's own period after settling (the mean of
+    # the logged omega_c there, which the speed law moves off omega0): its largest error
+    # where the whole window fits
+    with open(log_path) as fh:
+        om = [float(r["omega_c"]) for r in csv.DictReader(fh)]
+    ws = [om[i] for i in range(n) if t[i] >= t_set and om[i] > 0.0]
+    w2 = max(1, int(math.floor(2 * math.pi / (sum(ws) / len(ws)) / tc + 0.5))) if ws else w
+    hav2 = window_mean(hb, w2)
+    f["heading.mean_err_max_abs_deg"] = math.degrees(max(
+        (abs(wrap_pi(hav2[i] - hcmd[i])) for i in after if i - w2 // 2 >= 0 and i + w2 // 2 < n),
+        default=0.0))
+    f["heading.cmd_deg"] = math.degrees(hcmd[-1])
     f["heading.reach_time"] = None if reach is None else t[reach] - t_seg
     f["heading.reach_distance"] = None if reach is None else path[reach] - path[i0]
     f["heading.settle_time"] = None if settle is None else t[settle] - t_seg
@@ -137,6 +159,7 @@ def figures(summary, log_path):
         f["heading.rise_time"] = None if c10 is None or c90 is None else c90 - c10
     vc = vcmd[-1]
     vmean = sum(v[i] for i in after) / len(after)
+    f["speed.cmd"] = vc
     f["speed.mean"] = vmean
     f["speed.std"] = math.sqrt(max(sum(v[i] ** 2 for i in after) / len(after) - vmean ** 2, 0.0))
     f["speed.window"] = w * tc
@@ -155,6 +178,8 @@ def figures(summary, log_path):
     f["motion.displacement"] = math.hypot(dx, dy)
     f["motion.path_length"] = path[-1]
     f["motion.forward_speed_mean"] = sum(v) / n
+    f["motion.head_first"] = vmean > 0.0 and sum(v) > 0.0
+    f["motion.com_final_x"], f["motion.com_final_y"] = cx[-1], cy[-1]
     return f, tc
 
 
@@ -192,7 +217,8 @@ def tolerance(name, tc):
         return 1e-9
     if name.endswith("_distance") or name == "motion.path_length":
         return DIST_TOL
-    if name in ("motion.progress_along_cmd", "motion.displacement"):
+    if name in ("motion.progress_along_cmd", "motion.displacement", "motion.com_final_x",
+                "motion.com_final_y"):
         return DISP_TOL
     return SPEED_TOL
 
