@@ -34,16 +34,18 @@ ERR_PCT_TOL = 1e-4
 #   same sample, to half a control period (a rise time, a difference of two: one period);
 TIME_PERIODS = 0.5
 # - distances along the path to a crossing: 1e-4 m (the path sums one rounded step of the
-#   centre of mass per period); the end-to-end displacement and progress: 1e-6 m (two
-#   logged positions); the mean forward speed over the run: SPEED_TOL.
+#   centre of mass per period); the end-to-end displacement and progress, and the final
+#   centre of mass: 1e-6 m (two logged positions, or one); the mean forward speed over the
+#   run: SPEED_TOL.
 DIST_TOL = 1e-4
 DISP_TOL = 1e-6
 # - the logged velocity against the positions (velocity_check), per gait period: the
 #   trapezoid rule misses what the velocity does within a period (the torques are held over
-#   it, and the paper's gains at 2 ms make them chatter), up to 5.2e-4 m/s in the shipped
-#   scenarios with any plant the checks run (RK4 0.25 ms: 3.7e-5; the one-step plants at
-#   2 ms: 2.5e-4; RK4 at 2 ms: 5.2e-4); 1e-3 m/s still refuses a velocity that is not the
-#   positions' derivative: another column, a sign or an axis, or a scale 1 % off at 0.1 m/s.
+#   it, and the paper's gains at 2 ms make them chatter): velocity_check's largest over
+#   every shipped scenario, run with each plant the checks run, was 5.2e-4 m/s (RK4
+#   0.25 ms: 3.7e-5; the one-step plants at 2 ms: 2.5e-4; RK4 at 2 ms: 5.2e-4); 1e-3 m/s
+#   still refuses a velocity that is not the positions' derivative: another column, a sign
+#   or an axis, or a scale 1 % off at 0.1 m/s.
 VEL_TOL = 1e-3
 
 def read_log(path):
@@ -56,7 +58,8 @@ def read_log(path):
     cy = [float(r["com_y"]) for r in rows]
     vx = [float(r["com_vx"]) for r in rows]
     vy = [float(r["com_vy"]) for r in rows]
-    return t, th, cx, cy, vx, vy
+    om = [float(r["omega_c"]) for r in rows]
+    return t, th, cx, cy, vx, vy, om
 
 
 def wrap_pi(a):
@@ -67,6 +70,11 @@ def wrap_pi(a):
     elif a > math.pi:
         a -= 2 * math.pi
     return a
+
+
+def gait_window(omega, tc):
+    """Samples in a gait period of rate omega: round(2 pi / omega / Tc), at least 1."""
+    return max(1, int(math.floor(2 * math.pi / omega / tc + 0.5)))
 
 
 def window_mean(x, w):
@@ -91,7 +99,9 @@ def command_at(schedule, t):
     return cur
 
 
-def figures(summary, log_path):
+def figures(summary, log_path, log=None):
+    """The figures recomputed from log.csv at log_path (or from log, read_log's result of it),
+    and the control period."""
     st = summary["settings"]
     tc = st["timing"]["control_period"]
     omega0 = st["gait"]["omega0"]
@@ -99,13 +109,13 @@ def figures(summary, log_path):
     schedule = st["commands"]["schedule"]
     t_seg = schedule[-1]["t"]
     t_set = max(st["analysis"]["settle_time"], t_seg)
-    t, th, cx, cy, vx, vy = read_log(log_path)
+    t, th, cx, cy, vx, vy, om = log or read_log(log_path)
     n = len(t)
     hb = [sum(a) / len(a) for a in th]
     hcmd = [math.radians(command_at(schedule, ti)["heading_deg"]) for ti in t]
     vcmd = [command_at(schedule, ti)["speed"] for ti in t]
     v = [vx[i] * math.cos(hb[i]) + vy[i] * math.sin(hb[i]) for i in range(n)]
-    w = max(1, int(math.floor(2 * math.pi / omega0 / tc + 0.5)))
+    w = gait_window(omega0, tc)
     hav, vav = window_mean(hb, w), window_mean(v, w)
     path = [0.0]
     for i in range(1, n):
@@ -131,10 +141,8 @@ def figures(summary, log_path):
     # the gait-period mean heading on the gait's own period after settling (the mean of
     # the logged omega_c there, which the speed law moves off omega0): its largest error
     # where the whole window fits
-    with open(log_path) as fh:
-        om = [float(r["omega_c"]) for r in csv.DictReader(fh)]
     ws = [om[i] for i in range(n) if t[i] >= t_set and om[i] > 0.0]
-    w2 = max(1, int(math.floor(2 * math.pi / (sum(ws) / len(ws)) / tc + 0.5))) if ws else w
+    w2 = gait_window(sum(ws) / len(ws), tc) if ws else w
     hav2 = window_mean(hb, w2)
     f["heading.mean_err_max_abs_deg"] = math.degrees(max(
         (abs(wrap_pi(hav2[i] - hcmd[i])) for i in after if i - w2 // 2 >= 0 and i + w2 // 2 < n),
@@ -183,24 +191,21 @@ def figures(summary, log_path):
     return f, tc
 
 
-def velocity_check(log_path, omega0):
-    """The logged centre-of-mass velocity against the logged positions: over each whole gait
-    period (round(2 pi / omega0 / Tc) rows), the trapezoid integral of (com_vx, com_vy)
+def velocity_check(log, w):
+    """The logged centre-of-mass velocity against the logged positions (log: read_log's
+    result): over each w rows (a gait period), the trapezoid integral of (com_vx, com_vy)
     against the displacement of (com_x, com_y), as a mean velocity error in m/s; the largest
-    over the run, and the time its period starts."""
-    t, _, cx, cy, vx, vy = read_log(log_path)
+    over the run, and the time its rows start."""
+    t, _, cx, cy, vx, vy, _ = log
     n = len(t)
-    if n < 2:
-        return 0.0, None
-    tc = t[1] - t[0]
-    w = max(1, int(math.floor(2 * math.pi / omega0 / tc + 0.5)))
     worst, at = 0.0, None
     for j in range(0, n - 1, w):
         k = min(j + w, n - 1)
         ix = sum(vx[i] + vx[i + 1] for i in range(j, k)) / 2
         iy = sum(vy[i] + vy[i + 1] for i in range(j, k)) / 2
         span = t[k] - t[j]
-        e = math.hypot(ix * (span / (k - j)) - (cx[k] - cx[j]), iy * (span / (k - j)) - (cy[k] - cy[j])) / span
+        dt = span / (k - j)
+        e = math.hypot(ix * dt - (cx[k] - cx[j]), iy * dt - (cy[k] - cy[j])) / span
         if e > worst:
             worst, at = e, t[j]
     return worst, at
@@ -225,9 +230,10 @@ def tolerance(name, tc):
 
 def compare(summary, log_path):
     """(name, recomputed, summary's, tolerance) for every figure that disagrees."""
-    ours, tc = figures(summary, log_path)
+    log = read_log(log_path)
+    ours, tc = figures(summary, log_path, log)
     bad = []
-    worst, at = velocity_check(log_path, summary["settings"]["gait"]["omega0"])
+    worst, at = velocity_check(log, gait_window(summary["settings"]["gait"]["omega0"], tc))
     if not worst <= VEL_TOL:
         bad.append((f"com_vx, com_vy against com_x, com_y (m/s, the gait period from t = {at} s)",
                     worst, 0.0, VEL_TOL))

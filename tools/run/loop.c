@@ -203,17 +203,14 @@ static void config_from_scenario(const scn_scenario *s, sc_config *c)
 
 static void write_header(run_loop *L)
 {
-    FILE *f = L->log;
-    int n = L->model->n;
-    fputs("t,x,y", f);
-    for (int i = 1; i <= n; i++) fprintf(f, ",theta%d", i);
-    fputs(",com_x,com_y,com_vx,com_vy,heading,heading_cmd,vt,vt_cmd,gamma_c,omega_c", f);
-    for (int j = 1; j < n; j++) fprintf(f, ",phi%d", j);
-    for (int j = 1; j < n; j++) fprintf(f, ",phi_ref%d", j);
-    for (int j = 1; j < n; j++) fprintf(f, ",tau%d", j);
-    fputs(",mode", f);
-    for (int c = 0; c < L->cmd.n_cols; c++) fprintf(f, ",%s", L->cmd.col_names[c]);
-    fputc('\n', f);
+    const char *names[RUN_LOG_MAX_COLS], *units[RUN_LOG_MAX_COLS];
+    char buf[RUN_LOG_MAX_COLS][24];
+    int nc = run_log_columns(L, names, units, buf);
+    for (int c = 0; c < nc; c++) {
+        if (c) fputc(',', L->log);
+        fputs(names[c], L->log);
+    }
+    fputc('\n', L->log);
 }
 
 int run_log_columns(const run_loop *L, const char **names, const char **units,
